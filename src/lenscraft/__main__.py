@@ -1,0 +1,3 @@
+from lenscraft.cli import run
+
+run()

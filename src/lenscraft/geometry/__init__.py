@@ -1,0 +1,1 @@
+"""Geometry in LensCraft's conventions (NumPy only). See docs/conventions.md."""

@@ -1,0 +1,1 @@
+"""The cinematography language: vocabulary, SCD schema, captions."""

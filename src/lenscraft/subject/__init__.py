@@ -1,0 +1,1 @@
+"""Subjects: classes and size priors, boxes, motions."""
