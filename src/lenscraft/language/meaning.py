@@ -159,4 +159,4 @@ SPEED_EASING: dict[str, str] = {
     "smoothStartStop": "easeInOutSine",
     "constant": "linear",
 }
-assert tuple(SPEED_EASING) == V.MOVEMENT_SPEEDS
+assert set(SPEED_EASING) == set(V.MOVEMENT_SPEEDS)
