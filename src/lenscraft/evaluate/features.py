@@ -58,6 +58,7 @@ class ShotArrays:
     abox_size: np.ndarray
     fps: float = 30.0
     sensor_mm: np.ndarray = None  # type: ignore[assignment]
+    check: bool = True  # validate finiteness (off for raw simulator output, filtered after)
 
     def __post_init__(self):
         self.position = np.asarray(self.position, float)
@@ -74,6 +75,8 @@ class ShotArrays:
         self.abox_offset = np.asarray(self.abox_offset, float).reshape(b, 3)
         self.abox_size = np.asarray(self.abox_size, float).reshape(b, 3)
         self.sensor_mm = np.asarray(DEFAULT_SENSOR_MM if self.sensor_mm is None else self.sensor_mm, float)
+        if not self.check:
+            return
         for name in ("position", "rotation", "focal_length_mm", "subject_center", "subject_size"):
             if not np.all(np.isfinite(getattr(self, name))):
                 raise InputError(f"{name}: contains NaN or infinity")
@@ -95,8 +98,18 @@ class ShotArrays:
         return ShotArrays(
             self.position[pick], self.rotation[pick], self.focal_length_mm[pick],
             self.subject_center[pick], self.subject_size[pick], self.subject_yaw[pick],
-            self.abox_offset[pick], self.abox_size[pick], self.fps, self.sensor_mm,
+            self.abox_offset[pick], self.abox_size[pick], self.fps, self.sensor_mm, self.check,
         )
+
+    @classmethod
+    def concat(cls, parts: Sequence["ShotArrays"]) -> "ShotArrays":
+        """Stack batches with the same frame count along B."""
+        if not parts:
+            raise InputError("concat: no batches")
+        cat = lambda name: np.concatenate([getattr(p, name) for p in parts])  # noqa: E731
+        return cls(cat("position"), cat("rotation"), cat("focal_length_mm"), cat("subject_center"),
+                   cat("subject_size"), cat("subject_yaw"), cat("abox_offset"), cat("abox_size"),
+                   parts[0].fps, parts[0].sensor_mm)
 
     def abox_center_world(self) -> np.ndarray:
         """(B, T, 3) world centre of the attention box."""
