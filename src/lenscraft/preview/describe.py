@@ -1,0 +1,64 @@
+"""Words about a trajectory for people: the shot's caption, its SCD in one line, and a line
+of facts (frames, fps, lens, subject). Shared by the storyboard and the HTML viewer."""
+
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import numpy as np
+
+from lenscraft.errors import InputError
+
+
+def shot_caption(shot: Optional[dict[str, Any]]) -> Optional[str]:
+    """The English caption (language/captions.py, style 0) of an SCD dict, or None when
+    there is no shot or it does not parse (an imported path may carry foreign keys)."""
+    if not shot:
+        return None
+    from lenscraft.language.captions import caption
+    from lenscraft.language.schema import parse_shot
+
+    try:
+        return caption(parse_shot(shot))
+    except InputError:
+        return None
+
+
+def shot_line(shot: Optional[dict[str, Any]]) -> Optional[str]:
+    """The SCD as one compact line: ``initial: closeUp, eye, front | dollyIn
+    (smoothStartStop) | final: extremeCloseUp``; None without a shot."""
+    if not shot:
+        return None
+    parts = []
+    for section in ("initial", "movement", "final"):
+        part = shot.get(section)
+        if isinstance(part, dict) and part:
+            values = ", ".join(str(v) for v in part.values() if v is not None)
+            parts.append(values if section == "movement" else f"{section}: {values}")
+    return " | ".join(parts) or None
+
+
+def facts_line(traj) -> str:
+    """Frames, fps, duration, lens and subject of a Trajectory in one line."""
+    f = traj.focal_length_mm
+    lens = f"{f.min():.0f} mm" if np.ptp(f) < 0.5 else f"{f.min():.0f}-{f.max():.0f} mm"
+    bits = [
+        f"{traj.n_frames} frames @ {traj.fps:g} fps ({traj.duration:.2f} s)",
+        f"lens {lens} on {traj.sensor_mm[0]:g} x {traj.sensor_mm[1]:g} mm",
+        f"engine {traj.engine}",
+    ]
+    if traj.subject is not None:
+        w, h, d = traj.subject.size[0]
+        bits.append(f"subject {traj.subject.class_name} {_m(w)} x {_m(h)} x {_m(d)}")
+    else:
+        bits.append("no subject (camera path only)")
+    return " · ".join(bits)
+
+
+def _m(x: float) -> str:
+    """A length with a unit that suits it: 4 mm, 35 cm, 1.75 m, 30 m."""
+    if x < 0.01:
+        return f"{x * 1000:.3g} mm"
+    if x < 1.0:
+        return f"{x * 100:.3g} cm"
+    return f"{x:.3g} m"

@@ -1,0 +1,145 @@
+"""The storyboard PNG: written whole, the right size, not blank, with or without a
+subject, never a partial file."""
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from lenscraft.errors import InputError
+from lenscraft.geometry.lens import project
+from lenscraft.geometry.rotations import look_at_quat
+from lenscraft.preview import render_storyboard, sample_frames
+from lenscraft.preview import geometry as G
+from lenscraft.preview.demo import demo_trajectory
+from lenscraft.trajectory import SubjectTrack, Trajectory
+
+
+def _pixels(path):
+    img = Image.open(path)
+    assert img.format == "PNG"
+    return img.size, np.asarray(img.convert("RGB"), float)
+
+
+@pytest.mark.parametrize("subject", [True, False])
+def test_storyboard_written_sized_and_not_blank(tmp_path, subject):
+    out = render_storyboard(demo_trajectory(subject=subject), tmp_path / "preview.png")
+    assert out == tmp_path / "preview.png"
+    size, px = _pixels(out)
+    assert size == (1600, 900)
+    assert px.std() > 20  # drawn on, not a flat page
+    assert len(np.unique(px.reshape(-1, 3), axis=0)) > 200  # many colours: views, ramp
+    assert [p.name for p in tmp_path.iterdir()] == ["preview.png"]  # no temp left
+
+
+def test_subject_drawn_in_the_views(tmp_path):
+    """The subject's colour appears only when there is a subject."""
+    with_s = _pixels(render_storyboard(demo_trajectory(), tmp_path / "a.png"))[1]
+    without = _pixels(render_storyboard(demo_trajectory(subject=False), tmp_path / "b.png"))[1]
+    vbox = np.array([0x1D, 0x6F, 0xA3], float)
+
+    def near_vbox(px):
+        return int((np.abs(px - vbox).sum(-1) < 30).sum())
+
+    assert near_vbox(with_s) > 2000
+    assert near_vbox(without) < near_vbox(with_s) / 10
+
+
+@pytest.mark.parametrize("n_views", [1, 2, 4, 5, 6, 8])
+def test_view_counts(tmp_path, n_views):
+    size, px = _pixels(render_storyboard(demo_trajectory(12), tmp_path / "p.png",
+                                         n_views=n_views))
+    assert size == (1600, 900) and px.std() > 20
+
+
+def test_short_and_still_trajectories(tmp_path):
+    """Two frames, more views than frames; a camera that never moves; one frame."""
+    traj = demo_trajectory(2)
+    render_storyboard(traj, tmp_path / "two.png", n_views=6)
+    still = Trajectory(np.tile([0.0, 1.6, 5.0], (10, 1)),
+                       np.tile(look_at_quat([0, 1.6, 5.0], [0, 1.0, 0]), (10, 1)), 35.0)
+    render_storyboard(still, tmp_path / "still.png")
+    render_storyboard(Trajectory([[0, 1, 3]], [[0, 0, 0, 1]], [50.0]), tmp_path / "one.png")
+    for name in ("two", "still", "one"):
+        assert _pixels(tmp_path / f"{name}.png")[1].std() > 10
+
+
+def test_extreme_scales_and_views(tmp_path):
+    """An ant filmed from 2 cm, a bird's-eye view, a subject behind the camera."""
+    t = 6
+    ant = SubjectTrack(np.tile([0, 0.0015, 0], (t, 1)), [0.004, 0.003, 0.01], 0.0, "ant")
+    eye = np.tile([0.0, 0.003, 0.02], (t, 1))
+    render_storyboard(Trajectory(eye, look_at_quat(eye, ant.center), 50.0, subject=ant),
+                      tmp_path / "ant.png")
+    top = np.tile([0.0, 20.0, 0.001], (t, 1))
+    human = SubjectTrack(np.tile([0, 0.875, 0], (t, 1)), [0.5, 1.75, 0.3], 0.0)
+    render_storyboard(Trajectory(top, look_at_quat(top, human.center), 35.0, subject=human),
+                      tmp_path / "top.png")
+    away = np.tile([0.0, 1.6, 3.0], (t, 1))
+    render_storyboard(Trajectory(away, look_at_quat(away, [0, 1.6, 10]), 35.0, subject=human),
+                      tmp_path / "away.png")
+    for name in ("ant", "top", "away"):
+        assert _pixels(tmp_path / f"{name}.png")[1].std() > 10
+
+
+def test_bad_path_leaves_no_file(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    with pytest.raises(InputError):
+        render_storyboard(demo_trajectory(6), blocker / "preview.png")
+    assert [p.name for p in tmp_path.iterdir()] == ["file"]
+    (tmp_path / "ro").mkdir()
+    (tmp_path / "ro").chmod(0o500)
+    try:
+        target = tmp_path / "ro" / "preview.png"
+        if not _writable(tmp_path / "ro"):
+            with pytest.raises(InputError):
+                render_storyboard(demo_trajectory(6), target)
+        assert not target.exists() or _writable(tmp_path / "ro")
+        assert not any(p.name.endswith(".tmp") for p in (tmp_path / "ro").iterdir())
+    finally:
+        (tmp_path / "ro").chmod(0o700)
+
+
+def _writable(folder):  # root writes anywhere; then the read-only case says nothing
+    import os
+
+    return os.access(folder, os.W_OK)
+
+
+def test_bad_arguments(tmp_path):
+    with pytest.raises(InputError, match="n_views"):
+        render_storyboard(demo_trajectory(6), tmp_path / "p.png", n_views=0)
+    with pytest.raises(InputError, match="Trajectory"):
+        render_storyboard({"camera": []}, tmp_path / "p.png")
+    assert not (tmp_path / "p.png").exists()
+
+
+def test_sample_frames_even_and_distinct():
+    for n in range(1, 40):
+        for v in range(1, 9):
+            f = sample_frames(n, v)
+            assert f[0] == 0 and len(f) == min(n, v)
+            assert v == 1 or f[-1] == n - 1
+            assert np.all(np.diff(f) > 0)
+
+
+def test_near_clipping_keeps_the_part_in_front(rng):
+    """A clipped segment's endpoints lie on the original line, in front of the camera,
+    and a segment wholly in front is unchanged."""
+    pos, rot = np.zeros(3), np.array([0.0, 0, 0, 1])  # looking down -Z
+    segs = rng.uniform(-5, 5, (300, 2, 3))
+    ndc = G.clip_segments(segs, pos, rot, 35.0, (36, 20.25), near=0.1)
+    _, d = project(segs.reshape(-1, 3), pos, rot, 35.0)
+    d = d.reshape(-1, 2)
+    kept = segs[np.any(d >= 0.1, 1)]
+    assert len(ndc) == len(kept)
+    front = np.all(d[np.any(d >= 0.1, 1)] >= 0.1, 1)
+    full, _ = project(kept[front].reshape(-1, 3), pos, rot, 35.0)
+    np.testing.assert_allclose(ndc[front], full.reshape(-1, 2, 2), atol=1e-9)
+    # the clipped end of a crossing segment sits exactly at depth = near
+    a, b = np.array([0, 0, -1.0]), np.array([0, 0.5, 2.0])
+    _, dep = project(np.array([a, b]), pos, rot, 35.0)
+    out = G.clip_segments(np.array([[a, b]]), pos, rot, 35.0, (36, 20.25), near=0.1)
+    t = (0.1 - dep[0]) / (dep[1] - dep[0])
+    expect, _ = project((a + t * (b - a))[None], pos, rot, 35.0)
+    np.testing.assert_allclose(out[0, 1], expect[0], atol=1e-9)
