@@ -57,9 +57,11 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
               mask_ratio: float, noise: float, weights: LossWeights = LossWeights(),
               generator=None) -> dict[str, torch.Tensor]:
     """One training forward pass. ``batch``: camera (B, T, C), subject (B, T, 5), vbox (B, 9),
-    frame_valid (B, T) bool, codes (B, F) long (-1 missing). ``teacher`` is the teacher-forcing
-    ratio: the decoder gets ``teacher * text + (1 - teacher) * encoder token`` (both unit
-    vectors in text space). Returns every loss and their weighted sum under "loss"."""
+    frame_valid (B, T) bool, codes (B, F) long (-1 missing): the resolved fields, targets of
+    the encoder; asked (B, 10) long, optional: the high-level fields as the description gave
+    them (missing -> the field's mean embedding), the decoder's text. ``teacher`` is the
+    teacher-forcing ratio: the decoder gets ``teacher * text + (1 - teacher) * encoder token``
+    (both unit vectors in text space). Returns every loss and their weighted sum under "loss"."""
     cfg = net.cfg
     camera, valid = batch["camera"], batch["frame_valid"]
     visible = sample_visible(valid, mask_ratio, generator)
@@ -68,7 +70,9 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
     text, present = phrases.targets(batch["codes"][:, : cfg.n_fields])
     clip = cosine_loss(tokens, text, present)
     high = F.normalize(tokens[:, : cfg.n_high].float(), dim=-1)
-    cond = teacher * text[:, : cfg.n_high] + (1.0 - teacher) * high
+    asked = batch.get("asked")
+    given = text[:, : cfg.n_high] if asked is None else phrases.targets(asked)[0]
+    cond = teacher * given + (1.0 - teacher) * high
     pred = net.decode(cond, batch["subject"], batch["vbox"], valid)
     init, rel, speed = pose_losses(pred, camera, valid, cfg.rotation)
     out = {"init": init, "rel": rel, "speed": speed, "clip": clip}

@@ -1,0 +1,60 @@
+"""Training settings: one frozen dataclass, saved in every checkpoint's ``info``.
+
+Defaults are the paper's (appendix "Implementation Details"): AdamW lr 1e-4, betas
+(0.9, 0.95), weight decay 0.1, batch 128; loss weights α=8, β=20, γ=50, λ=5; teacher forcing
+0.7 -> 1.0, mask ratio 0.1 -> 0.8, noise 1.0 -> 0.0, stepped per optimizer step over
+``schedule_steps`` (default: all of ``max_steps``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from lenscraft.errors import InputError
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    lr: float = 1e-4
+    betas: tuple[float, float] = (0.9, 0.95)
+    weight_decay: float = 0.1
+    batch_size: int = 128
+    max_steps: int = 10_000
+    schedule_steps: int | None = None  # None -> max_steps
+    w_init: float = 1.0
+    alpha: float = 8.0  # L_rel
+    beta: float = 20.0  # L_speed
+    gamma: float = 50.0  # L_clip
+    lam: float = 5.0  # L_cycle
+    teacher_start: float = 0.7
+    teacher_end: float = 1.0
+    teacher_forcing: bool = True  # False: the decoder always gets the encoder's tokens (ablation)
+    mask_start: float = 0.1
+    mask_end: float = 0.8
+    noise_start: float = 1.0
+    noise_end: float = 0.0
+    val_every: int = 200  # optimizer steps between validations
+    patience: int = 10  # validations without improvement before early stop
+    precision: str = "32-true"  # or "bf16-mixed" (CPU autocast) / "16-mixed" (CUDA)
+    seed: int = 0
+
+    def __post_init__(self):
+        object.__setattr__(self, "betas", tuple(self.betas))
+        if self.batch_size < 1 or self.max_steps < 1:
+            raise InputError("train config: batch_size and max_steps must be >= 1")
+
+    def to_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d["betas"] = list(self.betas)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "TrainConfig":
+        known = {f.name for f in dataclasses.fields(cls)}
+        if set(d) - known:
+            raise InputError(f"train config: unknown keys {sorted(set(d) - known)}")
+        return cls(**d)
+
+    def replace(self, **changes) -> "TrainConfig":
+        return dataclasses.replace(self, **changes)

@@ -1,0 +1,133 @@
+"""``fit``: train the network with Lightning and export the best weights as safetensors.
+
+Writes under ``out_dir``: ``checkpoints/`` (``last.ckpt`` for resume, the best by val loss),
+``logs/version_*/metrics.csv`` (CSV logger), ``model.safetensors`` (the best weights with
+config, normalization and phrase embeddings; ``lenscraft.model.checkpoint``) and
+``summary.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from lenscraft.model import checkpoint as ckpt_io
+from lenscraft.model.config import ModelConfig
+from lenscraft.model.phrases import PhraseTable
+from lenscraft.train.config import TrainConfig
+from lenscraft.train.data import make_features
+from lenscraft.trajectory import write_text_atomic
+
+
+@dataclass
+class FitResult:
+    weights: Path
+    best_checkpoint: Path
+    steps: int
+    seconds: float
+    shots_per_second: float
+    best_val_loss: float | None
+
+
+def _callbacks(out: Path, tcfg: TrainConfig, progress: bool, meter):
+    from lightning.pytorch.callbacks import EarlyStopping, ModelCheckpoint
+
+    cbs = [ModelCheckpoint(dirpath=out / "checkpoints", monitor="val_loss", mode="min",
+                           save_last=True, save_top_k=1, filename="best-{step}"),
+           EarlyStopping(monitor="val_loss", mode="min", patience=tcfg.patience), meter]
+    if progress:
+        from lightning.pytorch.callbacks import TQDMProgressBar
+        cbs.append(TQDMProgressBar(refresh_rate=10))
+    return cbs
+
+
+def _strategy(accelerator: str, devices: int):
+    if devices <= 1:
+        return "auto"
+    from lightning.pytorch.strategies import DDPStrategy
+
+    if accelerator == "cpu":
+        # Forked workers share the in-memory data (no pickling, no __main__ guard needed); gloo on CPU.
+        return DDPStrategy(process_group_backend="gloo", start_method="fork")
+    return DDPStrategy()
+
+
+def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: TrainConfig,
+        phrases: PhraseTable, out_dir: str | Path, *, devices: int = 1, accelerator: str = "auto",
+        progress: bool = True, resume: bool = True, info: dict | None = None) -> FitResult:
+    """Train on ``train_rows``, validate on ``val_rows`` (dicts of world arrays, see
+    ``train/data.py``), export the best weights to ``out_dir/model.safetensors``."""
+    import lightning as L
+    from lightning.pytorch.loggers import CSVLogger
+
+    from lenscraft.train.module import LensCraftModule, Throughput
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    L.seed_everything(train_cfg.seed, workers=True, verbose=False)
+    train_fs, norm = make_features(train_rows, model_cfg)
+    val_fs, _ = make_features(val_rows, model_cfg, norm)
+    module = LensCraftModule(model_cfg.to_dict(), train_cfg.to_dict(), phrases.fields,
+                             [list(v) for v in phrases.values], norm.to_dict(), phrases.encoder_id)
+    module.phrase_flat.copy_(phrases.flat)
+    loader = torch.utils.data.DataLoader(train_fs, batch_size=train_cfg.batch_size, shuffle=True,
+                                         drop_last=len(train_fs) > train_cfg.batch_size)
+    val_loader = torch.utils.data.DataLoader(val_fs, batch_size=max(train_cfg.batch_size, 256))
+    meter = Throughput()
+    if accelerator == "auto":
+        accelerator = "cuda" if torch.cuda.is_available() else "cpu"
+    trainer = L.Trainer(
+        max_steps=train_cfg.max_steps, accelerator=accelerator, devices=devices,
+        strategy=_strategy(accelerator, devices), precision=train_cfg.precision,
+        val_check_interval=min(train_cfg.val_every, train_cfg.max_steps), check_val_every_n_epoch=None,
+        logger=CSVLogger(out, name="logs"), callbacks=_callbacks(out, train_cfg, progress, meter),
+        enable_progress_bar=progress, log_every_n_steps=10, enable_model_summary=False,
+        num_sanity_val_steps=0,
+    )
+    last = out / "checkpoints" / "last.ckpt"
+    start = time.perf_counter()
+    trainer.fit(module, loader, val_loader, ckpt_path=str(last) if resume and last.exists() else None)
+    seconds = time.perf_counter() - start
+    best = Path(trainer.checkpoint_callback.best_model_path or last)
+    score = trainer.checkpoint_callback.best_model_score
+    steps = int(trainer.global_step)
+    if steps == 0 and last.exists():  # forked DDP workers trained; the parent holds no state
+        steps = int(torch.load(last, map_location="cpu", weights_only=False)["global_step"])
+    samples, span = meter.samples, (meter.t1 or 0) - (meter.t0 or 0)
+    if samples == 0 or span <= 0:  # spawned workers: fall back to the whole fit's time
+        samples, span = steps * train_cfg.batch_size * devices, seconds
+    facts = dict(info or {}, steps=steps, train_samples=len(train_fs),
+                 train_seconds=round(seconds, 1), train_config=train_cfg.to_dict())
+    weights = export(best, out / "model.safetensors", facts)
+    result = FitResult(weights, best, steps, seconds,
+                       samples / span,
+                       None if score is None else float(score))
+    summary = {k: str(v) if isinstance(v, Path) else v for k, v in result.__dict__.items()}
+    write_text_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    return result
+
+
+def export(lightning_ckpt: str | Path, path: str | Path, info: dict | None = None) -> Path:
+    """A Lightning checkpoint -> a LensCraft safetensors checkpoint (the shipped format)."""
+    from lenscraft.train.module import LensCraftModule
+
+    module = LensCraftModule.load_from_checkpoint(str(lightning_ckpt), map_location="cpu")
+    return ckpt_io.save(path, module.net, module.phrases(), module.normalization, info)
+
+
+def phrase_table(low_fields: dict[str, tuple] | None = None, encoder: str = "minilm") -> PhraseTable:
+    """Phrase embeddings of every field value from the text part (``lenscraft.text``)."""
+    from lenscraft.errors import MissingDependencyError
+
+    try:
+        from lenscraft.text import get_encoder, phrase_embeddings
+    except ImportError as err:
+        raise MissingDependencyError(f"phrase embeddings need lenscraft.text ({err})") from None
+    enc = get_encoder(encoder)
+    keys, emb = phrase_embeddings(enc)
+    return PhraseTable.from_keys(keys, np.asarray(emb), low_fields, enc.id)

@@ -1,0 +1,117 @@
+"""The network's token layout: masks hit exactly the intended tokens, keyframes are used,
+padding is ignored, losses are finite and go down on a fixed batch."""
+
+import numpy as np
+import torch
+
+from lenscraft.language.vocabulary import HIGH_LEVEL_FIELDS, field_key, field_values
+from lenscraft.model.config import ModelConfig, preset
+from lenscraft.model.losses import LossWeights, objective
+from lenscraft.model.network import LensCraftNet, decoder_layout, encoder_layout, padding_mask
+from lenscraft.model.phrases import PhraseTable
+
+
+def _net(**kw):
+    torch.manual_seed(0)
+    return LensCraftNet(preset("tiny", low_fields=("low_a", "low_b"), **kw)).eval()
+
+
+def _inputs(cfg, b=3, t=8, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    return (torch.randn(b, t, cfg.camera_dim, generator=g), torch.randn(b, t, 5, generator=g),
+            torch.randn(b, 9, generator=g))
+
+
+def _phrases(low=(("low_a", ("x", "y")), ("low_b", ("p", "q", "r")))):
+    g = np.random.default_rng(0)
+    fields = [field_key(s, f) for s, f in HIGH_LEVEL_FIELDS] + [n for n, _ in low]
+    values = [field_values(s, f) for s, f in HIGH_LEVEL_FIELDS] + [v for _, v in low]
+    embs = [g.normal(size=(len(v), 384)) for v in values]
+    embs = [e / np.linalg.norm(e, axis=1, keepdims=True) for e in embs]
+    return PhraseTable(fields, values, embs)
+
+
+def test_padding_mask_hits_exactly_the_padded_frame_tokens():
+    f, t = 12, 8
+    valid = torch.ones(2, t, dtype=torch.bool)
+    valid[0, 5] = False
+    valid[1, 6:] = False
+    lay = encoder_layout(f, t)
+    pad = padding_mask(valid, lay)
+    assert pad.shape == (2, f + 2 * t + 1)
+    assert set(torch.nonzero(pad[0]).flatten().tolist()) == {f + 5, f + t + 1 + 5}
+    assert set(torch.nonzero(pad[1]).flatten().tolist()) == {f + 6, f + 7, f + t + 1 + 6, f + t + 1 + 7}
+    dlay = decoder_layout(t)
+    dpad = padding_mask(valid, dlay)
+    assert set(torch.nonzero(dpad[0]).flatten().tolist()) == {5, t + 1 + 5}
+
+
+def test_padded_frames_do_not_change_the_valid_outputs():
+    net = _net()
+    cam, sub, vbox = _inputs(net.cfg)
+    valid = torch.ones(3, 8, dtype=torch.bool)
+    valid[:, 6:] = False
+    vis = valid.clone()
+    a = net.encode(cam, sub, vbox, vis, valid)
+    cam2, sub2 = cam.clone(), sub.clone()
+    cam2[:, 6:] += 100.0
+    sub2[:, 6:] -= 50.0
+    b = net.encode(cam2, sub2, vbox, vis, valid)
+    torch.testing.assert_close(a, b)
+    cond = torch.randn(3, 10, 384)
+    da, db = net.decode(cond, sub, vbox, valid), net.decode(cond, sub2, vbox, valid)
+    torch.testing.assert_close(da[:, :6], db[:, :6])
+
+
+def test_keyframes_change_the_output_and_masked_frames_do_not():
+    net = _net()
+    cam, sub, vbox = _inputs(net.cfg)
+    valid = torch.ones(3, 8, dtype=torch.bool)
+    vis = torch.zeros(3, 8, dtype=torch.bool)
+    vis[:, [0, 4]] = True  # two keyframes
+    base = net.encode(cam, sub, vbox, vis, valid)
+    moved_key = cam.clone()
+    moved_key[:, 4, :3] += 1.0
+    assert (net.encode(moved_key, sub, vbox, vis, valid) - base).abs().max() > 1e-4
+    moved_masked = cam.clone()
+    moved_masked[:, 2] += 5.0  # not a keyframe: hidden behind the mask token
+    torch.testing.assert_close(net.encode(moved_masked, sub, vbox, vis, valid), base)
+
+
+def test_config_round_trip_and_presets():
+    for name in ("paper", "small", "tiny"):
+        cfg = preset(name, low_fields=("a",))
+        assert ModelConfig.from_dict(cfg.to_dict()) == cfg
+    p = preset("paper")
+    assert (p.d_model, p.n_enc_layers, p.n_dec_layers, p.n_heads, p.d_mlp) == (512, 4, 4, 8, 2048)
+
+
+def test_objective_decreases_on_a_fixed_batch():
+    torch.manual_seed(0)
+    net = LensCraftNet(preset("tiny", low_fields=("low_a", "low_b")))
+    cam, sub, vbox = _inputs(net.cfg, b=8)
+    codes = torch.tensor([[1, 2, 3, 4, 5, 1, 0, 2, -1, -1, 1, 2]] * 8)
+    batch = dict(camera=cam, subject=sub, vbox=vbox, frame_valid=torch.ones(8, 8, dtype=torch.bool),
+                 codes=codes)
+    pt = _phrases()
+    opt = torch.optim.AdamW(net.parameters(), 3e-3)
+    losses = []
+    for _ in range(60):
+        out = objective(net, pt, batch, teacher=0.8, mask_ratio=0.3, noise=0.0,
+                        generator=torch.Generator().manual_seed(1))
+        opt.zero_grad()
+        out["loss"].backward()
+        opt.step()
+        losses.append(float(out["loss"].detach()))
+    assert all(np.isfinite(losses)) and losses[-1] < 0.7 * losses[0]
+    assert set(out) == {"init", "rel", "speed", "clip", "cycle", "loss"}
+
+
+def test_missing_fields_are_left_out_of_clip_loss():
+    pt = _phrases()
+    codes = torch.tensor([[0] * 10 + [-1, 1]])
+    emb, present = pt.targets(codes)
+    assert present.tolist() == [[True] * 10 + [False, True]]
+    torch.testing.assert_close(emb[0, 10], pt.mean[10])
+    w = LossWeights()
+    assert (w.rel, w.speed, w.clip, w.cycle) == (8.0, 20.0, 50.0, 5.0)
