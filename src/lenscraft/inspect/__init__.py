@@ -1,0 +1,201 @@
+"""The shot inspector: what a camera trajectory actually shows (DESIGN.md §1 and §3).
+
+It is the oracle of the simulator's tests and the metric of generated trajectories, so it
+reads only what a trajectory file holds — the camera (position, rotation, focal length,
+sensor) and, when present, the subject's boxes — never anything an engine knows besides.
+
+>>> import numpy as np
+>>> from lenscraft.geometry.rotations import look_at_quat
+>>> pos = np.array([[[0.0, 1.6, 3.0]] * 5])                       # (B=1, T=5, 3)
+>>> rot = look_at_quat(pos, np.array([0.0, 1.6, 0.0]))            # (1, 5, 4)
+>>> out = inspect_batch(pos, rot, np.full((1, 5), 37.52), (36.0, 20.25), 30.0)
+>>> MOVEMENT_TYPES[out["movement_type"][0]]                        # no subject: camera only
+'static'
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from lenscraft.errors import InputError
+from lenscraft.geometry.rotations import yaw_pitch_roll
+from lenscraft.inspect.frames import SHOT_SCALE, SubjectArrays, measure_frames
+from lenscraft.inspect.movement import CHANNELS, Thresholds, read_movement
+from lenscraft.language.vocabulary import (
+    CAMERA_ANGLES, MOVEMENT_SPEEDS, MOVEMENT_TYPES, SHOT_SIZES, SUBJECT_FRAMINGS, SUBJECT_VIEWS,
+)
+
+__all__ = ["inspect_batch", "inspect_trajectory", "Reading", "Thresholds", "SubjectArrays",
+           "SETUP_CODES"]
+
+#: per-frame setup readings -> the vocabulary their codes index
+SETUP_CODES: dict[str, tuple[str, ...]] = {
+    "camera_angle": CAMERA_ANGLES,
+    "shot_size": SHOT_SIZES,
+    "subject_view": SUBJECT_VIEWS,
+    "subject_framing": SUBJECT_FRAMINGS,
+}
+
+
+def _camera_arrays(position, rotation, focal_length_mm, sensor_mm, fps):
+    position = np.asarray(position, float)
+    rotation = np.asarray(rotation, float)
+    focal = np.asarray(focal_length_mm, float)
+    if position.ndim != 3 or position.shape[-1] != 3:
+        raise InputError(f"position: expected shape (B, T, 3), got {position.shape}")
+    b, t = position.shape[:2]
+    if t < 2:
+        raise InputError(f"position: a shot needs at least 2 frames, got {t}")
+    if rotation.shape != (b, t, 4):
+        raise InputError(f"rotation: expected shape {(b, t, 4)}, got {rotation.shape}")
+    try:
+        focal = np.broadcast_to(focal, (b, t))
+    except ValueError:
+        raise InputError(f"focal_length_mm: expected shape {(b, t)}, got {focal.shape}") from None
+    sensor = np.asarray(sensor_mm, float).reshape(-1)
+    for name, a in (("position", position), ("rotation", rotation), ("focal_length_mm", focal)):
+        if not np.all(np.isfinite(a)):
+            raise InputError(f"{name} holds NaN or infinite values")
+    if np.any(focal <= 0):
+        raise InputError("focal_length_mm must be positive")
+    if sensor.shape != (2,) or np.any(sensor <= 0):
+        raise InputError(f"sensor_mm: expected two positive numbers, got {sensor.tolist()}")
+    if not (np.isfinite(fps) and fps > 0):
+        raise InputError(f"fps must be positive, got {fps}")
+    norm = np.linalg.norm(rotation, axis=-1, keepdims=True)
+    if np.any(norm < 1e-9):
+        raise InputError("rotation: zero quaternion")
+    return position, rotation / norm, focal, sensor
+
+
+def inspect_batch(position, rotation, focal_length_mm, sensor_mm, fps, subject=None, *,
+                  thresholds: Thresholds = Thresholds()) -> dict[str, np.ndarray]:
+    """Read B camera shots of T frames.
+
+    Parameters
+    ----------
+    position : (B, T, 3) camera positions, world metres.
+    rotation : (B, T, 4) world_from_camera quaternions [x, y, z, w].
+    focal_length_mm : (B, T) focal lengths (or anything broadcasting to it).
+    sensor_mm : (2,) sensor width and height in mm.
+    fps : frames per second (readings are per frame; kept for the record and for speeds).
+    subject : a ``SubjectBatch`` (center (B, T, 3), size (B, 3) or (B, T, 3), yaw (B, T),
+        abox_offset (B, 3), abox_size (B, 3)), a dict with those keys, or None (a camera
+        path alone: only movement and speed are read).
+
+    Returns
+    -------
+    dict of arrays. Per frame (B, T): ``shot_size``, ``camera_angle``, ``subject_view``,
+    ``subject_framing`` (int codes into the vocabulary, -1 = unreadable or no subject),
+    ``visible_fraction`` (NaN without a subject), ``elevation_deg``, ``azimuth_deg``,
+    ``yaw_deg``, ``pitch_deg``, ``roll_deg``; ``framing_ndc`` (B, T, 2);
+    ``occupancy_ratio`` (B, T, K). Per shot (B,): ``movement_type``, ``movement_speed``
+    (codes; speed -1 for static), ``speed_channel`` (index into ``movement.CHANNELS``) and
+    the movement channels (``zoom``, ``yaw``, ``pitch``, ``roll``, ``distance``, ...).
+    """
+    position, rotation, focal, sensor = _camera_arrays(
+        position, rotation, focal_length_mm, sensor_mm, fps)
+    b, t = position.shape[:2]
+    yaw, pitch, roll = yaw_pitch_roll(rotation)
+    out: dict[str, np.ndarray] = {
+        "yaw_deg": np.degrees(yaw), "pitch_deg": np.degrees(pitch), "roll_deg": np.degrees(roll),
+    }
+    if subject is None:
+        for name in SETUP_CODES:
+            out[name] = np.full((b, t), -1)
+        out["visible_fraction"] = np.full((b, t), np.nan)
+        roi_offset, subj = None, None
+    else:
+        subj = SubjectArrays.from_any(subject, b, t)
+        out.update(measure_frames(position, rotation, focal, sensor, subj))
+        roi_offset = out["roi_offset"][:, 0]
+    out.update(read_movement(position, rotation, focal, subj, roi_offset, thresholds))
+    return out
+
+
+@dataclass
+class Reading:
+    """What one trajectory shows. ``shot`` is the measured description in the SCD schema
+    (DESIGN.md §2; movement at ``shot["movement"]["type"]``), ``frames`` the per-frame
+    readings as lists, ``channels`` the per-shot movement measurements, ``arrays`` the raw
+    output of ``inspect_batch`` for the one shot."""
+
+    shot: dict[str, Any]
+    frames: dict[str, list]
+    channels: dict[str, float] = field(default_factory=dict)
+    arrays: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"shot": self.shot, "frames": self.frames, "channels": self.channels}
+
+    def to_json(self, indent: int | None = 1) -> str:
+        return json.dumps(self.to_dict(), indent=indent)
+
+
+def _name(table, code) -> str | None:
+    return None if code < 0 else table[int(code)]
+
+
+def _setup(arrays, frame: int) -> dict[str, str]:
+    out = {}
+    for name, table in SETUP_CODES.items():
+        value = _name(table, arrays[name][0, frame])
+        if value is not None:
+            out[name] = value
+    return out
+
+
+def _floats(a, digits: int = 4) -> list:
+    return [None if not np.isfinite(x) else round(float(x), digits) for x in np.asarray(a).ravel()]
+
+
+def reading_from_arrays(arrays: dict[str, np.ndarray], focal_mm, has_subject: bool) -> Reading:
+    """Turn the ``inspect_batch`` output of one shot (B = 1) into a ``Reading``."""
+    movement = {"type": MOVEMENT_TYPES[int(arrays["movement_type"][0])]}
+    speed = _name(MOVEMENT_SPEEDS, arrays["movement_speed"][0])
+    if speed is not None:
+        movement["speed"] = speed
+    shot: dict[str, Any] = {}
+    frames: dict[str, list] = {}
+    if has_subject:
+        shot["initial"] = _setup(arrays, 0)
+    shot["movement"] = movement
+    if has_subject:
+        shot["final"] = _setup(arrays, -1)
+        for name, table in SETUP_CODES.items():
+            frames[name] = [_name(table, c) for c in arrays[name][0]]
+        ratio = arrays["occupancy_ratio"][0]
+        shot_idx = arrays["shot_size"][0]
+        occ = [float(ratio[i, k] / SHOT_SCALE[k]) if k >= 0 else None
+               for i, k in enumerate(shot_idx)]
+        frames["roi_occupancy"] = [None if v is None else round(v, 4) for v in occ]
+        frames["visible_fraction"] = _floats(arrays["visible_fraction"][0])
+        frames["elevation_deg"] = _floats(arrays["elevation_deg"][0], 2)
+        frames["azimuth_deg"] = _floats(arrays["azimuth_deg"][0], 2)
+        frames["framing_ndc"] = [_floats(p) for p in arrays["framing_ndc"][0]]
+    for key in ("yaw_deg", "pitch_deg", "roll_deg"):
+        frames[key] = _floats(arrays[key][0], 2)
+    frames["focal_length_mm"] = _floats(focal_mm, 3)
+    skip = {"movement_type", "movement_speed", "speed_channel"}
+    channels = {k: round(float(v[0]), 5) for k, v in arrays.items()
+                if k not in skip and np.ndim(v) == 1}
+    channels["speed_channel"] = CHANNELS[int(arrays["speed_channel"][0])]
+    return Reading(shot=shot, frames=frames, channels=channels, arrays=arrays)
+
+
+def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds()) -> Reading:
+    """Read one ``Trajectory`` (with or without a subject) -> ``Reading``."""
+    subject = None
+    if traj.subject is not None:
+        s = traj.subject
+        subject = {
+            "center": s.center[None], "size": s.size[None], "yaw": s.yaw[None],
+            "abox_offset": s.attention_center[None], "abox_size": s.attention_size[None],
+        }
+    arrays = inspect_batch(traj.position[None], traj.rotation[None], traj.focal_length_mm[None],
+                           traj.sensor_mm, traj.fps, subject, thresholds=thresholds)
+    return reading_from_arrays(arrays, traj.focal_length_mm, traj.subject is not None)
