@@ -180,12 +180,12 @@ def natural_key(name: str):
     return [int(p) if p.isdigit() else p for p in re.split(r"(\d+)", name)]
 
 
-def snap_fps(fps: float) -> float:
-    """Frame rates recovered from rounded timestamps, snapped to a common rate (24, 30,
-    30000/1001, ...) when within 1e-4 relative of it."""
+def snap_fps(fps: float, rel_tol: float) -> float:
+    """A frame rate recovered from rounded times, snapped to a common rate (an integer or an
+    NTSC n x 1000/1001) when within ``rel_tol`` of it, the error the rounding can explain."""
     for base in range(1, 241):
         for cand in (float(base), base * 1000.0 / 1001.0):
-            if abs(fps - cand) <= 1e-4 * cand:
+            if abs(fps - cand) <= rel_tol * cand:
                 return cand
     return fps
 

@@ -172,7 +172,7 @@ def read_gltf(path: Path, **opts):
     focal = focal_from_vertical_fov(yfov, sensor[1])
     fps = check_fps(opts.get("fps"))
     if fps is None:
-        fps = float(meta.get("fps", 0)) or (snap_fps((n - 1) / (times[-1] - times[0])) if n > 1 and times[-1] > times[0] else 30.0)
+        fps = float(meta.get("fps", 0)) or (snap_fps((n - 1) / (times[-1] - times[0]), 1e-6) if n > 1 and times[-1] > times[0] else 30.0)
     scale = float(opts.get("unit_scale", meta.get("unit_scale", 1.0)))
     subject = None
     subj_nodes = [i for i, nd in enumerate(g.nodes) if nd.name == "subject" and nd.mesh is not None]

@@ -80,7 +80,8 @@ def read_re10k(path: Path, **opts) -> "Trajectory":
     if fps is None:
         fps = 30.0
         if stamps is not None and len(stamps) > 1 and stamps[-1] > stamps[0]:
-            fps = snap_fps((len(stamps) - 1) * 1e6 / (stamps[-1] - stamps[0]))
+            span = stamps[-1] - stamps[0]  # microseconds, each stamp rounded to 0.5 us
+            fps = snap_fps((len(stamps) - 1) * 1e6 / span, 1.0 / span)
     extra = {"url": url} if skip else {}
     if stamps is not None:
         extra["first_timestamp_us"] = int(stamps[0])

@@ -17,7 +17,7 @@ from lenscraft.errors import InputError
 from lenscraft.formats import conventions as cv
 from lenscraft.formats._common import (
     Scene, build_trajectory, check_fps, check_options, default_focal, num, nums, numeric_rows,
-    parse_numbers, read_text, snap_fps, warn_notes,
+    parse_numbers, read_text, warn_notes,
 )
 from lenscraft.geometry.lens import DEFAULT_SENSOR_MM, focal_from_vertical_fov
 from lenscraft.trajectory import write_text_atomic
@@ -111,7 +111,7 @@ def read_csv(path: Path, **opts):
             t = col["time"]
             if t[-1] <= t[0]:
                 raise InputError(f"{path}: time must increase")
-            fps = snap_fps((len(t) - 1) / (t[-1] - t[0]))
+            fps = (len(t) - 1) / (t[-1] - t[0])
     if opts.get("focal_mm") is not None:
         focal = float(opts["focal_mm"])
     elif "focal_mm" in col:
