@@ -86,7 +86,7 @@ def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: Tra
         strategy=_strategy(accelerator, devices), precision=train_cfg.precision,
         val_check_interval=min(train_cfg.val_every, train_cfg.max_steps), check_val_every_n_epoch=None,
         logger=CSVLogger(out, name="logs"), callbacks=_callbacks(out, train_cfg, progress, meter),
-        enable_progress_bar=progress, log_every_n_steps=10, enable_model_summary=False,
+        enable_progress_bar=progress, log_every_n_steps=max(1, min(10, train_cfg.val_every)), enable_model_summary=False,
         num_sanity_val_steps=0,
     )
     last = out / "checkpoints" / "last.ckpt"

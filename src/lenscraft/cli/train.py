@@ -1,0 +1,44 @@
+"""``lenscraft train``: train the LensCraft network (train/run.py does the work)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def train(
+        data: str = typer.Option(..., "--data", help="Dataset folder (lenscraft dataset generate), or 'simulate'."),
+        config: str = typer.Option("small", "--config", help="Model preset: small | paper | tiny."),
+        devices: int = typer.Option(1, "--devices", help="Processes/GPUs (DDP when > 1; gloo on CPU)."),
+        max_steps: int = typer.Option(10_000, "--max-steps", help="Optimizer steps."),
+        batch_size: int = typer.Option(128, "--batch-size", help="Shots per step (per device)."),
+        out: Path = typer.Option(Path("runs/model"), "--out", help="Checkpoints, CSV logs, model.safetensors."),
+        simulate_n: int = typer.Option(50_000, "--simulate-n", help="Shots to simulate with --data simulate."),
+        frame: str = typer.Option(None, "--frame", help="canonical | world (ablation)."),
+        rotation: str = typer.Option(None, "--rotation", help="6d | euler (ablation)."),
+        precision: str = typer.Option("32-true", "--precision", help="32-true | bf16-mixed | 16-mixed."),
+        no_teacher: bool = typer.Option(False, "--no-teacher", help="Ablation: no teacher forcing."),
+        weights: str = typer.Option(None, "--weights",
+                                    help="Loss weights init,rel,speed,clip,cycle (default 1,8,20,50,5)."),
+        accelerator: str = typer.Option("auto", "--accelerator", help="auto | cpu | cuda."),
+    ) -> None:
+        """Train the network; writes OUT/model.safetensors (resumes from OUT/checkpoints/last.ckpt)."""
+        from lenscraft.errors import InputError
+        from lenscraft.train.run import run
+
+        extra = {"precision": precision, "teacher_forcing": not no_teacher}
+        if weights:
+            try:
+                w = [float(x) for x in weights.split(",")]
+            except ValueError:
+                w = []
+            if len(w) != 5:
+                raise InputError(f"--weights: expected 5 comma-separated numbers, got {weights!r}")
+            extra.update(zip(("w_init", "alpha", "beta", "gamma", "lam"), w))
+        result = run(data, config, out=out, devices=devices, max_steps=max_steps, batch_size=batch_size,
+                     simulate_n=simulate_n, frame=frame, rotation=rotation, accelerator=accelerator, **extra)
+        typer.echo(f"trained {result.steps} steps in {result.seconds:.0f} s "
+                   f"({result.shots_per_second:.0f} shots/s); weights: {result.weights}")

@@ -1,0 +1,176 @@
+"""Generation with the LensCraft network: the only place that knows the order of the steps
+(engine contract (E): ``lenscraft.shoot(..., engine="model")``).
+
+1. check every input (``InputError`` before any compute);
+2. express the subject (and any source or keyframes) in the network's frame (representation.py);
+3. condition: the given high-level fields as phrase embeddings; fields the prompt leaves open
+   come from the encoder's tokens when camera frames are known (keyframes, a source) and are
+   the field's mean embedding otherwise;
+4. decode the camera track; back to world metres;
+5. keyframes: bend the track through them (keyframes.py).
+
+``sample`` is the batched core (arrays in, arrays out) used by ``generate`` and by the
+evaluation scripts.
+"""
+
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from lenscraft.errors import InputError
+from lenscraft.model import checkpoint as ckpt_io
+from lenscraft.model.config import HIGH_FIELD_KEYS
+from lenscraft.model.keyframes import parse_keyframes, project
+from lenscraft.model.representation import camera_features, camera_from_features, frame_for, subject_features
+
+
+@functools.lru_cache(maxsize=4)
+def _load(path: str | None) -> ckpt_io.Checkpoint:
+    return ckpt_io.load(path)
+
+
+def load_model(weights: str | Path | None = None) -> ckpt_io.Checkpoint:
+    """The checkpoint at ``weights`` (default: the shipped small weights), cached."""
+    return _load(None if weights is None else str(Path(weights).resolve()))
+
+
+def _t(x) -> torch.Tensor:
+    return torch.from_numpy(np.ascontiguousarray(x, np.float32))
+
+
+@torch.inference_mode()
+def sample(model: ckpt_io.Checkpoint, asked: np.ndarray, subject: dict, camera: dict | None = None,
+           visible: np.ndarray | None = None, batch_size: int = 256) -> dict:
+    """Generate camera tracks for a batch.
+
+    asked (B, 10) int codes of the high-level fields (-1 = open); subject: ``center`` (B, T, 3),
+    ``yaw`` (B, T), ``size``, ``abox_offset``, ``abox_size`` (B, 3), world metres; camera
+    (optional): ``position`` (B, T, 3), ``rotation`` (B, T, 4), ``focal_length_mm`` (B, T) of
+    the known frames, ``visible`` (B, T) bool marking them. Returns ``position``,
+    ``rotation``, ``focal_length_mm`` in world metres.
+    """
+    cfg, norm, net = model.config, model.normalization, model.net
+    center = np.asarray(subject["center"], float)
+    b, t = center.shape[:2]
+    frame = frame_for(cfg.frame, center, subject["yaw"], subject["size"])
+    sub, vbox = subject_features(frame, center, subject["yaw"], subject["size"],
+                                 subject["abox_offset"], subject["abox_size"])
+    sub, vbox = _t((sub - norm.subject_mean) / norm.subject_std), _t((vbox - norm.vbox_mean) / norm.vbox_std)
+    if camera is not None:
+        cam = camera_features(frame, camera["position"], camera["rotation"], camera["focal_length_mm"], cfg.rotation)
+        cam = _t((np.nan_to_num(cam) - norm.camera_mean) / norm.camera_std)
+        vis = torch.from_numpy(np.asarray(visible, bool))
+    else:
+        cam, vis = torch.zeros(b, t, cfg.camera_dim), torch.zeros(b, t, dtype=torch.bool)
+    asked_t = torch.from_numpy(np.asarray(asked, np.int64))
+    valid = torch.ones(b, t, dtype=torch.bool)
+    outs = []
+    for s in range(0, b, batch_size):
+        sl = slice(s, s + batch_size)
+        cond, _ = model.phrases.targets(asked_t[sl])
+        open_ = (asked_t[sl] < 0) & vis[sl].any(1, keepdim=True)
+        if open_.any():  # fields the prompt leaves open: read them from the known frames
+            tokens = net.encode(cam[sl], sub[sl], vbox[sl], vis[sl], valid[sl])[:, : cfg.n_high]
+            cond = torch.where(open_[..., None], torch.nn.functional.normalize(tokens, dim=-1), cond)
+        outs.append(net.decode(cond, sub[sl], vbox[sl], valid[sl]).numpy())
+    feats = np.concatenate(outs) * norm.camera_std + norm.camera_mean
+    pos, rot, focal = camera_from_features(frame, feats, cfg.rotation)
+    return {"position": pos, "rotation": rot, "focal_length_mm": focal}
+
+
+def _check_finite(name: str, a) -> np.ndarray:
+    a = np.asarray(a, float)
+    if not np.all(np.isfinite(a)):
+        raise InputError(f"{name} holds NaN or infinite values")
+    return a
+
+
+def _subject_arrays(subject, n_frames: int) -> dict:
+    if subject is None:
+        raise InputError("engine 'model': a subject track is required")
+    if subject.n_frames == 1 and n_frames > 1:
+        subject = type(subject)(np.repeat(subject.center, n_frames, 0), subject.size[0], subject.yaw[0],
+                                subject.class_name, subject.attention_center, subject.attention_size)
+    if subject.n_frames != n_frames:
+        raise InputError(f"subject: the track has {subject.n_frames} frames but {n_frames} were asked for")
+    center = _check_finite("subject.center", subject.center)
+    size = _check_finite("subject.size", subject.size)[0]
+    if np.any(size <= 0):
+        raise InputError(f"subject.size: must be positive, got {size.tolist()}")
+    return {"center": center[None], "yaw": _check_finite("subject.yaw", subject.yaw)[None],
+            "size": size[None], "abox_offset": _check_finite("subject.attention_box.center", subject.attention_center)[None],
+            "abox_size": _check_finite("subject.attention_box.size", subject.attention_size)[None]}, subject
+
+
+def _asked(shot, model) -> np.ndarray:
+    asked = np.full((1, len(HIGH_FIELD_KEYS)), -1, np.int64)
+    if shot is None:
+        return asked
+    if isinstance(shot, dict):
+        from lenscraft.language.schema import parse_shot
+        shot = parse_shot(shot)
+    for i, key in enumerate(HIGH_FIELD_KEYS):
+        value = shot.get(*key.split("."))
+        if value is not None:
+            asked[0, i] = model.phrases.values[i].index(value)
+    return asked
+
+
+def generate(shot, subject, n_frames: int, fps: float, *, keyframes: list[dict] | None = None,
+             source=None, seed: int = 0, weights: str | Path | None = None):
+    """Engine "model": a camera Trajectory in world metres (engine contract (E)).
+
+    shot: Shot | dict | None (the high-level description; None with a source reconstructs it);
+    subject: trajectory.SubjectTrack with ``n_frames`` frames (or 1, held still);
+    keyframes: [{"frame", "position"?, "rotation"?, "focal_length_mm"?}]; source: a
+    Trajectory whose camera the network reads (resampled to ``n_frames`` if needed);
+    seed: unused (the network is deterministic), kept for the engine signature;
+    weights: a checkpoint path (default: the shipped small weights).
+    """
+    from lenscraft.trajectory import Trajectory
+
+    if not isinstance(n_frames, (int, np.integer)) or n_frames < 2:
+        raise InputError(f"frames: expected an integer >= 2, got {n_frames!r}")
+    if not (isinstance(fps, (int, float)) and np.isfinite(fps) and fps > 0):
+        raise InputError(f"fps: expected a positive number, got {fps!r}")
+    model = load_model(weights)
+    if n_frames > model.config.max_frames:
+        raise InputError(f"frames: {n_frames} is more than the model's {model.config.max_frames}; "
+                         f"generate fewer frames and resample the trajectory")
+    kfs = parse_keyframes(keyframes, n_frames)
+    subj, subject = _subject_arrays(subject, n_frames)
+    asked = _asked(shot, model)
+    camera = visible = None
+    if source is not None:
+        if not isinstance(source, Trajectory):
+            raise InputError(f"source: expected a Trajectory, got {type(source).__name__}")
+        for name in ("position", "rotation", "focal_length_mm"):
+            _check_finite(f"source.camera.{name}", getattr(source, name))
+        if source.n_frames != n_frames:
+            source = source.resample(n_frames=n_frames)
+        camera = {"position": source.position[None], "rotation": source.rotation[None],
+                  "focal_length_mm": source.focal_length_mm[None]}
+        visible = np.ones((1, n_frames), bool)
+    out = sample(model, asked, subj, camera, visible)
+    if kfs:
+        # Frames the keyframes leave partly open take the values of a first generation.
+        base = out if camera is None else sample(model, asked, subj)
+        cam = {k: v.copy() for k, v in (camera or base).items()}
+        visible = np.zeros((1, n_frames), bool) if visible is None else visible.copy()
+        for k in kfs:
+            visible[0, k["frame"]] = True
+            for key in ("position", "rotation", "focal_length_mm"):
+                if key in k:
+                    cam[key][0, k["frame"]] = k[key]
+        out = sample(model, asked, subj, cam, visible)
+        pos, rot, focal = project(out["position"][0], out["rotation"][0], out["focal_length_mm"][0], kfs)
+    else:
+        pos, rot, focal = out["position"][0], out["rotation"][0], out["focal_length_mm"][0]
+    shot_dict = None
+    if shot is not None:
+        shot_dict = shot if isinstance(shot, dict) else shot.to_dict()
+    return Trajectory(pos, rot, focal, float(fps), subject=subject, shot=shot_dict, engine="model")
