@@ -284,9 +284,17 @@ class ShotPairs:
     shots: ShotArrays
     captions: list[str]
     shot_keys: list[str]
+    codes: Optional[dict] = None  # asked high-level codes, dotted field -> (B,) int, -1 unset
+    moving: Optional[np.ndarray] = None  # (B,) bool
 
     def __len__(self) -> int:
         return len(self.captions)
+
+    def subset(self, idx) -> "ShotPairs":
+        idx = np.atleast_1d(np.arange(len(self))[idx])
+        return ShotPairs(self.shots[idx], [self.captions[i] for i in idx], [self.shot_keys[i] for i in idx],
+                         None if self.codes is None else {k: np.asarray(v)[idx] for k, v in self.codes.items()},
+                         None if self.moving is None else np.asarray(self.moving)[idx])
 
 
 def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0, batch: int = 2048,
@@ -310,7 +318,7 @@ def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0,
     n_classes = len(list(SUBJECT_CLASSES))
     moving_motions = [i for i, m in enumerate(V.SUBJECT_MOTIONS) if m != "static"]
     static_motion = V.SUBJECT_MOTIONS.index("static")
-    parts, caps, keys = [], [], []
+    parts, caps, keys, asked, movers = [], [], [], [], []
     while len(caps) < samples:
         b = batch
         codes = {}
@@ -336,12 +344,16 @@ def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0,
         resolved = {k: np.where(codes[k][idx] >= 0, np.asarray(v)[idx], -1)
                     for k, v in compiled.resolved_codes.items()}
         parts.append(shots)
+        asked.append({k: codes[k][idx] for k in codes})
+        movers.append(moving[idx])
         for shot in shots_from_codes(resolved):
             caps.append(captions_for(shot, rng))
             keys.append(json.dumps(shot.to_dict(), sort_keys=True))
         if progress is not None:
             progress(min(len(caps), samples))
-    return ShotPairs(ShotArrays.concat(parts)[:samples], caps[:samples], keys[:samples])
+    codes_all = {k: np.concatenate([a[k] for a in asked])[:samples] for k in asked[0]}
+    return ShotPairs(ShotArrays.concat(parts)[:samples], caps[:samples], keys[:samples], codes_all,
+                     np.concatenate(movers)[:samples])
 
 
 def simulate_judge_data(samples: int, seed: int = JUDGE_SEED, frames: int = 30, fps: float = 30.0,
@@ -352,17 +364,24 @@ def simulate_judge_data(samples: int, seed: int = JUDGE_SEED, frames: int = 30, 
 
 
 def dataset_pairs(data_dir: str | Path, split: str = "train", limit: Optional[int] = None) -> ShotPairs:
-    """Shots and captions from a dataset directory (interface D)."""
-    from lenscraft.dataset import read_rows  # interface (D)
+    """Shots, captions, asked codes and the moving flag of a dataset split (interface D)."""
+    from lenscraft.dataset import open_dataset, read_rows  # interface (D)
+    from lenscraft.language import vocabulary as V
 
-    rows = read_rows(Path(data_dir), split)
-    shots = shot_arrays_from_rows(rows)
-    if limit is not None:
-        shots = shots[: int(limit)]
+    info = open_dataset(Path(data_dir))
+    rows = read_rows(Path(data_dir), split, captions=True)
+    n = len(rows["caption"])
+    if n == 0:
+        raise InputError(f"--data: split {split!r} of {str(data_dir)!r} has no rows")
+    pick = slice(None) if limit is None else slice(0, int(limit))
+    shots = shot_arrays_from_rows(rows, fps=info.fps, sensor_mm=getattr(info, "sensor_mm", None))[pick]
     n = shots.batch_size
+    names = [V.field_key(sec, f) for sec, f in V.HIGH_LEVEL_FIELDS]
+    codes = {k: np.asarray(rows[k])[:n].astype(int) for k in names if k in rows}
     caps = [str(c) for c in np.asarray(rows["caption"])[:n]]
     keys = asked_shot_keys(rows, n) or caps
-    return ShotPairs(shots, caps, keys)
+    moving = np.asarray(rows["moving"], bool)[:n] if "moving" in rows else None
+    return ShotPairs(shots, caps, keys, codes or None, moving)
 
 
 def dataset_judge_data(data_dir: str | Path, split: str = "train", limit: Optional[int] = None) -> JudgeData:
@@ -384,7 +403,7 @@ def asked_shot_keys(rows: dict, n: int) -> list[str] | None:
     return ["|".join("" if v is None else str(v) for v in vals) for vals in zip(*cols)]
 
 
-def shot_arrays_from_rows(rows: dict) -> ShotArrays:
+def shot_arrays_from_rows(rows: dict, fps: float = 30.0, sensor_mm=None) -> ShotArrays:
     """``ShotArrays`` from ``lenscraft.dataset.read_rows`` columns. Column names are the
     dataset's; both ``camera.position`` and ``position`` spellings are accepted."""
 
@@ -403,7 +422,8 @@ def shot_arrays_from_rows(rows: dict) -> ShotArrays:
         col("subject.yaw", "subject_yaw"),
         col("subject.abox_offset", "abox_offset"),
         col("subject.abox_size", "abox_size"),
-        float(np.asarray(rows.get("fps", [30.0])).reshape(-1)[0]),
+        float(fps),
+        None if sensor_mm is None else np.asarray(sensor_mm, float),
     )
 
 
