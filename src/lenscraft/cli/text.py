@@ -1,0 +1,77 @@
+"""Text commands: ``lenscraft translate PROMPT`` and ``lenscraft translator train``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def translate(
+        prompt: str = typer.Argument(..., help="What the shot should be, in words."),
+        top_k: int = typer.Option(5, "--top-k", "-k", help="How many candidate shots to list."),
+        as_json: bool = typer.Option(False, "--json", help="Print {\"candidates\": [...]} as JSON."),
+        weights: Optional[Path] = typer.Option(None, "--weights",
+                                               help="Folder of translator weights (default: shipped)."),
+    ) -> None:
+        """Translate a free-text prompt into the most probable shot descriptions."""
+        from lenscraft.text.translator import translate as run
+
+        cands = run(prompt, top_k, weights=weights)
+        if as_json:
+            typer.echo(json.dumps({"candidates": [c.to_dict() for c in cands]}, indent=2))
+            return
+        from rich.console import Console
+        from rich.table import Table
+
+        table = Table(title=f"{len(cands)} most probable shot descriptions")
+        table.add_column("#", justify="right")
+        table.add_column("p", justify="right")
+        table.add_column("initial")
+        table.add_column("movement")
+        table.add_column("final")
+        for i, c in enumerate(cands, 1):
+            d = c.shot.to_dict()
+            cell = lambda part: ", ".join(f"{k}={v}" for k, v in d.get(part, {}).items()) or "-"
+            table.add_row(str(i), f"{c.probability:.3f}", cell("initial"), cell("movement"),
+                          cell("final"))
+        Console().print(table)
+
+    translator = typer.Typer(help="Build the translator (prompt -> shot description).",
+                             no_args_is_help=True)
+
+    @translator.command("train")
+    def train(
+        out: Path = typer.Option(None, "--out",
+                                 help="Folder for translator.safetensors + translator.json "
+                                      "(default: the package's weights folder)."),
+        seed: int = typer.Option(0, "--seed", help="Seed of the corpus, initialization and order."),
+        n_train: int = typer.Option(40000, "--n-train", help="Training prompts."),
+        n_test: int = typer.Option(1000, "--n-test", help="Held-out prompts (unseen template families)."),
+        epochs: int = typer.Option(12, "--epochs"),
+        threads: int = typer.Option(1, "--threads", help="torch threads (fixed for reproducibility)."),
+        quiet: bool = typer.Option(False, "--quiet", help="No per-epoch progress."),
+    ) -> None:
+        """Rebuild the translator weights reproducibly (same seed -> same weights) and
+        report Recall@k on held-out prompts from unseen template families."""
+        from importlib import resources
+
+        from lenscraft.text.paraphrase import generate_corpus
+        from lenscraft.text.training import TrainConfig, evaluate_translator, train_translator
+
+        cfg = TrainConfig(seed=seed, n_train=n_train, n_test=n_test, epochs=epochs, threads=threads)
+        log = None if quiet else (lambda msg: typer.echo(msg, err=True))
+        model, info = train_translator(cfg, log=log)
+        test = generate_corpus(n_test, seed + 1, "test")
+        metrics = evaluate_translator(model, test)
+        folder = out or Path(str(resources.files("lenscraft") / "weights"))
+        model.save(folder, {"training": info, "metrics": {"test": metrics,
+                                                          "test_corpus": {"n": n_test, "seed": seed + 1,
+                                                                          "split": "test"}}})
+        typer.echo(json.dumps({"out": str(folder), **metrics}, indent=2))
+
+    app.add_typer(translator, name="translator")

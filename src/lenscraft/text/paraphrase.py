@@ -1,0 +1,375 @@
+"""A paraphrase corpus: many natural ways to ask for a sampled shot (the translator's data).
+
+The paper feeds its translator LLM-written paraphrases of permuted SCDs; we cannot call an
+LLM here, so a grammar writes them (docs/text.md documents it):
+
+1. ``sample_codes`` draws a partial SCD: each of the 10 high-level fields is mentioned or
+   not ("not specified" = code -1), values uniform over the vocabulary.
+2. Each mentioned value becomes one of its surface forms (lexicon.py, >= 5 per value;
+   formal, informal, abbreviations). Setups become noun phrases ("a low-angle close-up
+   from behind with her on the left third") or, for shot-size-only setups in "from X to
+   Y" clauses, bare words ("from wide to close"); movements are verb phrases conjugated
+   as the template needs (``push in`` / ``pushes in`` / ``pushing in``).
+3. A *template family* (``FAMILIES``) places the clauses: its own connectives and order
+   (initial first, final first, spec-like "Start: ... End: ..."). Train and test use
+   disjoint families, so test sentences come from templates the translator never saw.
+4. Noise: distractor scene text ("the knight sings softly in a misty forest"), moods,
+   misspellings, lower case, dropped punctuation.
+
+Everything is drawn from one ``numpy.random.Generator``: same seed, same corpus.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from lenscraft.errors import InputError
+from lenscraft.language import vocabulary as V
+from lenscraft.text import lexicon as L
+
+#: dotted field keys in token order (vocabulary.HIGH_LEVEL_FIELDS)
+FIELD_KEYS: tuple[str, ...] = tuple(V.field_key(s, f) for s, f in V.HIGH_LEVEL_FIELDS)
+FIELD_VALUES: tuple[tuple[str, ...], ...] = tuple(V.field_values(s, f) for s, f in V.HIGH_LEVEL_FIELDS)
+
+# probability that a field is mentioned (given that its section is)
+_P_EMPTY = 0.03
+_P_MOVE, _P_SPEED = 0.75, 0.4
+_P_INITIAL, _P_FINAL = 0.8, 0.45
+_P_SETUP_FIELD = {"initial": (0.4, 0.7, 0.35, 0.3), "final": (0.3, 0.7, 0.25, 0.25)}
+
+
+def sample_codes(n: int, rng: np.random.Generator) -> np.ndarray:
+    """Random partial SCDs as codes, (n, 10) int64: index into each field's vocabulary
+    (FIELD_VALUES), -1 = not specified. About 3% are empty (no camera content)."""
+    codes = np.full((n, len(FIELD_KEYS)), -1, np.int64)
+    sizes = np.array([len(v) for v in FIELD_VALUES])
+    values = (rng.random((n, len(FIELD_KEYS))) * sizes).astype(np.int64)
+    mention = np.zeros((n, len(FIELD_KEYS)), bool)
+    move = rng.random(n) < _P_MOVE
+    mention[:, 4] = move
+    mention[:, 5] = move & (rng.random(n) < _P_SPEED)
+    for section, cols, p_section in (("initial", slice(0, 4), _P_INITIAL),
+                                     ("final", slice(6, 10), _P_FINAL)):
+        on = rng.random(n) < p_section
+        m = rng.random((n, 4)) < np.array(_P_SETUP_FIELD[section])
+        # a mentioned setup mentions at least one field
+        forced = rng.integers(0, 4, n)
+        m[np.arange(n), forced] |= ~m.any(1)
+        mention[:, cols] = m & on[:, None]
+    mention[rng.random(n) < _P_EMPTY] = False
+    codes[mention] = values[mention]
+    return codes
+
+
+def codes_to_fields(codes: np.ndarray) -> dict[str, str | None]:
+    """(10,) codes -> {dotted key: value or None}."""
+    return {k: (vals[c] if c >= 0 else None) for k, vals, c in zip(FIELD_KEYS, FIELD_VALUES, codes)}
+
+
+# --- conjugation of verb-first phrases -------------------------------------------------
+
+_GERUND = {"do": "doing", "go": "going", "pan": "panning", "whip": "whipping", "tip": "tipping",
+           "crab": "crabbing", "ped": "pedding", "drop": "dropping", "run": "running",
+           "jib": "jibbing", "sidestep": "sidestepping", "swivel": "swiveling",
+           "travel": "traveling", "see": "seeing"}
+_THIRD = {"do": "does", "go": "goes"}
+
+
+def _conjugate(vp: str, form: str) -> str:
+    verb, _, rest = vp.partition(" ")
+    if form == "third":
+        if verb in _THIRD:
+            verb = _THIRD[verb]
+        elif re.search(r"(s|sh|ch|x|z)$", verb):
+            verb += "es"
+        elif re.search(r"[^aeiou]y$", verb):
+            verb = verb[:-1] + "ies"
+        else:
+            verb += "s"
+    elif form == "gerund":
+        if verb in _GERUND:
+            verb = _GERUND[verb]
+        elif verb.endswith("e") and not verb.endswith("ee"):
+            verb = verb[:-1] + "ing"
+        else:
+            verb += "ing"
+    return f"{verb} {rest}".strip()
+
+
+# --- rendering a setup ------------------------------------------------------------------
+
+_GENERIC_HEADS = ("a shot", "a view", "a frame", "a composition", "a framing")
+
+
+def _pick(rng: np.random.Generator, items):
+    return items[int(rng.integers(len(items)))]
+
+
+def _article(word: str) -> str:
+    return "an" if word[:1].lower() in "aeiou" else "a"
+
+
+def _setup_np(setup: dict[str, str], rng: np.random.Generator) -> str:
+    """A noun phrase for one setup (dict field -> value, at least one field)."""
+    adverbials = []
+    angle = setup.get("camera_angle")
+    if "shot_size" in setup:
+        head = _pick(rng, L.SHOT_NP[setup["shot_size"]])
+        if angle and rng.random() < 0.5:
+            mod = _pick(rng, L.ANGLE_MOD[angle])
+            noun = head.split(" ", 1)[1]
+            head = f"{_article(mod)} {mod} {noun}"
+            angle = None
+    elif angle and rng.random() < 0.6:
+        head, angle = _pick(rng, L.ANGLE_NP[angle]), None
+    else:
+        head = _pick(rng, _GENERIC_HEADS)
+    if angle:
+        adverbials.append(_pick(rng, L.ANGLE_ADV[angle]))
+    if "subject_view" in setup:
+        adverbials.append(_pick(rng, L.VIEW_ADV[setup["subject_view"]]))
+    if "subject_framing" in setup:
+        adverbials.append(_pick(rng, L.FRAMING_ADV[setup["subject_framing"]]))
+    rng.shuffle(adverbials)
+    text = head
+    for i, adv in enumerate(adverbials):
+        last = i == len(adverbials) - 1 and i > 0
+        sep = " and " if last and rng.random() < 0.4 else (", " if rng.random() < 0.5 else " ")
+        text += sep + adv
+    return text
+
+
+def _setup_bare(setup: dict[str, str], rng: np.random.Generator) -> str:
+    """Bare form for "from X to Y" when only the shot size is given, else the noun phrase."""
+    if set(setup) == {"shot_size"} and rng.random() < 0.6:
+        return _pick(rng, L.SHOT_BARE[setup["shot_size"]])
+    return _setup_np(setup, rng)
+
+
+# --- template families ------------------------------------------------------------------
+# A pattern is text with optional [segments]; a segment is dropped when a {PLACEHOLDER}
+# directly inside it has no value. A pattern is usable only if every part the shot has
+# appears in it. Placeholders: S0/S1 setup noun phrases, B0/B1 bare-or-noun-phrase,
+# MOVE (imperative), MOVES (third person), MOVING (gerund), SPEED, SCENE (a sentence), O.
+
+FAMILIES: dict[str, tuple[str, ...]] = {
+    # --- train families
+    "start_then_end": ("[Start on {S0}][, then {MOVE}[ {SPEED}]][, and end on {S1}].",
+                       "[Begin with {S0}][ and {MOVE}[ {SPEED}]][, finishing on {S1}]."),
+    "from_to": ("[{MOVE}[ {SPEED}]][ from {B0}][ to {B1}].",
+                "[{MOVE}[ {SPEED}], going ][from {B0} ][to {B1}]."),
+    "spec_colon": ("[Start: {S0}. ][Move: {MOVE}. ][Speed: {SPEED}. ][End: {S1}.]",
+                   "[Initial framing - {S0}. ][Camera move - {MOVE}[, {SPEED}]. ]"
+                   "[Final framing - {S1}.]"),
+    "open_sentences": ("[Open on {S0}. ][The camera {MOVES}[ {SPEED}]. ][We end on {S1}.]",
+                       "[Open with {S0}.][ Then {MOVE}[ {SPEED}].][ Close on {S1}.]"),
+    "request": ("[Can you {MOVE}[ {SPEED}]?][ Begin with {S0}.][ Finish with {S1}.]",
+                "[Could we get {S0}][ and {MOVE}[ {SPEED}]][, ending with {S1}]?"),
+    "reverse_having": ("[Finish on {S1}][, having opened on {S0}][; {MOVING}[ {SPEED}]].",
+                       "[Make the last frame {S1}][; the first frame is {S0}][; keep {MOVING}"
+                       "[ {SPEED}]]."),
+    "until": ("[Start on {S0}. ][{MOVE}[ {SPEED}]][ until you reach {S1}].",
+              "[Starting from {S0}, ][{MOVE}[ {SPEED}]][ until it becomes {S1}]."),
+    "scene_first": ("{SCENE}[ {MOVE}[ {SPEED}]][, beginning on {S0}][ and ending on {S1}].",
+                    "{SCENE}[ The camera {MOVES}[ {SPEED}].][ It opens on {S0}][ and closes on {S1}]."),
+    "terse_to": ("[{B0} to {B1}][, {MOVING}[ {SPEED}]]", "[{B0} -> {B1}][ | {MOVE}[ {SPEED}]]",
+                 "[{MOVE}[ {SPEED}], ][{B0} to {B1}]"),
+    "i_want": ("[I want {S0} at first][, then the camera should {MOVE}[ {SPEED}]][ into {S1}].",
+               "[I'd like the camera to {MOVE}[ {SPEED}]][, opening on {S0}][, finishing on {S1}]."),
+    "move_into": ("[{MOVE}[ {SPEED}]][ into {S1}][, starting from {S0}].",
+                  "[{MOVE}[ {SPEED}]][ and settle into {S1}][ - we start on {S0}]."),
+    "gerund_lead": ("[{MOVING}[ {SPEED}], ][go from {B0} ][to {B1}].",
+                    "[{MOVING}[ {SPEED}]][, starting on {S0}][, landing on {S1}]."),
+    "we_see": ("[We see {O} in {S0}; ][the camera {MOVES}[ {SPEED}]][ and settles on {S1}].",
+               "[We meet {O} in {S0}][, then the camera {MOVES}[ {SPEED}]][; we leave {O} in {S1}]."),
+    "direction_note": ("[Direction: {MOVE}[ {SPEED}]][, opening on {S0}][, closing on {S1}].",
+                       "[Note for camera: {S0} to start.][ {MOVE}[ {SPEED}].][ {S1} to finish.]"),
+    "shot_is": ("[The shot is {S0}][ that {MOVES}[ {SPEED}]][ and ends up as {S1}].",
+                "[This is {S0}][; the camera {MOVES}[ {SPEED}]][, and it becomes {S1}]."),
+    "land_first": ("[Land on {S1}][ - get there by {MOVING}[ {SPEED}]][ from {S0}].",
+                   "[The goal is {S1}][, reached by {MOVING}[ {SPEED}]][, out of {S0}]."),
+    # --- test families (never seen in training)
+    "end_after": ("[End on {S1}][ after starting on {S0}][, {MOVING}[ {SPEED}]].",
+                  "[End up in {S1}][ after opening on {S0}][; {MOVE}[ {SPEED}] to get there]."),
+    "first_then_last": ("[First, {S0}. ][Then {MOVE}[ {SPEED}]. ][Last, {S1}.]",),
+    "let_camera": ("[Let the camera {MOVE}[ {SPEED}]][: {S0} at the start][, {S1} by the end].",),
+    "should_begin_as": ("[The shot should begin as {S0}][ and end as {S1}]"
+                        "[, with the camera {MOVING}[ {SPEED}]].",),
+    "transition": ("[Transition from {B0} ][into {B1}][ while {MOVING}[ {SPEED}]].",
+                   "[Move the camera from {B0} ][over to {B1}][ by {MOVING}[ {SPEED}]]."),
+    "please_wrap": ("[Please {MOVE}[ {SPEED}]][; open with {S0}][, wrap up on {S1}].",),
+}
+TEST_FAMILIES: tuple[str, ...] = ("end_after", "first_then_last", "let_camera",
+                                  "should_begin_as", "transition", "please_wrap")
+TRAIN_FAMILIES: tuple[str, ...] = tuple(f for f in FAMILIES if f not in TEST_FAMILIES)
+
+_SEGMENT = re.compile(r"\[([^\[\]]*)\]")
+_PLACEHOLDER = re.compile(r"\{([A-Z0-9]+)\}")
+
+
+def _fill(pattern: str, parts: dict[str, str]) -> tuple[str, set[str]]:
+    """Fill a pattern, innermost segments first. Returns (text, placeholders used)."""
+    used: set[str] = set()
+
+    def sub_placeholders(text: str) -> str | None:
+        names = _PLACEHOLDER.findall(text)
+        if any(n not in parts for n in names):
+            return None
+        used.update(names)
+        return _PLACEHOLDER.sub(lambda m: parts[m.group(1)], text)
+
+    text = pattern
+    while True:
+        m = _SEGMENT.search(text)
+        if m is None:
+            break
+        # a segment holding only text and placeholders (its nested ones already filled)
+        inner = sub_placeholders(m.group(1))
+        text = text[: m.start()] + (inner.replace("{", "\x00") if inner else "") + text[m.end():]
+    text = sub_placeholders(text) or ""
+    return text.replace("\x00", "{"), used
+
+
+def _tidy(text: str) -> str:
+    text = re.sub(r"\s+", " ", text).strip()
+    text = re.sub(r"\s+([,;:.?!])", r"\1", text)
+    text = re.sub(r"([,;:])(?=[,;:.?!])", "", text)
+    text = re.sub(r"^[\s,;:.|\-]+", "", text)
+    text = re.sub(r"^(and|then) ", "", text, flags=re.I)
+    text = re.sub(r"\.\s*\.", ".", text)
+    return text[:1].upper() + text[1:] if text else text
+
+
+def _parts(fields: dict[str, str | None], rng: np.random.Generator, obj: tuple[str, str],
+           scene: str) -> dict[str, str]:
+    o, p = obj
+    parts: dict[str, str] = {"O": o, "SCENE": scene}
+    for i, section in ((0, "initial"), (1, "final")):
+        setup = {f: fields[f"{section}.{f}"] for f in V.SETUP_FIELDS if fields[f"{section}.{f}"]}
+        if setup:
+            parts[f"S{i}"] = _setup_np(setup, rng)
+            parts[f"B{i}"] = _setup_bare(setup, rng)
+    if fields["movement.type"]:
+        vp = _pick(rng, L.MOVE_VP[fields["movement.type"]])
+        parts["MOVE"] = vp
+        parts["MOVES"] = _conjugate(vp, "third")
+        parts["MOVING"] = _conjugate(vp, "gerund")
+    if fields["movement.speed"]:
+        parts["SPEED"] = _pick(rng, L.SPEED_ADV[fields["movement.speed"]])
+    return {k: v.replace("{o}", o).replace("{p}", p) for k, v in parts.items()}
+
+
+def _need(parts: dict[str, str]) -> list[set[str]]:
+    """For each part present, the placeholders that can carry it."""
+    need = []
+    for i in (0, 1):
+        if f"S{i}" in parts:
+            need.append({f"S{i}", f"B{i}"})
+    if "MOVE" in parts:
+        need.append({"MOVE", "MOVES", "MOVING"})
+    if "SPEED" in parts:
+        need.append({"SPEED"})
+    return need
+
+
+# --- noise -----------------------------------------------------------------------------
+
+_KEYS = "qwertyuiopasdfghjklzxcvbnm"
+
+
+def _typo(word: str, rng: np.random.Generator) -> str:
+    i = int(rng.integers(1, len(word) - 1))
+    kind = int(rng.integers(4))
+    if kind == 0:  # drop a letter
+        return word[:i] + word[i + 1:]
+    if kind == 1:  # swap two letters
+        return word[: i - 1] + word[i] + word[i - 1] + word[i + 1:]
+    if kind == 2:  # double a letter
+        return word[:i] + word[i] + word[i:]
+    return word[:i] + _KEYS[int(rng.integers(len(_KEYS)))] + word[i + 1:]
+
+
+def misspell(text: str, rng: np.random.Generator, rate: float = 0.12, most: int = 2) -> str:
+    """Introduce at most ``most`` typos (drop, swap, double, replace a letter) in words of
+    four letters or more, each such word hit with probability ``rate``."""
+    words = text.split(" ")
+    hits = 0
+    for i, w in enumerate(words):
+        if hits < most and len(w) >= 4 and w.isalpha() and rng.random() < rate:
+            words[i] = _typo(w, rng)
+            hits += 1
+    return " ".join(words)
+
+
+def _scene(rng: np.random.Generator) -> tuple[tuple[str, str], str]:
+    obj = _pick(rng, L.SUBJECTS)
+    text = f"{obj[0]} {_pick(rng, L.ACTIONS)} {_pick(rng, L.SETTINGS)}."
+    return obj, text[0].upper() + text[1:]
+
+
+# --- the corpus --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Corpus:
+    """Prompts and their ground truth. ``codes`` (N, 10) int64, -1 = not specified;
+    ``family`` (N,) the template family of each prompt."""
+
+    texts: list[str]
+    codes: np.ndarray
+    family: list[str]
+
+
+def render(codes: np.ndarray, family: str, rng: np.random.Generator, *, noise: bool = True) -> str:
+    """One prompt for one SCD (codes (10,)) in a template family."""
+    if family not in FAMILIES:
+        raise InputError(f"family: unknown template family {family!r}; "
+                         f"allowed: {', '.join(FAMILIES)}")
+    fields = codes_to_fields(codes)
+    scene_obj, scene = _scene(rng)
+    use_scene = rng.random() < 0.4
+    obj = scene_obj if use_scene else _pick(rng, L.PRONOUNS)
+    parts = _parts(fields, rng, obj, scene)
+    need = _need(parts)
+    patterns = list(FAMILIES[family])
+    order = rng.permutation(len(patterns))
+    text = None
+    for j in order:
+        candidate, used = _fill(patterns[j], parts)
+        if all(alts & used for alts in need):
+            text = candidate
+            break
+    if text is None or not need:  # no camera content: the scene alone
+        text = scene if not need else _fill(patterns[order[0]], parts)[0]
+        use_scene = use_scene and bool(need)
+    text = _tidy(text)
+    if use_scene and "SCENE" not in text and rng.random() < 0.7:
+        text = f"{scene} {text}" if rng.random() < 0.6 else f"{text} {scene}"
+    if rng.random() < 0.2:
+        text = f"{text} {_pick(rng, L.MOODS).capitalize()}."
+    if noise:
+        if rng.random() < 0.3:
+            text = misspell(text, rng)
+        if rng.random() < 0.3:
+            text = text.lower()
+        if rng.random() < 0.3:
+            text = text.rstrip(".")
+    return _tidy(text)
+
+
+def generate_corpus(n: int, seed: int, split: str = "train", *, noise: bool = True) -> Corpus:
+    """``n`` prompts from the ``split`` ("train" or "test") template families, with their
+    ground-truth codes. Deterministic in (n, seed, split)."""
+    if split not in ("train", "test"):
+        raise InputError(f"split: expected 'train' or 'test', got {split!r}")
+    if not isinstance(n, (int, np.integer)) or n < 0:
+        raise InputError(f"n: expected a non-negative integer, got {n!r}")
+    rng = np.random.default_rng([seed, 0 if split == "train" else 1])
+    families = TRAIN_FAMILIES if split == "train" else TEST_FAMILIES
+    codes = sample_codes(n, rng)
+    fam = [families[int(i)] for i in rng.integers(0, len(families), n)]
+    texts = [render(c, f, rng, noise=noise) for c, f in zip(codes, fam)]
+    return Corpus(texts=texts, codes=codes, family=fam)

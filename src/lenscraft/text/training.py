@@ -1,0 +1,205 @@
+"""Training and evaluation of the translator (``lenscraft translator train``).
+
+1. A paraphrase corpus from the *train* template families (paraphrase.py).
+2. Frozen-encoder token features, computed once and cached on disk (``cache_dir()``),
+   keyed by encoder id, bf16 flag and a hash of the texts: later runs never re-encode.
+3. AdamW on the per-field cross-entropy (label smoothing), length-bucketed batches.
+4. Evaluation on prompts from the *test* families: Recall@1..10 of the complete SCD
+   (unspecified fields must be predicted "not specified") and per-field accuracy.
+
+Same config and seed -> the same weights (torch and NumPy generators seeded, fixed
+thread count; see docs/text.md).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from lenscraft.errors import InputError
+from lenscraft.text.encoders import TextEncoder, get_encoder
+from lenscraft.text.paraphrase import FIELD_KEYS, FIELD_VALUES, Corpus, generate_corpus
+from lenscraft.text.phrases import cache_dir
+from lenscraft.text.translator import (Translator, TranslatorConfig, _build_net,
+                                       classes_to_codes, top_k_joint)
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    seed: int = 0
+    n_train: int = 40000
+    n_test: int = 1000
+    epochs: int = 12
+    batch_size: int = 128
+    lr: float = 2e-3
+    weight_decay: float = 0.01
+    label_smoothing: float = 0.05
+    threads: int = 1
+
+
+# --- token features, cached -----------------------------------------------------------------
+
+
+def _texts_hash(texts: list[str]) -> str:
+    h = hashlib.sha256()
+    for t in texts:
+        h.update(t.encode())
+        h.update(b"\x00")
+    return h.hexdigest()[:16]
+
+
+def token_features(texts: list[str], encoder: TextEncoder, *, cache: bool = True,
+                   chunk: int = 256) -> tuple[np.ndarray, np.ndarray]:
+    """Ragged token features of ``texts``: ``tokens`` (total_tokens, D) float16 and
+    ``offsets`` (N + 1,) int64 (text i is tokens[offsets[i]:offsets[i+1]]). Cached under
+    ``cache_dir()`` by encoder id, bf16 flag and texts hash (memory-mapped on reuse)."""
+    name = f"tokens-{encoder.id}-{'bf16' if encoder.bf16 else 'fp32'}-{_texts_hash(texts)}"
+    folder = cache_dir() / "translator" / name
+    if cache and (folder / "offsets.npy").exists():
+        return np.load(folder / "tokens.npy", mmap_mode="r"), np.load(folder / "offsets.npy")
+    parts, lengths = [], []
+    for start in range(0, len(texts), chunk):
+        feats, mask = encoder.encode_tokens(texts[start:start + chunk])
+        for f, m in zip(feats, mask):
+            parts.append(f[m].astype(np.float16))
+            lengths.append(int(m.sum()))
+    tokens = np.concatenate(parts) if parts else np.zeros((0, encoder.token_dim), np.float16)
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    if cache:
+        folder.mkdir(parents=True, exist_ok=True)
+        for arr, fname in ((tokens, "tokens.npy"), (offsets, "offsets.npy")):
+            tmp = folder / f".{fname}.{os.getpid()}.tmp"
+            with open(tmp, "wb") as fh:
+                np.save(fh, arr)
+            os.replace(tmp, folder / fname)
+    return tokens, offsets
+
+
+def _batch(tokens, offsets, idx) -> tuple[np.ndarray, np.ndarray]:
+    """Padded (B, L, D) float32 features and (B, L) mask for rows ``idx``."""
+    lens = offsets[idx + 1] - offsets[idx]
+    L = int(lens.max())
+    feats = np.zeros((len(idx), L, tokens.shape[1]), np.float32)
+    mask = np.zeros((len(idx), L), bool)
+    for j, (i, n) in enumerate(zip(idx, lens)):
+        feats[j, :n] = tokens[offsets[i]:offsets[i] + n]
+        mask[j, :n] = True
+    return feats, mask
+
+
+def _classes(codes: np.ndarray) -> np.ndarray:
+    """codes (N, 10), -1 = not specified -> class indices, not specified = last class."""
+    sizes = np.array([len(v) for v in FIELD_VALUES])
+    return np.where(codes < 0, sizes, codes)
+
+
+def _bucketed(n: int, lengths: np.ndarray, batch: int, rng: np.random.Generator):
+    """Batches of similar length in random order (less padding, still shuffled)."""
+    perm = rng.permutation(n)
+    batches = []
+    for start in range(0, n, batch * 50):
+        block = perm[start:start + batch * 50]
+        block = block[np.argsort(lengths[block], kind="stable")]
+        batches += [block[i:i + batch] for i in range(0, len(block), batch)]
+    return [batches[i] for i in rng.permutation(len(batches))]
+
+
+# --- training ----------------------------------------------------------------------------------
+
+
+def train_translator(train: TrainConfig = TrainConfig(), model: TranslatorConfig = TranslatorConfig(),
+                     *, corpus: Corpus | None = None, log=None) -> tuple[Translator, dict]:
+    """Train a translator. Returns (translator, info dict with timings and losses)."""
+    import torch
+
+    if train.n_train < 1 or train.epochs < 1:
+        raise InputError(f"n_train and epochs must be positive, got {train.n_train}, {train.epochs}")
+    torch.set_num_threads(train.threads)
+    torch.manual_seed(train.seed)
+    rng = np.random.default_rng(train.seed)
+    encoder = get_encoder(model.encoder, bf16=model.bf16)
+    model = TranslatorConfig(**{**asdict(model), "encoder_id": encoder.id,
+                                "in_dim": encoder.token_dim})
+    t0 = time.perf_counter()
+    corpus = corpus or generate_corpus(train.n_train, train.seed, "train")
+    tokens, offsets = token_features(corpus.texts, encoder)
+    t_feat = time.perf_counter() - t0
+    targets = torch.from_numpy(_classes(corpus.codes))
+    lengths = np.diff(offsets)
+
+    net = _build_net(model)
+    opt = torch.optim.AdamW(net.parameters(), lr=train.lr, weight_decay=train.weight_decay)
+    batches_per_epoch = -(-len(corpus.texts) // train.batch_size)
+    total = batches_per_epoch * train.epochs
+    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=train.lr, total_steps=total,
+                                                pct_start=0.1)
+    lossf = torch.nn.CrossEntropyLoss(label_smoothing=train.label_smoothing)
+    losses = []
+    t1 = time.perf_counter()
+    for epoch in range(train.epochs):
+        net.train()
+        run = 0.0
+        for idx in _bucketed(len(corpus.texts), lengths, train.batch_size, rng):
+            feats, mask = _batch(tokens, offsets, idx)
+            logits = net(torch.from_numpy(feats), torch.from_numpy(mask))
+            y = targets[idx]
+            loss = sum(lossf(lg, y[:, f]) for f, lg in enumerate(logits))
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            sched.step()
+            run += float(loss.detach()) * len(idx)
+        losses.append(run / len(corpus.texts))
+        if log:
+            log(f"epoch {epoch + 1}/{train.epochs}: loss {losses[-1]:.4f} "
+                f"({time.perf_counter() - t1:.0f} s)")
+    info = {"feature_seconds": round(t_feat, 1), "train_seconds": round(time.perf_counter() - t1, 1),
+            "losses": [round(x, 5) for x in losses], "train": asdict(train),
+            "corpus": {"n": len(corpus.texts), "seed": train.seed, "split": "train"}}
+    return Translator(model, net.eval(), {"training": info}), info
+
+
+# --- evaluation --------------------------------------------------------------------------------
+
+
+def evaluate_translator(translator: Translator, corpus: Corpus, *, max_k: int = 10,
+                        batch: int = 256, cache: bool = True) -> dict:
+    """Recall@1..max_k of the complete SCD and per-field accuracy on ``corpus``.
+
+    R@k: the ground-truth SCD (all 10 fields, unspecified ones as "not specified") is
+    among the top-k joint candidates. Per-field accuracy: argmax class == truth.
+    """
+    tokens, offsets = token_features(corpus.texts, translator.encoder, cache=cache)
+    n = len(corpus.texts)
+    probs = [[] for _ in FIELD_KEYS]
+    for start in range(0, n, batch):
+        idx = np.arange(start, min(start + batch, n))
+        for f, p in enumerate(translator.field_probs(*_batch(tokens, offsets, idx))):
+            probs[f].append(p)
+    probs = [np.concatenate(p) for p in probs]
+    truth = _classes(corpus.codes)
+    rank = np.full(n, max_k + 1)
+    for i in range(n):
+        cands = top_k_joint([p[i] for p in probs], max_k)
+        for r, (classes, _) in enumerate(cands):
+            if classes == tuple(truth[i]):
+                rank[i] = r + 1
+                break
+    recall = {f"R@{k}": round(100 * float(np.mean(rank <= k)), 2) for k in range(1, max_k + 1)}
+    per_field, specified = {}, {}
+    for f, key in enumerate(FIELD_KEYS):
+        pred = probs[f].argmax(1)
+        per_field[key] = round(100 * float(np.mean(pred == truth[:, f])), 2)
+        on = corpus.codes[:, f] >= 0
+        specified[key] = round(100 * float(np.mean(pred[on] == truth[on, f])), 2) if on.any() else None
+    return {"n": n, "recall": recall, "field_accuracy": per_field,
+            "field_accuracy_when_specified": specified}
+
+
+__all__ = ["TrainConfig", "train_translator", "evaluate_translator", "token_features",
+           "classes_to_codes"]

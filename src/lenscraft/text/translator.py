@@ -1,0 +1,298 @@
+"""The translator: free text prompt -> the K most probable shot descriptions (SCDs).
+
+Paper, "User Prompt Processing": a trained translator turns a prompt into the SCD's
+fields. Here it reads the frozen MiniLM encoder's *token* features (so word order is
+seen: "from a wide shot to a close-up" is not "from a close-up to a wide shot"), runs a
+small trained transformer layer over them and lets one learned query per high-level
+field attend to the tokens (``TranslatorNet``). Each field gets a distribution over its
+values plus "not specified" (the last class). ``translate`` enumerates complete SCDs
+best-first under the product of the per-field distributions, so the second candidate
+is the second most probable *joint* description, not a per-field runner-up repeated.
+
+The weights ship in ``lenscraft/weights/translator.safetensors`` with
+``translator.json`` (encoder id, vocabulary hash, architecture); ``lenscraft translator
+train`` rebuilds them (text/training.py).
+"""
+
+from __future__ import annotations
+
+import heapq
+import json
+import re
+import threading
+import warnings
+from dataclasses import asdict, dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from lenscraft.errors import InputError, LensCraftError
+from lenscraft.language import vocabulary as V
+from lenscraft.language.schema import Shot
+from lenscraft.text.encoders import MAX_TOKENS, get_encoder
+from lenscraft.text.paraphrase import FIELD_KEYS, FIELD_VALUES
+
+FORMAT = "lenscraft.translator"
+VERSION = 1
+#: prompts are cut to this many characters before tokenizing (then to MAX_TOKENS tokens)
+MAX_PROMPT_CHARS = 2000
+WEIGHTS_NAME = "translator.safetensors"
+CONFIG_NAME = "translator.json"
+
+
+@dataclass(frozen=True)
+class TranslatorConfig:
+    """Architecture of ``TranslatorNet`` (saved beside the weights)."""
+
+    encoder: str = "minilm"            # get_encoder name
+    encoder_id: str = "minilm-l6-v2"   # TextEncoder.id the features came from
+    bf16: bool = True                  # encoder under bf16 autocast (docs/text.md)
+    in_dim: int = 384
+    d_model: int = 128
+    n_heads: int = 4
+    n_layers: int = 1
+    d_ff: int = 256
+    dropout: float = 0.1
+    max_len: int = MAX_TOKENS
+    field_keys: tuple[str, ...] = FIELD_KEYS
+    field_sizes: tuple[int, ...] = tuple(len(v) + 1 for v in FIELD_VALUES)  # + not specified
+
+
+def _build_net(cfg: TranslatorConfig):
+    import torch
+    from torch import nn
+
+    class TranslatorNet(nn.Module):
+        """Token features (B, L, in_dim) + mask (B, L) -> per-field logits [(B, n_f)]."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.proj = nn.Linear(cfg.in_dim, cfg.d_model)
+            self.pos = nn.Embedding(cfg.max_len, cfg.d_model)
+            layer = nn.TransformerEncoderLayer(cfg.d_model, cfg.n_heads, cfg.d_ff, cfg.dropout,
+                                               batch_first=True, norm_first=True)
+            self.encoder = nn.TransformerEncoder(layer, cfg.n_layers, enable_nested_tensor=False)
+            self.norm = nn.LayerNorm(cfg.d_model)
+            n_fields = len(cfg.field_sizes)
+            self.queries = nn.Parameter(torch.randn(n_fields, cfg.d_model) * 0.02)
+            self.attn = nn.MultiheadAttention(cfg.d_model, cfg.n_heads, dropout=cfg.dropout,
+                                              batch_first=True)
+            self.mlp = nn.Sequential(nn.LayerNorm(cfg.d_model), nn.Linear(cfg.d_model, cfg.d_ff),
+                                     nn.GELU(), nn.Linear(cfg.d_ff, cfg.d_model))
+            self.heads = nn.ModuleList(nn.Linear(cfg.d_model, n) for n in cfg.field_sizes)
+
+        def forward(self, feats, mask):
+            L = feats.shape[1]
+            x = self.proj(feats) + self.pos.weight[:L]              # (B, L, d)
+            x = self.norm(self.encoder(x, src_key_padding_mask=~mask))
+            q = self.queries.unsqueeze(0).expand(len(x), -1, -1)    # (B, F, d)
+            h, _ = self.attn(q, x, x, key_padding_mask=~mask)       # (B, F, d)
+            h = q + h
+            h = h + self.mlp(h)
+            return [head(h[:, i]) for i, head in enumerate(self.heads)]
+
+    return TranslatorNet()
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One complete shot description and its probability under the translator."""
+
+    shot: Shot
+    probability: float
+    codes: tuple[int, ...] = field(default=(), repr=False)  # (10,) -1 = not specified
+
+    def to_dict(self) -> dict:
+        return {"shot": self.shot.to_dict(), "probability": self.probability}
+
+
+# --- joint top-k ------------------------------------------------------------------------
+
+
+def top_k_joint(probs: list[np.ndarray], k: int) -> list[tuple[tuple[int, ...], float]]:
+    """The ``k`` most probable joint assignments under independent per-field
+    distributions ``probs`` (list of (n_f,) arrays), best first, by best-first search
+    over rank tuples (each successor raises one field's rank by one).
+
+    Returns [(class index per field, joint probability)].
+    """
+    order = [np.argsort(-p, kind="stable") for p in probs]
+    logp = [np.log(np.maximum(p[o], 1e-300)) for p, o in zip(probs, order)]
+    start = (0,) * len(probs)
+    heap = [(-sum(lp[0] for lp in logp), start)]
+    seen = {start}
+    out = []
+    while heap and len(out) < k:
+        neg, ranks = heapq.heappop(heap)
+        out.append((tuple(int(order[f][r]) for f, r in enumerate(ranks)), float(np.exp(-neg))))
+        for f, r in enumerate(ranks):
+            if r + 1 < len(logp[f]):
+                nxt = ranks[:f] + (r + 1,) + ranks[f + 1:]
+                if nxt not in seen:
+                    seen.add(nxt)
+                    heapq.heappush(heap, (neg + logp[f][r] - logp[f][r + 1], nxt))
+    return out
+
+
+def classes_to_codes(classes: tuple[int, ...]) -> tuple[int, ...]:
+    """Class indices (last class = not specified) -> codes (-1 = not specified)."""
+    return tuple(-1 if c == len(v) else c for c, v in zip(classes, FIELD_VALUES))
+
+
+def codes_to_shot(codes) -> Shot:
+    fields = {k: (vals[c] if c >= 0 else None) for k, vals, c in zip(FIELD_KEYS, FIELD_VALUES, codes)}
+    return Shot.from_fields(fields)
+
+
+# --- input checks ------------------------------------------------------------------------
+
+_COMMON_EN = frozenset("""a an the and or but then to from of in on at by with without for into
+onto over under as is are be it its this that these those we you i me my our your he she him
+her his they them their while until after before start end begin finish first last make keep
+let can could would should please want like shot camera very slowly quickly fast slow some""".split())
+_WORD = re.compile(r"[^\W\d_]+", re.UNICODE)
+
+
+def english_score(text: str, vocab: set[str] | None = None) -> tuple[float, float]:
+    """(share of letters that are ASCII, share of words known to be English) in [0, 1]."""
+    letters = [c for c in text if c.isalpha()]
+    ascii_share = sum(c.isascii() for c in letters) / max(len(letters), 1)
+    words = [w.lower() for w in _WORD.findall(text)]
+    known = _COMMON_EN | (vocab or set())
+    known_share = sum(w in known for w in words) / max(len(words), 1)
+    return ascii_share, known_share
+
+
+class Translator:
+    """Loaded translator: encoder + TranslatorNet. ``Translator.load()`` reads the shipped
+    weights; ``__call__(prompt, top_k)`` returns candidates."""
+
+    def __init__(self, cfg: TranslatorConfig, net, meta: dict | None = None) -> None:
+        self.cfg = cfg
+        self.net = net.eval()
+        self.meta = meta or {}
+        self.encoder = get_encoder(cfg.encoder, bf16=cfg.bf16)
+        if self.encoder.id != cfg.encoder_id:
+            raise LensCraftError(f"translator weights expect encoder {cfg.encoder_id!r}, "
+                                 f"but {cfg.encoder!r} loaded {self.encoder.id!r}")
+        vocab = getattr(self.encoder.tokenizer, "vocab", {})
+        self._english = {w for w in vocab if w.isalpha()}
+
+    # --- io
+    @classmethod
+    def load(cls, path: str | Path | None = None) -> "Translator":
+        """Load from a folder holding translator.safetensors + translator.json (default:
+        the weights shipped in the package)."""
+        from safetensors.torch import load_file
+
+        folder = Path(path) if path is not None else Path(str(resources.files("lenscraft") / "weights"))
+        cfg_path, w_path = folder / CONFIG_NAME, folder / WEIGHTS_NAME
+        if not cfg_path.exists() or not w_path.exists():
+            raise LensCraftError(f"no translator weights in {folder} (expected {CONFIG_NAME} and "
+                                 f"{WEIGHTS_NAME}); build them with `lenscraft translator train`")
+        meta = json.loads(cfg_path.read_text())
+        if meta.get("format") != FORMAT or meta.get("version") != VERSION:
+            raise LensCraftError(f"{cfg_path}: not a {FORMAT} v{VERSION} config")
+        if meta["vocabulary_hash"] != V.vocabulary_hash():
+            raise LensCraftError(f"{folder}: translator weights were trained for another "
+                                 "vocabulary; rebuild them with `lenscraft translator train`")
+        model = dict(meta["model"])
+        model["field_keys"] = tuple(model["field_keys"])
+        model["field_sizes"] = tuple(model["field_sizes"])
+        cfg = TranslatorConfig(**model)
+        if cfg.field_keys != FIELD_KEYS or cfg.field_sizes != TranslatorConfig().field_sizes:
+            raise LensCraftError(f"{cfg_path}: fields do not match the vocabulary; retrain")
+        net = _build_net(cfg)
+        net.load_state_dict(load_file(str(w_path)))
+        return cls(cfg, net, meta)
+
+    def save(self, folder: str | Path, extra: dict | None = None) -> Path:
+        """Write translator.safetensors + translator.json into ``folder`` (atomically)."""
+        from safetensors.torch import save
+
+        from lenscraft.trajectory import write_text_atomic
+
+        folder = Path(folder)
+        state = {k: v.detach().contiguous() for k, v in self.net.state_dict().items()}
+        write_text_atomic(folder / WEIGHTS_NAME, save(state))
+        meta = {"format": FORMAT, "version": VERSION, "vocabulary_hash": V.vocabulary_hash(),
+                "fields": {k: list(v) + ["<not specified>"] for k, v in zip(FIELD_KEYS, FIELD_VALUES)},
+                "model": asdict(self.cfg), **(extra or {})}
+        write_text_atomic(folder / CONFIG_NAME, json.dumps(meta, indent=2) + "\n")
+        return folder
+
+    # --- inference
+    def field_probs(self, feats: np.ndarray, mask: np.ndarray) -> list[np.ndarray]:
+        """Per-field distributions for a batch of token features: [(N, n_f)] float64."""
+        import torch
+
+        with torch.inference_mode():
+            logits = self.net(torch.from_numpy(feats).float(), torch.from_numpy(mask))
+        return [torch.softmax(lg.double(), -1).numpy() for lg in logits]
+
+    def prepare(self, prompt: str) -> str:
+        """Check and clean one prompt, warning about truncation and non-English text."""
+        if not isinstance(prompt, str):
+            raise InputError(f"prompt: expected a string, got {type(prompt).__name__}")
+        text = " ".join(prompt.split())
+        if not text:
+            raise InputError("prompt: empty; describe the shot, e.g. "
+                             "\"push in slowly from a wide shot to a close-up\"")
+        n_chars = len(text)
+        if n_chars > MAX_PROMPT_CHARS:
+            text = text[:MAX_PROMPT_CHARS]
+        n_tokens = len(self.encoder.tokenizer(text, truncation=False)["input_ids"])
+        if n_chars > MAX_PROMPT_CHARS or n_tokens > MAX_TOKENS:
+            warnings.warn(f"prompt is {n_chars} characters long; only its first "
+                          f"{MAX_TOKENS} tokens are read (the rest is ignored)", UserWarning,
+                          stacklevel=3)
+        ascii_share, known_share = english_score(text, self._english)
+        n_words = len(_WORD.findall(text))
+        if ascii_share < 0.9 or (n_words >= 3 and known_share < 0.5):
+            warnings.warn("prompt does not look like English; the translator was trained on "
+                          "English and does its best", UserWarning, stacklevel=3)
+        return text
+
+    def __call__(self, prompt: str, top_k: int = 5) -> list[Candidate]:
+        if not isinstance(top_k, (int, np.integer)) or isinstance(top_k, bool) or top_k < 1:
+            raise InputError(f"top_k: expected a positive integer, got {top_k!r}")
+        text = self.prepare(prompt)
+        feats, mask = self.encoder.encode_tokens([text])
+        probs = [p[0] for p in self.field_probs(feats, mask)]
+        out = []
+        for classes, p in top_k_joint(probs, int(top_k)):
+            codes = classes_to_codes(classes)
+            out.append(Candidate(shot=codes_to_shot(codes), probability=p, codes=codes))
+        if all(c < 0 for c in out[0].codes):
+            warnings.warn("no camera direction found in the prompt; using the defaults (an "
+                          "empty shot description: the compiler picks every field, see "
+                          "docs/text.md)", UserWarning, stacklevel=2)
+        return out
+
+
+_LOADED: dict[str, Translator] = {}
+_LOCK = threading.Lock()
+
+
+def load_translator(path: str | Path | None = None) -> Translator:
+    """The translator from ``path`` (default: shipped weights), loaded once per process."""
+    key = str(path)
+    with _LOCK:
+        if key not in _LOADED:
+            _LOADED[key] = Translator.load(path)
+        return _LOADED[key]
+
+
+def translate(prompt: str, top_k: int = 5, *, weights: str | Path | None = None) -> list[Candidate]:
+    """The ``top_k`` most probable shot descriptions for a free-text prompt, best first.
+
+    Fields predicted "not specified" are left out of each ``Candidate.shot``. Warnings
+    (``warnings.warn``): no camera content (the first candidate is then the empty SCD,
+    i.e. the compiler's defaults), truncation of long prompts, non-English text.
+    Raises ``InputError`` for an empty prompt or a bad ``top_k``.
+
+    >>> translate("from a wide shot to a close-up", top_k=1)[0].shot.to_dict()  # doctest: +SKIP
+    {'initial': {'shot_size': 'longShot'}, 'movement': {}, 'final': {'shot_size': 'closeUp'}}
+    """
+    return load_translator(weights)(prompt, top_k)
