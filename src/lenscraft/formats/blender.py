@@ -42,6 +42,26 @@ def _keyed(obj, values_by_path, frame):
         obj.keyframe_insert(data_path=path, frame=frame)
 
 
+def _fcurves(idblock):
+    """The F-curves animating ``idblock`` (legacy actions before Blender 4.4, slotted after)."""
+    ad = idblock.animation_data
+    if ad is None or ad.action is None:
+        return []
+    if not getattr(ad.action, "is_action_layered", False) and hasattr(ad.action, "fcurves"):
+        return list(ad.action.fcurves)
+    from bpy_extras import anim_utils
+
+    bag = anim_utils.action_get_channelbag_for_slot(ad.action, ad.action_slot)
+    return list(bag.fcurves) if bag else []
+
+
+def _linear(*idblocks):
+    for idblock in idblocks:
+        for fc in _fcurves(idblock):
+            for key in fc.keyframe_points:
+                key.interpolation = "LINEAR"
+
+
 def build(data=DATA):
     scene = bpy.context.scene
     scene.render.fps = data["fps_int"]
@@ -51,37 +71,33 @@ def build(data=DATA):
     scene.render.resolution_x = data["resolution"][0]
     scene.render.resolution_y = data["resolution"][1]
     scene.unit_settings.scale_length = data["scale_length"]
-    edit = bpy.context.preferences.edit
-    old_interp = edit.keyframe_new_interpolation_type
-    edit.keyframe_new_interpolation_type = "LINEAR"
-    try:
-        lens = bpy.data.cameras.new(data["camera_name"])
-        lens.lens_unit = "MILLIMETERS"
-        lens.sensor_fit = "VERTICAL"
-        lens.sensor_width = data["sensor_mm"][0]
-        lens.sensor_height = data["sensor_mm"][1]
-        lens.clip_start = data["clip_start"]
-        cam = bpy.data.objects.new(data["camera_name"], lens)
-        scene.collection.objects.link(cam)
-        scene.camera = cam
-        cam.rotation_mode = "XYZ"
-        for i, (loc, rot, mm) in enumerate(zip(data["location"], data["rotation_euler"], data["lens_mm"])):
-            frame = data["frame_start"] + i
-            _keyed(cam, {{"location": loc, "rotation_euler": rot}}, frame)
-            _keyed(lens, {{"lens": mm}}, frame)
-        if data["subject"]:
-            s = data["subject"]
-            mesh = bpy.data.meshes.new(data["subject_name"])
-            mesh.from_pydata(s["vertices"], [], s["faces"])
-            mesh.update()
-            box = bpy.data.objects.new(data["subject_name"], mesh)
-            scene.collection.objects.link(box)
-            box.rotation_mode = "XYZ"
-            box.display_type = "WIRE"
-            for i, (loc, rot, size) in enumerate(zip(s["location"], s["rotation_euler"], s["scale"])):
-                _keyed(box, {{"location": loc, "rotation_euler": rot, "scale": size}}, data["frame_start"] + i)
-    finally:
-        edit.keyframe_new_interpolation_type = old_interp
+    lens = bpy.data.cameras.new(data["camera_name"])
+    lens.lens_unit = "MILLIMETERS"
+    lens.sensor_fit = "VERTICAL"
+    lens.sensor_width = data["sensor_mm"][0]
+    lens.sensor_height = data["sensor_mm"][1]
+    lens.clip_start = data["clip_start"]
+    cam = bpy.data.objects.new(data["camera_name"], lens)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    cam.rotation_mode = "XYZ"
+    for i, (loc, rot, mm) in enumerate(zip(data["location"], data["rotation_euler"], data["lens_mm"])):
+        frame = data["frame_start"] + i
+        _keyed(cam, {{"location": loc, "rotation_euler": rot}}, frame)
+        _keyed(lens, {{"lens": mm}}, frame)
+    _linear(cam, lens)
+    if data["subject"]:
+        s = data["subject"]
+        mesh = bpy.data.meshes.new(data["subject_name"])
+        mesh.from_pydata(s["vertices"], [], s["faces"])
+        mesh.update()
+        box = bpy.data.objects.new(data["subject_name"], mesh)
+        scene.collection.objects.link(box)
+        box.rotation_mode = "XYZ"
+        box.display_type = "WIRE"
+        for i, (loc, rot, size) in enumerate(zip(s["location"], s["rotation_euler"], s["scale"])):
+            _keyed(box, {{"location": loc, "rotation_euler": rot, "scale": size}}, data["frame_start"] + i)
+        _linear(box)
     scene.frame_set(data["frame_start"])
     return cam
 

@@ -21,6 +21,8 @@ batch-first over leading dimensions ``...``. No other module flips a sign.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -41,6 +43,14 @@ ZUP_FROM_WORLD = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 NUKE_ROTATION_ORDER = "zxy"
 #: Blender's default Euler mode "XYZ": R = Rz @ Ry @ Rx, SciPy's extrinsic "xyz".
 BLENDER_ROTATION_ORDER = "xyz"
+
+
+def _euler(matrices: np.ndarray, order: str, degrees: bool = False) -> np.ndarray:
+    """Euler angles (T, 3) of rotation matrices (T, 3, 3). At gimbal lock SciPy sets the third
+    angle to zero and warns; the angles still give back the same rotation, so we keep quiet."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Gimbal lock")
+        return Rotation.from_matrix(np.asarray(matrices, float).reshape(-1, 3, 3)).as_euler(order, degrees=degrees)
 
 
 def _apply(m: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -163,9 +173,7 @@ def world_from_blender_rotation(blender_from_local: np.ndarray) -> np.ndarray:
 def blender_euler_from_rotation(blender_from_local: np.ndarray) -> np.ndarray:
     """Rotation matrices (T, 3, 3) -> Blender XYZ Euler angles (T, 3) radians, unwrapped over
     frames so keyframe interpolation never spins the long way round."""
-    e = Rotation.from_matrix(np.asarray(blender_from_local, float).reshape(-1, 3, 3)).as_euler(
-        BLENDER_ROTATION_ORDER
-    )
+    e = _euler(blender_from_local, BLENDER_ROTATION_ORDER)
     return np.unwrap(e, axis=0)
 
 
@@ -181,9 +189,7 @@ def rotation_from_blender_euler(euler: np.ndarray) -> np.ndarray:
 def nuke_euler_deg_from_rotation(world_from_camera: np.ndarray) -> np.ndarray:
     """Rotation matrices (T, 3, 3) -> Nuke (rx, ry, rz) in degrees (T, 3) for rotation order
     ZXY, unwrapped over frames. Nuke's camera, like ours, looks down -Z with +Y up."""
-    zxy = Rotation.from_matrix(np.asarray(world_from_camera, float).reshape(-1, 3, 3)).as_euler(
-        NUKE_ROTATION_ORDER, degrees=True
-    )  # columns rz, rx, ry
+    zxy = _euler(world_from_camera, NUKE_ROTATION_ORDER, degrees=True)  # columns rz, rx, ry
     zxy = np.unwrap(zxy, axis=0, period=360.0)
     return zxy[:, [1, 2, 0]]
 
