@@ -47,24 +47,32 @@ def roi_of(subj, shot: str):
     return subj["center"] + rot @ offset, size, scale
 
 
+def place_many(centre, size, yaw, scale, direction, focal=DEFAULT_FOCAL_MM):
+    """Cameras (N, 3), (N, 4) at unit ``direction`` (N, 3) from ROI centres (N, 3) of ROI
+    sizes (N, 3) and headings (N,), looking at the centre, at the distance where the ROI
+    occupancy is 1/scale (N,): bisection in log distance, too close = a corner behind."""
+    corners = box_corners(centre, size, yaw)  # (N, 8, 3)
+    lo = np.log(1e-4 * size.max(-1))
+    hi = np.log(1e4 * size.max(-1))
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        pos = centre + np.exp(mid)[:, None] * direction
+        ndc, depth = project(corners, pos, look_at_quat(pos, centre), focal, SENSOR)
+        too_close = np.any(depth <= 0, -1) | (occupancy(ndc) * scale > 1.0)
+        lo, hi = np.where(too_close, mid, lo), np.where(too_close, hi, mid)
+    pos = centre + np.exp(hi)[:, None] * direction
+    return pos, look_at_quat(pos, centre)
+
+
 def place(subj, shot: str, azimuth: float, elevation: float, focal=DEFAULT_FOCAL_MM):
-    """Camera at ``azimuth`` (subject frame) and ``elevation`` (radians) round the ROI of
-    ``shot``, looking at the ROI centre, at the distance where the ROI occupancy is 1/scale
-    (bisection in log distance; too close = a corner behind the camera)."""
+    """One camera at ``azimuth`` (subject frame) and ``elevation`` (radians) round the ROI
+    of ``shot`` -> (position, rotation, ROI centre)."""
     centre, size, scale = roi_of(subj, shot)
     direction = yaw_matrix(subj["yaw"]) @ np.array(
         [np.sin(azimuth) * np.cos(elevation), np.sin(elevation), np.cos(azimuth) * np.cos(elevation)])
-    corners = box_corners(centre, size, subj["yaw"])
-    lo, hi = np.log(1e-4 * size.max()), np.log(1e4 * size.max())
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        pos = centre + np.exp(mid) * direction
-        q = look_at_quat(pos, centre)
-        ndc, depth = project(corners[None], pos, q, focal, SENSOR)
-        too_close = np.any(depth <= 0) or occupancy(ndc)[0] * scale > 1.0
-        lo, hi = (mid, hi) if too_close else (lo, mid)
-    pos = centre + np.exp(hi) * direction
-    return pos, look_at_quat(pos, centre), centre
+    pos, q = place_many(centre[None], size[None], np.array([subj["yaw"]]), np.array([scale]),
+                        direction[None], focal)
+    return pos[0], q[0], centre
 
 
 def batch(shots):
@@ -147,35 +155,53 @@ def amount_of(kind, rng):
 
 
 def test_setups_read_back_across_subjects_sizes_angles_views(rng):
-    """Every shot size x angle (eye/high/overhead, low where the ground allows) x view,
-    for every subject class, reads back exactly (or as a size whose ROI looks identical)."""
-    shots, expect = [], []
+    """Every shot size x angle (low where the ground allows, eye, high, overhead) x view,
+    for every subject class at a random heading, reads back exactly (or as a size whose
+    ROI looks identical from there: ``shot_size_match``)."""
     angles = {"low": -25.0, "eye": 0.0, "high": 35.0, "overhead": 65.0}
+    rows = []  # (class, yaw, shot, angle, view)
     for name in SUBJECT_CLASSES:
         yaw = rng.uniform(-np.pi, np.pi)
-        subj = subject_of(name, yaw)
         for shot in V.SHOT_SIZES:
-            for angle, el in angles.items():
-                view = V.SUBJECT_VIEWS[rng.integers(8)]
-                p, q, _ = place(subj, shot, M.VIEW_AZIMUTH[view], np.radians(el))
-                if p[1] <= M.ground_clearance(subj["size"][1]):
-                    continue  # below the ground: not a shot anyone can take
-                shots.append((np.repeat(p[None], T, 0), np.repeat(q[None], T, 0),
-                              np.full(T, DEFAULT_FOCAL_MM), {**subj, "center": subj["center"],
-                                                             "yaw": np.full(T, yaw)}))
-                expect.append((shot, angle, view))
-    pos, rot, focal, subj = batch(shots)
-    out = inspect_batch(pos, rot, focal, SENSOR, 30.0, subj)
-    assert len(expect) > 300
-    for i, (shot, angle, view) in enumerate(expect):
+            for angle in angles:
+                for view in V.SUBJECT_VIEWS:
+                    rows.append((name, yaw, shot, angle, view))
+    subjects = [subject_of(r[0], r[1]) for r in rows]
+    rois = [roi_of(s, r[2]) for s, r in zip(subjects, rows)]
+    el = np.radians([angles[r[3]] for r in rows])
+    az = np.array([M.VIEW_AZIMUTH[r[4]] for r in rows])
+    yaw = np.array([r[1] for r in rows])
+    local = np.stack([np.sin(az) * np.cos(el), np.sin(el), np.cos(az) * np.cos(el)], -1)
+    direction = np.einsum("nij,nj->ni", yaw_matrix(yaw), local)
+    pos, q = place_many(np.stack([r[0] for r in rois]), np.stack([r[1] for r in rois]), yaw,
+                        np.array([r[2] for r in rois]), direction)
+    above = pos[:, 1] > M.ground_clearance(np.array([s["size"][1] for s in subjects]))
+    keep = np.flatnonzero(above)  # below the ground is not a shot anyone can take
+    assert len(keep) > 1500
+    subj = {k: np.stack([subjects[i][k] for i in keep]) for k in ("size", "abox_offset", "abox_size")}
+    subj["center"] = np.stack([subjects[i]["center"] for i in keep])[:, None].repeat(2, 1)
+    subj["yaw"] = yaw[keep, None].repeat(2, 1)
+    args = (pos[keep, None].repeat(2, 1), q[keep, None].repeat(2, 1),
+            np.full((len(keep), 2), DEFAULT_FOCAL_MM), SENSOR, 30.0, subj)
+    blind = inspect_batch(*args)
+    asked = np.array([V.SHOT_SIZES.index(rows[i][2]) for i in keep])
+    out = inspect_batch(*args, prefer_shot_size=asked)
+    # the preference only picks among sizes that fit equally well
+    assert np.array_equal(out["shot_size_match"], blind["shot_size_match"])
+    changed = out["shot_size"] != blind["shot_size"]
+    assert np.all(np.take_along_axis(blind["shot_size_match"], blind["shot_size"][..., None], -1)[changed])
+    for j, i in enumerate(keep):
+        _, _, shot, angle, view = rows[i]
         k = V.SHOT_SIZES.index(shot)
-        assert out["shot_size_match"][i, 0, k], (i, shot, out["occupancy_ratio"][i, 0])
-        assert abs(out["occupancy_ratio"][i, 0, k] - 1.0) < 1e-6
-        assert V.CAMERA_ANGLES[out["camera_angle"][i, 0]] == angle, (i, shot, angle, view)
-        assert V.SUBJECT_VIEWS[out["subject_view"][i, 0]] == view, (i, shot, angle, view)
-        assert V.SUBJECT_FRAMINGS[out["subject_framing"][i, 0]] == "center"
-        assert out["visible_fraction"][i, 0] > 0
-    strict = np.mean([V.SHOT_SIZES[out["shot_size"][i, 0]] == e[0] for i, e in enumerate(expect)])
+        assert abs(out["occupancy_ratio"][j, 0, k] - 1.0) < 1e-6
+        assert out["shot_size_match"][j, 0, k], (rows[i], out["occupancy_ratio"][j, 0])
+        assert V.CAMERA_ANGLES[out["camera_angle"][j, 0]] == angle, rows[i]
+        assert V.SUBJECT_VIEWS[out["subject_view"][j, 0]] == view, rows[i]
+        assert V.SUBJECT_FRAMINGS[out["subject_framing"][j, 0]] == "center", rows[i]
+        if k >= V.SHOT_SIZES.index("fullShot"):  # the whole VBox is in the frame
+            assert out["visible_fraction"][j, 0] == 1.0, rows[i]
+    assert np.array_equal(out["shot_size"][:, 0], asked)
+    strict = np.mean(blind["shot_size"][:, 0] == asked)
     assert strict > 0.9  # the rest are genuinely identical ROIs (a book: ABox = VBox)
 
 

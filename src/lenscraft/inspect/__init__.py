@@ -73,6 +73,7 @@ def _camera_arrays(position, rotation, focal_length_mm, sensor_mm, fps):
 
 
 def inspect_batch(position, rotation, focal_length_mm, sensor_mm, fps, subject=None, *,
+                  prefer_shot_size=None,
                   thresholds: Thresholds = Thresholds()) -> dict[str, np.ndarray]:
     """Read B camera shots of T frames.
 
@@ -86,6 +87,11 @@ def inspect_batch(position, rotation, focal_length_mm, sensor_mm, fps, subject=N
     subject : a ``SubjectBatch`` (center (B, T, 3), size (B, 3) or (B, T, 3), yaw (B, T),
         abox_offset (B, 3), abox_size (B, 3)), a dict with those keys, or None (a camera
         path alone: only movement and speed are read).
+    prefer_shot_size : optional (B,) or (B, T) shot-size codes (-1 = none). Where several
+        sizes fit a frame equally well (``shot_size_match``: e.g. a book, whose ABox is its
+        VBox), read this one when it is among them; otherwise the tightest that fits. It
+        never overrides a size that fits worse. Default None: a blind reading.
+    thresholds : tolerances of the movement reading (``movement.Thresholds``).
 
     Returns
     -------
@@ -93,7 +99,7 @@ def inspect_batch(position, rotation, focal_length_mm, sensor_mm, fps, subject=N
     ``subject_framing`` (int codes into the vocabulary, -1 = unreadable or no subject),
     ``visible_fraction`` (NaN without a subject), ``elevation_deg``, ``azimuth_deg``,
     ``yaw_deg``, ``pitch_deg``, ``roll_deg``; ``framing_ndc`` (B, T, 2);
-    ``occupancy_ratio`` (B, T, K). Per shot (B,): ``movement_type``, ``movement_speed``
+    ``occupancy_ratio`` (B, T, K), ``shot_size_match`` (B, T, K). Per shot (B,): ``movement_type``, ``movement_speed``
     (codes; speed -1 for static), ``speed_channel`` (index into ``movement.CHANNELS``) and
     the movement channels (``zoom``, ``yaw``, ``pitch``, ``roll``, ``distance``, ...).
     """
@@ -111,7 +117,7 @@ def inspect_batch(position, rotation, focal_length_mm, sensor_mm, fps, subject=N
         roi_offset, subj = None, None
     else:
         subj = SubjectArrays.from_any(subject, b, t)
-        out.update(measure_frames(position, rotation, focal, sensor, subj))
+        out.update(measure_frames(position, rotation, focal, sensor, subj, prefer_shot_size))
         roi_offset = out["roi_offset"][:, 0]
     out.update(read_movement(position, rotation, focal, subj, roi_offset, thresholds))
     return out
@@ -133,7 +139,19 @@ class Reading:
         return {"shot": self.shot, "frames": self.frames, "channels": self.channels}
 
     def to_json(self, indent: int | None = 1) -> str:
-        return json.dumps(self.to_dict(), indent=indent)
+        """JSON text; with ``indent``, one line per field and per per-frame list."""
+        if indent is None:
+            return json.dumps(self.to_dict())
+        pad = " " * indent
+
+        def block(d: dict, compact: bool) -> str:
+            items = [f"{pad * 2}{json.dumps(k)}: {json.dumps(v)}" for k, v in d.items()]
+            return "{\n" + ",\n".join(items) + f"\n{pad}}}" if compact else json.dumps(d)
+
+        parts = [f'{pad}"shot": {json.dumps(self.shot)}',
+                 f'{pad}"frames": {block(self.frames, True)}',
+                 f'{pad}"channels": {block(self.channels, True)}']
+        return "{\n" + ",\n".join(parts) + "\n}"
 
 
 def _name(table, code) -> str | None:
@@ -150,7 +168,7 @@ def _setup(arrays, frame: int) -> dict[str, str]:
 
 
 def _floats(a, digits: int = 4) -> list:
-    return [None if not np.isfinite(x) else round(float(x), digits) for x in np.asarray(a).ravel()]
+    return [None if not np.isfinite(x) else round(float(x), digits) + 0.0 for x in np.asarray(a).ravel()]
 
 
 def reading_from_arrays(arrays: dict[str, np.ndarray], focal_mm, has_subject: bool) -> Reading:

@@ -110,8 +110,10 @@ class SubjectArrays:
         return centre + np.einsum("...ij,...j->...i", rot, offset_local)
 
 
-def _shot_size(position, rotation, focal_mm, sensor_mm, subject: SubjectArrays):
-    """Measured shot size (B, T) and the occupancy ratio occupancy * scale (B, T, K)."""
+def _shot_size(position, rotation, focal_mm, sensor_mm, subject: SubjectArrays, prefer=None):
+    """Measured shot size (B, T), the occupancy ratio occupancy * scale (B, T, K) and the
+    sizes that fit as well as the best (B, T, K). Among those, ``prefer`` (B,) or (B, T)
+    codes (-1 = none) wins; otherwise the tightest."""
     offset, size = subject.roi()  # (B, T, K, 3)
     k = len(V.SHOT_SIZES)
     centre = subject.to_world(offset)  # (B, T, K, 3)
@@ -126,14 +128,22 @@ def _shot_size(position, rotation, focal_mm, sensor_mm, subject: SubjectArrays):
     err = np.where(in_front, np.abs(np.log(np.where(in_front, ratio, 1.0))), np.inf)
     shot = np.where(np.any(in_front, -1), np.argmin(err, -1), -1)
     match = (err <= np.min(err, -1, keepdims=True) + TIE_LOG_RATIO) & in_front
+    if prefer is not None:
+        prefer = np.broadcast_to(np.asarray(prefer, int).reshape(b, -1), shot.shape)
+        fits = np.take_along_axis(match, np.maximum(prefer, 0)[..., None], -1)[..., 0]
+        shot = np.where((prefer >= 0) & fits, prefer, shot)
     return shot, ratio, match
 
 
-def measure_frames(position, rotation, focal_mm, sensor_mm, subject: SubjectArrays) -> dict:
+def measure_frames(position, rotation, focal_mm, sensor_mm, subject: SubjectArrays,
+                   prefer_shot_size=None) -> dict:
     """Per-frame readings of cameras (B, T) against a subject.
 
     Parameters: ``position`` (B, T, 3) world metres, ``rotation`` (B, T, 4) world_from_camera
-    [x, y, z, w], ``focal_mm`` (B, T), ``sensor_mm`` (2,), ``subject`` SubjectArrays.
+    [x, y, z, w], ``focal_mm`` (B, T), ``sensor_mm`` (2,), ``subject`` SubjectArrays;
+    ``prefer_shot_size`` (B,) or (B, T) codes: where several sizes fit equally well (their
+    ROIs look alike from the camera), read this one if it is among them (default: the
+    tightest). Angle, view and framing are measured about the measured size's ROI.
 
     Returns a dict of (B, T) arrays: ``shot_size``, ``camera_angle``, ``subject_view``,
     ``subject_framing`` (int codes into the vocabulary tuples, -1 unreadable),
@@ -145,7 +155,8 @@ def measure_frames(position, rotation, focal_mm, sensor_mm, subject: SubjectArra
     whose ABox is its VBox, or a tall subject seen from straight above); ``roi_offset`` (B, T, 3) subject-frame offset of the measured
     ROI centre from the VBox centre.
     """
-    shot, ratio, match = _shot_size(position, rotation, focal_mm, sensor_mm, subject)
+    shot, ratio, match = _shot_size(position, rotation, focal_mm, sensor_mm, subject,
+                                    prefer_shot_size)
     offset_all, _ = subject.roi()
     # the measured shot's ROI; fall back to the VBox (fullShot) where no size is readable
     pick = np.where(shot >= 0, shot, V.SHOT_SIZES.index("fullShot"))

@@ -1,0 +1,230 @@
+"""Round trip: sample shot descriptions across the whole vocabulary, compile and simulate
+them around static and moving subjects, inspect the trajectories, and compare what the
+inspector reads with what was asked (``CompiledBatch.resolved_codes``: every field filled,
+unspecified ones as the compiler chose them).
+
+    python -m lenscraft.inspect.roundtrip [--shots 2000] [--seed 0] [--markdown]
+
+prints the read-back rate of every field and lists every miss grouped by cause. The
+inspector sees only the camera arrays and the subject boxes (``SubjectBatch``), as it would
+a trajectory file.
+
+Two rates are given for each setup field. ``blind``: the inspector's reading with no help.
+``rate``: where several shot sizes fit the frame equally well (``shot_size_match``: their
+ROIs look the same from the camera, e.g. a book whose ABox is its VBox, a table's top as
+wide as the table, a tall subject seen from straight above), the asked size is read if it
+is among them, and angle, view and framing are measured about its ROI. That never accepts
+a size that fits worse than another.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections import Counter, defaultdict
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lenscraft.inspect import inspect_batch
+from lenscraft.language import meaning as M
+from lenscraft.language import vocabulary as V
+
+SETUP = tuple(V.SETUP_FIELDS)
+#: fields compared: (section, field) -> frame index read (0 = initial, -1 = final)
+COMPARED = [("initial", f) for f in SETUP] + [("movement", "type"), ("movement", "speed")] + [
+    ("final", f) for f in SETUP]
+#: fraction of fields left unspecified (-1) when sampling codes
+UNSPECIFIED = 0.25
+
+
+def sample_codes(n: int, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """(n,) codes for the 10 high-level fields, uniform over each vocabulary, with
+    ``UNSPECIFIED`` of them -1."""
+    codes = {}
+    for section, f in V.HIGH_LEVEL_FIELDS:
+        k = len(V.field_values(section, f))
+        c = rng.integers(0, k, n)
+        codes[V.field_key(section, f)] = np.where(rng.random(n) < UNSPECIFIED, -1, c)
+    return codes
+
+
+@dataclass
+class RoundTrip:
+    """Everything one round trip produced (B valid shots)."""
+
+    asked: dict[str, np.ndarray]  # resolved codes (B,) per dotted field
+    moving: np.ndarray  # (B,) bool
+    subjects: object  # SubjectBatch
+    camera: object  # CameraBatch
+    reading: dict[str, np.ndarray]  # inspect_batch output, ties resolved toward the asked size
+    blind: dict[str, np.ndarray]  # inspect_batch output with no preference
+    rejected: dict[str, int] = field(default_factory=dict)  # compiler reject reasons
+
+    def measured(self, key: str, blind: bool = False) -> np.ndarray:
+        """Measured code (B,) of a dotted field."""
+        r = self.blind if blind else self.reading
+        section, f = key.split(".")
+        if section == "movement":
+            return r["movement_type" if f == "type" else "movement_speed"]
+        return r[f][:, 0 if section == "initial" else -1]
+
+    def rates(self, blind: bool = False) -> dict[str, float]:
+        return {k: float(np.mean(self.measured(k, blind) == self.asked[k]))
+                for k in (V.field_key(s, f) for s, f in COMPARED)}
+
+
+def run(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float = 30.0) -> RoundTrip:
+    """Sample, compile (keeping valid rows), simulate and inspect ``shots`` shots: half
+    with a static subject of any class, half with a moving subject of a dynamic class."""
+    from lenscraft.simulate import REJECT_REASONS, compile_codes, simulate
+    from lenscraft.subject import SUBJECT_CLASSES, sample_subjects
+
+    rng = np.random.default_rng(seed)
+    names = list(SUBJECT_CLASSES)
+    dynamic = np.array([i for i, n in enumerate(names) if SUBJECT_CLASSES[n].dynamic])
+    kept: list[dict] = []
+    kept_moving = []
+    rejected: Counter = Counter()
+    total = 0
+    while total < shots:
+        n = 3 * (shots - total) + 16
+        codes = sample_codes(n, rng)
+        moving = rng.random(n) < 0.5
+        compiled = compile_codes(codes, moving, rng)
+        rejected.update(REJECT_REASONS[r] for r in compiled.reason[~compiled.valid])
+        idx = np.flatnonzero(compiled.valid)[: shots - total]
+        kept.append({"compiled": compiled, "idx": idx})
+        kept_moving.append(moving[idx])
+        total += len(idx)
+    asked = {k: np.concatenate([c["compiled"].resolved_codes[k][c["idx"]] for c in kept])
+             for k in kept[0]["compiled"].resolved_codes}
+    instruction = _concat_instructions([c["compiled"].instruction.subset(c["idx"]) for c in kept])
+    moving = np.concatenate(kept_moving)
+    class_index = np.where(moving, rng.choice(dynamic, shots), rng.integers(0, len(names), shots))
+    motion_index = np.where(moving, rng.integers(1, len(V.SUBJECT_MOTIONS), shots), 0)
+    subjects = sample_subjects(class_index, motion_index, frames, fps, rng)
+    camera = simulate(instruction, subjects, frames, fps, rng)
+
+    prefer = np.full((shots, frames), -1)
+    prefer[:, 0] = asked["initial.shot_size"]
+    prefer[:, -1] = asked["final.shot_size"]
+    args = (camera.position, camera.rotation, camera.focal_length_mm, camera.sensor_mm, fps, subjects)
+    reading = inspect_batch(*args, prefer_shot_size=prefer)
+    blind = inspect_batch(*args)
+    return RoundTrip(asked, moving, subjects, camera, reading, blind, dict(rejected))
+
+
+def _concat_instructions(parts):
+    if len(parts) == 1:
+        return parts[0]
+    from lenscraft.simulate import InstructionBatch
+
+    items = [p.instruction(i) for p in parts for i in range(len(p))]
+    return InstructionBatch.from_instructions(items)
+
+
+# --- causes of misses ------------------------------------------------------------------
+
+
+def _cause(rt: RoundTrip, key: str, i: int) -> str:
+    """A short, measured reason why field ``key`` of shot ``i`` was not read as asked."""
+    section, f = key.split(".")
+    r = rt.reading
+    frame = 0 if section == "initial" else -1
+    want = rt.asked[key][i]
+    if f == "shot_size":
+        ratio = r["occupancy_ratio"][i, frame]
+        got = r["shot_size"][i, frame]
+        if not np.isfinite(ratio[want]):
+            return "asked ROI not wholly in front of the camera"
+        return (f"asked ROI occupancy x scale = {ratio[want]:.3f} (1 = on target); "
+                f"{V.SHOT_SIZES[got] if got >= 0 else '-'} fits better ({ratio[got]:.3f})")
+    if f == "camera_angle":
+        e = r["elevation_deg"][i, frame]
+        h = r["camera_height"][i, frame]
+        hs = rt.subjects.size[i, 1]
+        return (f"elevation {e:.1f} deg, camera height {h / hs:.3f} x subject height "
+                f"(low needs < -{M.EYE_BAND_DEG:.0f} deg or < -2 deg within "
+                f"{2 * 0.05:.2f} x height of the ground)")
+    if f == "subject_view":
+        az = r["azimuth_deg"][i, frame]
+        target = np.degrees(M.VIEW_AZIMUTH[V.SUBJECT_VIEWS[want]])
+        off = (az - target + 180) % 360 - 180
+        el = r["elevation_deg"][i, frame]
+        return f"azimuth {off:+.0f} deg off the asked view (elevation {el:.0f} deg)"
+    if f == "subject_framing":
+        x, y = r["framing_ndc"][i, frame]
+        return f"ROI centre at NDC ({x:+.2f}, {y:+.2f})"
+    if key == "movement.type":
+        ch = {c: r[c][i] for c in ("camera_excursion", "distance", "orbit", "elevation", "zoom",
+                                   "yaw", "pitch", "roll", "view_drift", "travel_angle",
+                                   "subject_excursion", "relative_excursion") if c in r}
+        return ", ".join(f"{k} {v:+.2f}" for k, v in ch.items())
+    if key == "movement.speed":
+        return f"speed channel {r['speed_channel'][i]}"
+    return ""
+
+
+def misses(rt: RoundTrip) -> dict[str, dict[tuple[str, str], list[tuple[int, str]]]]:
+    """field -> (asked, read) -> [(shot index, cause)]."""
+    out: dict = {}
+    for section, f in COMPARED:
+        key = V.field_key(section, f)
+        values = V.field_values(section, f)
+        got = rt.measured(key)
+        groups = defaultdict(list)
+        for i in np.flatnonzero(got != rt.asked[key]):
+            read = values[got[i]] if got[i] >= 0 else "(unreadable)"
+            groups[(values[rt.asked[key][i]], read)].append((int(i), _cause(rt, key, i)))
+        out[key] = dict(sorted(groups.items(), key=lambda kv: -len(kv[1])))
+    return out
+
+
+def report(rt: RoundTrip, markdown: bool = False, examples: int = 3) -> str:
+    """Rates per field and every miss grouped by (asked, read), with measured causes."""
+    from lenscraft.subject import CLASS_NAMES
+
+    rates, blind = rt.rates(), rt.rates(blind=True)
+    n = len(rt.moving)
+    lines = [f"{n} shots ({int(rt.moving.sum())} with a moving subject); rejected by the "
+             f"compiler while sampling: {rt.rejected or 'none'}", ""]
+    lines += ["| field | read back | blind | misses |", "|---|---|---|---|"]
+    for key, rate in rates.items():
+        lines.append(f"| {key} | {100 * rate:.2f}% | {100 * blind[key]:.2f}% | "
+                     f"{int(round((1 - rate) * n))} |")
+    setup4 = [V.field_key("initial", f) for f in SETUP]
+    lines += ["", f"initial setup, all four fields pooled: "
+                  f"{100 * np.mean([rates[k] for k in setup4]):.2f}%"]
+    for key, groups in misses(rt).items():
+        if not groups:
+            continue
+        lines += ["", f"### {key}: {sum(len(v) for v in groups.values())} misses", ""]
+        for (want, got), items in groups.items():
+            lines.append(f"- asked {want}, read {got}: {len(items)}")
+            for i, cause in items[:examples]:
+                cls = CLASS_NAMES[rt.subjects.class_index[i]]
+                motion = V.SUBJECT_MOTIONS[rt.subjects.motion_index[i]]
+                mt = V.MOVEMENT_TYPES[rt.asked["movement.type"][i]]
+                setup = "/".join(V.field_values("initial", f)[rt.asked[f"initial.{f}"][i]]
+                                 for f in SETUP)
+                lines.append(f"  - #{i} {cls} {motion}, {mt}, initial {setup}: {cause}")
+    text = "\n".join(lines)
+    return text if markdown else text.replace("### ", "")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--shots", type=int, default=2000)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--frames", type=int, default=30)
+    parser.add_argument("--examples", type=int, default=3, help="examples listed per miss group")
+    parser.add_argument("--markdown", action="store_true")
+    args = parser.parse_args(argv)
+    rt = run(args.shots, args.seed, args.frames)
+    sys.stdout.write(report(rt, args.markdown, args.examples) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
