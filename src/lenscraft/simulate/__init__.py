@@ -1,0 +1,13 @@
+"""The compiler (SCD -> low-level instruction) and the batched simulator (instruction +
+subject -> camera trajectory). Interface (S) of CONTRACTS.md."""
+
+from lenscraft.simulate.compiler import (
+    DEFAULTS, MOVE_RULES, REJECT_REASONS, CompiledBatch, compile_codes, compile_shot, shot_codes,
+)
+from lenscraft.simulate.instruction_batch import HIGH_KEYS, InstructionBatch
+from lenscraft.simulate.simulator import CameraBatch, simulate
+
+__all__ = [
+    "CameraBatch", "CompiledBatch", "DEFAULTS", "HIGH_KEYS", "InstructionBatch", "MOVE_RULES",
+    "REJECT_REASONS", "compile_codes", "compile_shot", "shot_codes", "simulate",
+]

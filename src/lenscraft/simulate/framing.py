@@ -1,0 +1,219 @@
+"""Macro and micro alignment of one camera setup, vectorized (paper, "Instruction
+Alignment"; DESIGN.md §1 "What the words mean").
+
+Macro: the camera is placed on a sphere round the ROI centre (elevation from
+``meaning.ANGLE_ELEVATION_DEG``, azimuth from ``meaning.VIEW_AZIMUTH`` in the subject's
+frame) at the distance where the ROI's projected occupancy is ``meaning.target_occupancy``
+(a fixed point on the distance, 8 steps, like the reference's iterative solve). Micro:
+the framing cell is reached by orientation first (``compose``: look at the ROI centre,
+then turn about the camera's own Y and X axes so the ROI centre lands at
+``framing_target_ndc``; exact, closed form), then by a small position change where the
+camera would enter the subject's box or go below the ground clearance, and last by the
+focal length, which restores the occupancy lost to that change.
+
+Shapes: B batch, T frames, ``...`` any leading dims.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from lenscraft.geometry.lens import DEFAULT_FOCAL_MM, DEFAULT_SENSOR_MM
+from lenscraft.geometry.rotations import look_at_matrix
+from lenscraft.language import meaning as M
+from lenscraft.language import vocabulary as V
+
+SENSOR = np.array(DEFAULT_SENSOR_MM, float)
+BASE_FOCAL_MM = DEFAULT_FOCAL_MM
+SHOT_FACTOR = np.array([M.SHOT_ROI[s][0] for s in V.SHOT_SIZES])
+SHOT_OCCUPANCY = np.array([M.target_occupancy(s) for s in V.SHOT_SIZES])
+ELEVATION_RAD = np.radians([M.ANGLE_ELEVATION_DEG[a] for a in V.CAMERA_ANGLES])
+VIEW_AZ = np.array([M.VIEW_AZIMUTH[v] for v in V.SUBJECT_VIEWS])
+FR_COL = np.array([M.FRAMING_CELL[f][0] for f in V.SUBJECT_FRAMINGS])
+FR_ROW = np.array([M.FRAMING_CELL[f][1] for f in V.SUBJECT_FRAMINGS])
+#: the camera keeps this fraction of the subject's largest extent away from its box
+BOX_MARGIN = 0.02
+#: focal lengths the micro alignment may use (mm)
+FOCAL_RANGE_MM = (6.0, 1200.0)
+SOLVE_STEPS = 8
+
+
+def rot_x(a):
+    c, s = np.cos(a), np.sin(a)
+    z, o = np.zeros_like(a), np.ones_like(a)
+    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1), np.stack([z, s, c], -1)], -2)
+
+
+def rot_y(a):
+    c, s = np.cos(a), np.sin(a)
+    z, o = np.zeros_like(a), np.ones_like(a)
+    return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2)
+
+
+def rot_z(a):
+    c, s = np.cos(a), np.sin(a)
+    z, o = np.zeros_like(a), np.ones_like(a)
+    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
+
+
+def compose(position, target, ndc, focal_mm, roll=None):
+    """``world_from_camera`` matrices (..., 3, 3) of cameras at ``position`` (..., 3) that see
+    ``target`` (..., 3) at ``ndc`` (..., 2) with ``focal_mm`` (...,), rolled by ``roll``
+    (...,) radians about the line of sight (+ = up leans to the camera's left).
+
+    R = look_at(position, target) . Rz(roll) . Ry(a) . Rx(b), with (a, b) the turn about the
+    camera's own Y then X axes that moves the target from the centre to ``ndc``."""
+    f = np.asarray(focal_mm, float)
+    vx = ndc[..., 0] * SENSOR[0] / (2.0 * f)
+    vy = ndc[..., 1] * SENSOR[1] / (2.0 * f)
+    beta = -np.arctan(vy)  # tan(b) = vy / vz with vz = -1
+    zp = vy * np.sin(beta) - np.cos(beta)
+    alpha = np.arctan(-vx / zp)
+    m = rot_y(alpha) @ rot_x(beta)
+    r = look_at_matrix(position, target)
+    if roll is not None:
+        r = r @ rot_z(np.broadcast_to(np.asarray(roll, float), f.shape))
+    return r @ m
+
+
+def project(points, position, world_from_camera, focal_mm):
+    """NDC (..., N, 2) and depth (..., N) of world ``points`` (..., N, 3) seen by cameras at
+    ``position`` (..., 3) with ``world_from_camera`` (..., 3, 3) and ``focal_mm`` (...,)."""
+    cam = (points - position[..., None, :]) @ world_from_camera  # rows of R^T (p - c)
+    depth = -cam[..., 2]
+    safe = np.where(np.abs(depth) < 1e-12, 1e-12, depth)
+    f = np.asarray(focal_mm, float)[..., None]
+    ndc = np.stack([cam[..., 0] / safe * (f / (SENSOR[0] / 2)),
+                    cam[..., 1] / safe * (f / (SENSOR[1] / 2))], -1)
+    return ndc, depth
+
+
+def box_corners_yaw(center, size, yaw_rot):
+    """Corners (..., 8, 3) of boxes with centre (..., 3), size (..., 3) and subject rotation
+    matrices ``yaw_rot`` (..., 3, 3)."""
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
+    local = 0.5 * size[..., None, :] * signs
+    return center[..., None, :] + local @ np.swapaxes(yaw_rot, -1, -2)
+
+
+def target_ndc(framing, half_extent):
+    """NDC targets (..., 2) of framing codes (...,) given the ROI's projected half extents
+    (..., 2) (outer framings put the ROI centre ``OUTER_OVERSHOOT`` half extents beyond
+    the edge; see ``meaning.framing_target_ndc``)."""
+    out = []
+    for axis, cells in ((0, FR_COL), (1, FR_ROW)):
+        c = cells[framing]
+        v = np.where(np.abs(c) == 1, c * M.THIRDS_CENTER_NDC, 0.0)
+        v = np.where(np.abs(c) == 2, np.sign(c) * (1.0 + M.OUTER_OVERSHOOT * half_extent[..., axis]), v)
+        out.append(v)
+    return np.stack(out, -1)
+
+
+def spherical(elevation, azimuth):
+    """Unit directions (..., 3) at ``elevation`` above the horizontal and world ``azimuth``
+    (direction (sin az, 0, cos az) horizontally)."""
+    ce = np.cos(elevation)
+    return np.stack([ce * np.sin(azimuth), np.sin(elevation), ce * np.cos(azimuth)], -1)
+
+
+def occupancy_and_half(ndc):
+    ext = ndc.max(axis=-2) - ndc.min(axis=-2)
+    return ext.max(axis=-1) / 2.0, ext / 2.0
+
+
+def inside_box(points, box_center, box_half, box_rot):
+    """(...,) True where ``points`` (..., 3) lie inside boxes (centre (..., 3), half sizes
+    (..., 3), rotation (..., 3, 3) world_from_subject)."""
+    local = np.einsum("...ji,...j->...i", box_rot, points - box_center)
+    return np.all(np.abs(local) < box_half, axis=-1)
+
+
+def ray_exit(origin, direction, box_center, box_half, box_rot):
+    """Distance (...,) along unit ``direction`` from ``origin`` (inside the box) to where the
+    ray leaves the box (the largest root of the slab test)."""
+    o = np.einsum("...ji,...j->...i", box_rot, origin - box_center)
+    d = np.einsum("...ji,...j->...i", box_rot, direction)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(np.abs(d) > 1e-12, (np.sign(d) * box_half - o) / d, np.inf)
+    return np.min(t, axis=-1)
+
+
+def push_out(points, box_center, box_half, box_rot):
+    """Points (..., 3) moved out of the box through its nearest face other than the bottom
+    (the ground); points outside are returned unchanged."""
+    local = np.einsum("...ji,...j->...i", box_rot, points - box_center)
+    inside = np.all(np.abs(local) < box_half, axis=-1)
+    gap = box_half - np.abs(local)  # distance to each pair of faces
+    gap_y_top = box_half[..., 1] - local[..., 1]
+    cand = np.stack([gap[..., 0], gap_y_top, gap[..., 2]], -1)
+    axis = np.argmin(cand, -1)
+    moved = local.copy()
+    for a in (0, 2):
+        sel = inside & (axis == (0 if a == 0 else 2))
+        sgn = np.where(local[..., a] >= 0, 1.0, -1.0)
+        moved[..., a] = np.where(sel, sgn * box_half[..., a], moved[..., a])
+    sel = inside & (axis == 1)
+    moved[..., 1] = np.where(sel, box_half[..., 1], moved[..., 1])
+    world = box_center + np.einsum("...ij,...j->...i", box_rot, moved)
+    return np.where(inside[..., None], world, points)
+
+
+def solve_setup(roi_center, roi_size, subject_rot, elevation, azimuth, occ_target, framing,
+                clearance, vbox_center, vbox_half, focal_mm=None):
+    """Solve B camera setups (macro then micro alignment).
+
+    roi_center, roi_size (B, 3); subject_rot (B, 3, 3) world_from_subject (the ROI is
+    oriented with the subject); elevation, azimuth (B,) radians (azimuth in world);
+    occ_target (B,); framing (B,) codes; clearance (B,) lowest camera height; vbox_center,
+    vbox_half (B, 3) the subject's box (the camera stays out of it, enlarged by
+    ``BOX_MARGIN``).
+
+    Returns a dict: position (B, 3), rotation (B, 3, 3), focal (B,), ndc (B, 2) the target
+    of the ROI centre, half (B, 2) the ROI's projected half extents, distance (B,)."""
+    b = len(roi_center)
+    f = np.full(b, BASE_FOCAL_MM) if focal_mm is None else np.asarray(focal_mm, float).copy()
+    corners = box_corners_yaw(roi_center, roi_size, subject_rot)
+    tan_v, tan_h = SENSOR[1] / (2 * f), SENSOR[0] / (2 * f)
+    d_local = np.einsum("bji,bj->bi", subject_rot, spherical(elevation, azimuth))
+    delta = 0.5 * np.sum(np.abs(d_local) * roi_size, -1)
+    d = delta + np.maximum(roi_size[:, 1] / (2 * tan_v), np.maximum(roi_size[:, 0], roi_size[:, 2]) / (2 * tan_h)) / occ_target
+    half = np.zeros((b, 2))
+    ndc_t = target_ndc(framing, half)
+
+    def place(dist):
+        lift = np.arcsin(np.clip((clearance - roi_center[:, 1]) / dist, -1.0, 1.0))
+        el = np.maximum(elevation, lift)
+        return roi_center + dist[:, None] * spherical(el, azimuth), el
+
+    for _ in range(SOLVE_STEPS):
+        pos, _el = place(d)
+        ndc_t = target_ndc(framing, half)
+        rot = compose(pos, roi_center, ndc_t, f)
+        ndc, _ = project(corners, pos, rot, f)
+        occ, half = occupancy_and_half(ndc)
+        d = delta + (d - delta) * occ / occ_target
+        d = np.maximum(d, 1.05 * delta + 1e-9)
+    pos, el = place(d)
+    # micro: keep out of the subject's box by a small change of position, then focal length
+    margin = BOX_MARGIN * vbox_half.max(-1)[:, None] * 2.0
+    big_half = vbox_half + margin
+    inside = inside_box(pos, vbox_center, big_half, subject_rot)
+    if np.any(inside):
+        direction = spherical(el, azimuth)
+        centre_inside = inside_box(roi_center, vbox_center, big_half, subject_rot)
+        t_exit = ray_exit(roi_center, direction, vbox_center, big_half * 1.001, subject_rot)
+        along = roi_center + (t_exit[:, None] * 1.0001) * direction
+        along[:, 1] = np.maximum(along[:, 1], clearance)
+        new = np.where((inside & centre_inside)[:, None], along, pos)
+        new = push_out(new, vbox_center, big_half * 1.0001, subject_rot)
+        new[:, 1] = np.maximum(new[:, 1], clearance)
+        pos = np.where(inside[:, None], new, pos)
+        for _ in range(3):
+            rot = compose(pos, roi_center, ndc_t, f)
+            ndc, _ = project(corners, pos, rot, f)
+            occ, half = occupancy_and_half(ndc)
+            f = np.where(inside, np.clip(f * occ_target / occ, *FOCAL_RANGE_MM), f)
+            ndc_t = target_ndc(framing, half)
+    rot = compose(pos, roi_center, ndc_t, f)
+    return {"position": pos, "rotation": rot, "focal": f, "ndc": ndc_t, "half": half,
+            "distance": np.linalg.norm(pos - roi_center, axis=-1)}

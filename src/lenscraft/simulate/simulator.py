@@ -1,0 +1,331 @@
+"""The batched simulator: low-level instructions + subject tracks -> camera trajectories.
+
+Every array is batch-first, (B, T, ...) with B shots and T frames; the hot path loops only
+over the (few) easing names and fixed-point steps, never over shots or frames.
+
+For each shot: the initial setup is solved at frame 0 and, for movements that end on a
+new setup (dolly, arc, crane), the final one at frame T - 1 (``framing.solve_setup``:
+macro then micro alignment). The other movements derive their end from the start: a pan
+or tilt turns to the final framing from the same point, a truck or pedestal slides the
+camera along its own X (or world Y) until the ROI centre reaches the final framing, a
+zoom changes only the focal length, a dolly-zoom slides along the line of sight while the
+focal length keeps the subject's size, a dutch roll turns about the line of sight.
+
+Between the ends the progress p(t) follows the instruction's easing; positions follow
+the movement's mode (fixed point, straight line, subject-aware curve, orbit round the
+ROI centre, or carried by a moving subject for follow / track); the camera turns so the
+ROI centre stays at the interpolated framing target (orientation first, as the paper's
+micro alignment). Every frame keeps the ground clearance and stays out of the subject's
+box. docs/simulator.md describes each choice.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional, Union
+
+import numpy as np
+
+from lenscraft.errors import InputError
+from lenscraft.geometry.easing import ease
+from lenscraft.geometry.rotations import matrix_to_quat, yaw_matrix
+from lenscraft.language import meaning as M
+from lenscraft.language import vocabulary as V
+from lenscraft.language.instruction import Instruction
+from lenscraft.simulate.framing import (
+    BOX_MARGIN, ELEVATION_RAD, FOCAL_RANGE_MM, SENSOR, SHOT_FACTOR, SHOT_OCCUPANCY, VIEW_AZ,
+    box_corners_yaw, compose, occupancy_and_half, project, push_out, ray_exit, solve_setup,
+    spherical, target_ndc, inside_box,
+)
+from lenscraft.simulate.instruction_batch import InstructionBatch
+from lenscraft.subject.batch import SubjectBatch
+from lenscraft.trajectory import SubjectTrack, Trajectory
+
+_MT = {m: i for i, m in enumerate(V.MOVEMENT_TYPES)}
+#: hand-held shake: rotation amplitude (radians) and position amplitude (fraction of the
+#: camera-ROI distance), as a sum of three slow sines
+HANDHELD_ROT_RAD = np.radians(0.35)
+HANDHELD_POS = 0.004
+HANDHELD_HZ = (0.9, 1.7, 2.9)
+#: visibility constraint: the ROI centre is kept within this NDC range
+VISIBLE_NDC = 0.9
+#: the subject's heading that carries follow / track cameras is smoothed over this
+#: fraction of the shot, so a zigzagging subject does not swing the camera
+HEADING_SMOOTHING = 0.25
+#: focal-length multipliers tried per frame by dolly-zooms before refining
+DOLLY_ZOOM_SEARCH = np.geomspace(0.6, 1.6, 9)
+#: a dolly-in-zoom-out stops this many ROI radii (half diagonals) from the ROI centre
+DOLLY_ZOOM_MIN_RADII = 2.0
+
+
+@dataclass
+class CameraBatch:
+    """B camera trajectories: position (B, T, 3) world metres, rotation (B, T, 4)
+    world_from_camera [x, y, z, w], focal_length_mm (B, T), sensor_mm (2,)."""
+
+    position: np.ndarray
+    rotation: np.ndarray
+    focal_length_mm: np.ndarray
+    sensor_mm: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.position)
+
+    def trajectory(self, i: int, fps: float = 30.0, subject: Optional[SubjectTrack] = None,
+                   shot: Optional[dict] = None, engine: str = "simulator") -> Trajectory:
+        """Shot ``i`` as a ``Trajectory``."""
+        return Trajectory(self.position[i], self.rotation[i], self.focal_length_mm[i], fps,
+                          self.sensor_mm, subject, shot, engine)
+
+
+def _group(mt, names) -> np.ndarray:
+    return np.isin(mt, [_MT[n] for n in names])
+
+
+def _eased(easing, t):
+    """Progress (B, T) of each row's easing over normalized times ``t`` (T,)."""
+    p = np.empty((len(easing), len(t)))
+    for e in np.unique(easing):
+        p[easing == e] = ease(V.EASINGS[int(e)], t)[None, :]
+    return p
+
+
+def _smooth_yaw(yaw, width):
+    """Box-filter (twice) unwrapped headings (B, T) over ``width`` frames, edges padded."""
+    y = np.unwrap(yaw, axis=1)
+    if width < 2:
+        return y
+    for _ in range(2):
+        pad = np.concatenate([np.repeat(y[:, :1], width, 1), y, np.repeat(y[:, -1:], width, 1)], 1)
+        cs = np.cumsum(pad, axis=1)
+        cs = np.concatenate([np.zeros((len(y), 1)), cs], 1)
+        lo = width // 2
+        n = y.shape[1]
+        idx = np.arange(n) + width - lo
+        y = (cs[:, idx + width] - cs[:, idx]) / width
+    return y
+
+
+def _lerp(a, b, p):
+    """a, b (B, ...) and p (B, T) -> (B, T, ...)."""
+    shape = p.shape + (1,) * (a.ndim - 1)
+    return a[:, None] + p.reshape(shape) * (b - a)[:, None]
+
+
+def simulate(instruction: Union[InstructionBatch, Instruction], subjects: SubjectBatch,
+             n_frames: int, fps: float, rng: Optional[np.random.Generator] = None) -> CameraBatch:
+    """Simulate B shots.
+
+    ``instruction``: an ``InstructionBatch`` of B rows (or one ``Instruction``);
+    ``subjects``: a ``SubjectBatch`` with the same B and ``n_frames`` frames; ``fps`` the
+    frame rate (acceleration limits and hand-held shake are in seconds); ``rng`` draws the
+    hand-held shake (default: seed 0). Deterministic for a given ``rng`` state."""
+    if isinstance(instruction, Instruction):
+        instruction = InstructionBatch.from_instructions([instruction])
+    ins = instruction
+    b, t_n = len(ins), int(n_frames)
+    if t_n < 2:
+        raise InputError(f"frames: a shot needs at least 2 frames, got {n_frames}")
+    if not (np.isfinite(fps) and fps > 0):
+        raise InputError(f"fps: must be a positive number, got {fps}")
+    if len(subjects) != b or subjects.n_frames != t_n:
+        raise InputError(
+            f"simulate: {b} instructions and {t_n} frames, but subjects are "
+            f"{len(subjects)} x {subjects.n_frames} frames")
+    rng = np.random.default_rng(0) if rng is None else rng
+    codes = ins.codes
+    mt = codes["movement.type"]
+    ia, ishot, iview, ifr = (codes[f"initial.{f}"] for f in V.SETUP_FIELDS)
+    fa, fshot, fview, ffr = (codes[f"final.{f}"] for f in V.SETUP_FIELDS)
+
+    c = subjects.center  # (B, T, 3)
+    yaw = subjects.yaw  # (B, T)
+    size = subjects.size  # (B, 3)
+    half = size / 2.0
+    srot = yaw_matrix(yaw)  # (B, T, 3, 3) world_from_subject
+    clear = M.ground_clearance(size[:, 1])  # (B,)
+    margin = BOX_MARGIN * size.max(-1)
+    box_half = half + margin[:, None]
+    tt = np.linspace(0.0, 1.0, t_n)
+
+    def roi(shot, k):
+        fac = SHOT_FACTOR[shot][:, None]
+        off = (1.0 - fac) * subjects.abox_offset  # subject frame
+        sz = (1.0 - fac) * subjects.abox_size + fac * size
+        return c[:, k] + np.einsum("bij,bj->bi", srot[:, k], off), sz, off
+
+    roi0_c, roi0_s, off0 = roi(ishot, 0)
+    roi1_c, roi1_s, off1 = roi(fshot, -1)
+    s0 = solve_setup(roi0_c, roi0_s, srot[:, 0], ELEVATION_RAD[ia], yaw[:, 0] + VIEW_AZ[iview],
+                     SHOT_OCCUPANCY[ishot], ifr, clear, c[:, 0], half)
+    p0, r0, f0 = s0["position"], s0["rotation"], s0["focal"]
+    ndc0 = s0["ndc"]
+
+    # --- the end of each movement ---------------------------------------------------
+    solve_end = _group(mt, ("dollyIn", "dollyOut", "arcLeft", "arcRight", "craneUp", "craneDown"))
+    p1 = p0.copy()
+    f1 = f0.copy()
+    ndc1 = target_ndc(ffr, s0["half"])
+    roll1 = np.radians(ins.dutch_angle_deg) * _group(mt, ("dutchLeft", "dutchRight"))
+    if np.any(solve_end):
+        s1 = solve_setup(roi1_c, roi1_s, srot[:, -1], ELEVATION_RAD[fa], yaw[:, -1] + VIEW_AZ[fview],
+                         SHOT_OCCUPANCY[fshot], ffr, clear, c[:, -1], half)
+        p1 = np.where(solve_end[:, None], s1["position"], p1)
+        f1 = np.where(solve_end, s1["focal"], f1)
+        ndc1 = np.where(solve_end[:, None], s1["ndc"], ndc1)
+    zoom = _group(mt, ("zoomIn", "zoomOut"))
+    if np.any(zoom):
+        corners1 = box_corners_yaw(roi1_c, roi1_s, srot[:, -1])
+        fz = f0.copy()
+        for _ in range(4):
+            rz = compose(p0, roi1_c, ndc1, fz)
+            occ, hz = occupancy_and_half(project(corners1, p0, rz, fz)[0])
+            fz = np.clip(fz * SHOT_OCCUPANCY[fshot] / occ, *FOCAL_RANGE_MM)
+            ndc1 = np.where(zoom[:, None], target_ndc(ffr, hz), ndc1)
+        f1 = np.where(zoom, fz, f1)
+    dz = _group(mt, ("dollyOutZoomIn", "dollyInZoomOut"))
+    if np.any(dz):
+        u = p0 - roi0_c
+        d0 = np.linalg.norm(u, axis=-1)
+        u = u / d0[:, None]
+        d1 = d0 * ins.dolly_zoom_ratio
+        centre_in = inside_box(roi0_c, c[:, 0], box_half, srot[:, 0])
+        t_exit = np.where(centre_in, ray_exit(roi0_c, u, c[:, 0], box_half * 1.001, srot[:, 0]), 0.0)
+        d1 = np.maximum(d1, 1.001 * t_exit)
+        # perspective: closer than ~2 ROI radii no focal length keeps a deep box's size
+        radius = 0.5 * np.linalg.norm(roi0_s, axis=-1)
+        d1 = np.where(ins.dolly_zoom_ratio < 1, np.minimum(np.maximum(d1, DOLLY_ZOOM_MIN_RADII * radius), 0.85 * d0), d1)
+        p1 = np.where(dz[:, None], roi0_c + d1[:, None] * u + (c[:, -1] - c[:, 0]), p1)
+        f1 = np.where(dz, f0 * d1 / d0, f1)
+    truck = _group(mt, ("truckLeft", "truckRight"))
+    ped = _group(mt, ("pedestalUp", "pedestalDown"))
+    if np.any(truck | ped):
+        cam = np.einsum("bji,bj->bi", r0, roi1_c - p0)  # ROI centre in camera coords
+        depth = -cam[:, 2]
+        kx, ky = f0 / (SENSOR[0] / 2), f0 / (SENSOR[1] / 2)
+        dx = cam[:, 0] - ndc1[:, 0] * depth / kx
+        p1 = np.where(truck[:, None], p0 + dx[:, None] * r0[:, :, 0], p1)
+        up_cam = r0[:, 1, :]  # world +Y in camera coords (row 1 of R = column 1 of R^T)
+        den = ndc1[:, 1] * up_cam[:, 2] + ky * up_cam[:, 1]
+        den = np.where(np.abs(den) < 1e-6, 1e-6, den)
+        dy = np.clip((ky * cam[:, 1] - ndc1[:, 1] * depth) / den, -0.6 * depth, 0.6 * depth)
+        p1 = np.where(ped[:, None], p0 + dy[:, None] * np.array([0.0, 1.0, 0.0]), p1)
+
+    # --- positions over the shot ------------------------------------------------------
+    follow = _group(mt, ("follow", "track"))
+    arc = _group(mt, ("arcLeft", "arcRight", "craneUp", "craneDown"))
+    carried = _group(mt, ("dollyIn", "dollyOut", "dollyOutZoomIn", "dollyInZoomOut"))
+    slide = truck | ped
+    aware = ins.interpolation == V.INTERPOLATIONS.index("subjectAware")
+    ys = _smooth_yaw(yaw, max(2, int(round(HEADING_SMOOTHING * t_n)))) if np.any(follow) else None
+    travel = c - c[:, :1]  # (B, T, 3) subject translation since frame 0
+    l0, l1 = p0 - c[:, 0], p1 - c[:, -1]  # ends relative to the subject's centre
+    rel0, rel1 = p0 - roi0_c, p1 - roi1_c  # ends relative to the ROI centres
+
+    def positions(p):
+        pos = np.broadcast_to(p0[:, None], (b, t_n, 3)).copy()  # fixed point
+        pos = np.where(slide[:, None, None], _lerp(p0, p1, p), pos)
+        line = c + _lerp(l0, l1, p)
+        bulge_dir = (roi0_c - c[:, 0] - l0) + (roi1_c - c[:, -1] - l1)  # d0 + d1
+        line = line - (ins.alpha * aware)[:, None, None] * (p * (1 - p))[..., None] * bulge_dir[:, None]
+        pos = np.where(carried[:, None, None], line, pos)
+        if np.any(arc):
+            rho0, rho1 = np.linalg.norm(rel0, axis=-1), np.linalg.norm(rel1, axis=-1)
+            el0, el1 = np.arcsin(np.clip(rel0[:, 1] / rho0, -1, 1)), np.arcsin(np.clip(rel1[:, 1] / rho1, -1, 1))
+            az0, az1 = np.arctan2(rel0[:, 0], rel0[:, 2]), np.arctan2(rel1[:, 0], rel1[:, 2])
+            left = mt == _MT["arcLeft"]
+            right = mt == _MT["arcRight"]
+            daz = np.angle(np.exp(1j * (az1 - az0)))
+            daz = np.where(left, -np.mod(az0 - az1, 2 * np.pi), daz)
+            daz = np.where(right, np.mod(az1 - az0, 2 * np.pi), daz)
+            rho = rho0[:, None] * (rho1 / rho0)[:, None] ** p
+            el = el0[:, None] + p * (el1 - el0)[:, None]
+            az = az0[:, None] + p * daz[:, None]
+            orbit = roi_c(p) + rho[..., None] * spherical(el, az)
+            pos = np.where(arc[:, None, None], orbit, pos)
+        if ys is not None:
+            turn = yaw_matrix(ys - ys[:, :1])  # (B, T, 3, 3)
+            ride = c + np.einsum("btij,bj->bti", turn, l0)
+            pos = np.where(follow[:, None, None], ride, pos)
+        return pos
+
+    def roi_c(p):
+        off = _lerp(off0, off1, p)
+        return c + np.einsum("btij,btj->bti", srot, off)
+
+    p = _eased(ins.easing, tt)
+    pos = positions(p)
+    # maximum acceleration: blend the progress towards linear until the path's peak
+    # acceleration (relative to the subject's own translation) fits the limit
+    limited = np.isfinite(ins.max_acceleration)
+    if np.any(limited) and t_n >= 3:
+        for _ in range(2):
+            rel = pos - travel
+            acc = np.linalg.norm(rel[:, 2:] - 2 * rel[:, 1:-1] + rel[:, :-2], axis=-1) * fps**2
+            peak = acc.max(axis=1)
+            cap = ins.max_acceleration * size[:, 1]
+            lam = np.where(limited & (peak > cap), 1.0 - cap / np.maximum(peak, 1e-12), 0.0)
+            p = (1 - lam[:, None]) * p + lam[:, None] * tt[None, :]
+            pos = positions(p)
+    # ground clearance and the subject's box, every frame
+    pos[..., 1] = np.maximum(pos[..., 1], clear[:, None])
+    pos = push_out(pos, c, np.broadcast_to(box_half[:, None], (b, t_n, 3)) * 1.0001, srot)
+
+    # --- orientation and focal length -------------------------------------------------
+    target = roi_c(p)
+    ndc = _lerp(ndc0, ndc1, p)
+    focal = f0[:, None] * (f1 / f0)[:, None] ** p
+    roll = roll1[:, None] * p
+    rot = compose(pos, target, ndc, focal, roll)
+    if np.any(dz):
+        roi_s = _lerp(roi0_s, roi0_s, p)
+        sub = np.flatnonzero(dz)
+        corners = box_corners_yaw(target[sub], roi_s[sub], srot[sub])
+        fz = focal[sub]
+        dist0 = np.linalg.norm(p0[sub] - roi0_c[sub], axis=-1)
+        guess = f0[sub, None] * np.linalg.norm(pos[sub] - target[sub], axis=-1) / dist0[:, None]
+        want = SHOT_OCCUPANCY[ishot[sub]][:, None]
+        args = (pos[sub], target[sub], ndc[sub])
+
+        def size_error(fz):
+            rz = compose(*args, fz, roll[sub])
+            occ = occupancy_and_half(project(corners, pos[sub], rz, fz)[0])[0]
+            return np.log(occ / want)
+
+        # off-axis framings make the projected size non-monotonic in the focal length at
+        # wide angles: take the best of a few candidates, then two damped refinements
+        cands = guess[..., None] * DOLLY_ZOOM_SEARCH
+        errs = np.stack([size_error(cands[..., k]) for k in range(cands.shape[-1])], -1)
+        fz = np.take_along_axis(cands, np.argmin(np.abs(errs), -1)[..., None], -1)[..., 0]
+        for _ in range(2):
+            fz = np.clip(fz * np.exp(-0.7 * size_error(fz)), *FOCAL_RANGE_MM)
+        focal[sub] = fz
+        rot[sub] = compose(pos[sub], target[sub], ndc[sub], fz, roll[sub])
+    fixed = _group(mt, ("static", "truckLeft", "truckRight", "pedestalUp", "pedestalDown"))
+    rot = np.where(fixed[:, None, None, None], r0[:, None], rot)
+    focal = np.where(fixed[:, None], f0[:, None], focal)
+    keep = fixed & ins.all_frames_visibility
+    if np.any(keep):
+        sub = np.flatnonzero(keep)
+        seen, _ = project(target[sub][:, :, None], pos[sub], rot[sub], focal[sub])
+        seen = seen[:, :, 0]
+        clipped = np.clip(seen, -VISIBLE_NDC, VISIBLE_NDC)
+        off = np.any(np.abs(seen - clipped) > 1e-9, axis=-1)
+        if np.any(off):
+            fix = compose(pos[sub], target[sub], clipped, focal[sub])
+            rot[sub] = np.where(off[..., None, None], fix, rot[sub])
+    shaky = (ins.easing == V.EASINGS.index("handHeld")) & (mt != _MT["static"])
+    if np.any(shaky):
+        sub = np.flatnonzero(shaky)
+        secs = np.arange(t_n) / fps
+        phase = rng.uniform(0, 2 * np.pi, (len(sub), 5, len(HANDHELD_HZ)))
+        waves = np.sin(2 * np.pi * np.array(HANDHELD_HZ) * secs[:, None, None] + phase[:, None]).mean(-1)
+        dist = np.linalg.norm(pos[sub] - target[sub], axis=-1)
+        from lenscraft.simulate.framing import rot_x, rot_y
+
+        jit = rot_y(HANDHELD_ROT_RAD * waves[..., 0]) @ rot_x(HANDHELD_ROT_RAD * waves[..., 1])
+        rot[sub] = rot[sub] @ jit
+        pos[sub] = pos[sub] + HANDHELD_POS * dist[..., None] * waves[..., 2:5]
+        pos[sub, :, 1] = np.maximum(pos[sub, :, 1], clear[sub, None])
+    quat = matrix_to_quat(rot)
+    return CameraBatch(pos, quat, focal, SENSOR.copy())
