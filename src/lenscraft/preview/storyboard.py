@@ -344,6 +344,9 @@ def _draw_view(ax, traj: Trajectory, i: int, color) -> None:
     ax.add_collection(LineCollection(lines, colors=rgba, linewidths=0.8, zorder=2))
     if traj.subject is not None:
         _draw_subject_view(ax, traj, i, near)
+    elif abs(pos[1]) < 1e-3 * scale:
+        ax.text(0, -0.78, "camera at ground level (y = 0)", ha="center", va="center",
+                fontsize=8.5, color=COLORS["muted"], zorder=9)
     for v in (-1 / 3, 1 / 3):  # rule of thirds
         ax.axvline(v, color=COLORS["guides"], lw=0.8, alpha=0.55, ls=(0, (5, 4)), zorder=8)
         ax.axhline(v, color=COLORS["guides"], lw=0.8, alpha=0.55, ls=(0, (5, 4)), zorder=8)

@@ -80,9 +80,13 @@ def payload(traj: Trajectory) -> dict[str, Any]:
         }
         pts.append(s.center + 0.5 * s.size)
         pts.append(s.center - 0.5 * s.size)
+    depth = [G.view_depth(traj, i) for i in range(traj.n_frames)]
+    sampled = sample_frames(traj.n_frames, N_SAMPLED_PYRAMIDS)
+    for i in sampled:  # the drawn pyramids belong in the world view's first framing
+        pts.append(G.frustum_points(traj.position[i], traj.rotation[i],
+                                    traj.focal_length_mm[i], traj.sensor_mm, depth[i]))
     pts = np.concatenate(pts, 0)
     lo, hi = pts.min(0), pts.max(0)
-    depth = [G.view_depth(traj, i) for i in range(traj.n_frames)]
     radius = max(0.5 * float(np.linalg.norm(hi - lo)), G.scene_scale(traj), 1e-3)
     step = G.ground_step(traj)
     return {
@@ -94,7 +98,7 @@ def payload(traj: Trajectory) -> dict[str, Any]:
             "Camera path (no subject)" if traj.subject is None else "Camera trajectory"),
         "scd_line": shot_line(traj.shot), "facts": facts_line(traj),
         "colors": COLORS, "time_colors": hex_colors, "safe_area": SAFE_AREA,
-        "sampled_frames": sample_frames(traj.n_frames, N_SAMPLED_PYRAMIDS).tolist(),
+        "sampled_frames": sampled.tolist(),
         "frustum_depth": depth,
         "scene": {"center": ((lo + hi) / 2).tolist(), "radius": radius},
         "scale": G.scene_scale(traj), "ground_step": step, "ground_step_label": _m(step),

@@ -209,7 +209,7 @@ function main() {
   const worldCam = new THREE.PerspectiveCamera(45, 1, R * 1e-3, R * 1e4);
   worldCam.layers.enable(LAYER_WORLD);
   const c = new THREE.Vector3().fromArray(D.scene.center);
-  worldCam.position.copy(c).add(new THREE.Vector3(0.8, 1.3, 1.4).normalize().multiplyScalar(2.3 * R));
+  worldCam.position.copy(c).add(new THREE.Vector3(0.8, 1.3, 1.4).normalize().multiplyScalar(2.5 * R));
   const controls = new OrbitControls(worldCam, worldR.domElement);
   controls.target.copy(c);
   controls.update();
