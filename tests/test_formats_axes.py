@@ -120,7 +120,10 @@ def test_chan_nuke(tmp_path, case, rxyz):
 def test_chan_rotation_order_is_zxy():
     """Nuke's ZXY: R = Ry(ry) Rx(rx) Rz(rz) -- yaw, then pitch, then roll in the camera's
     own terms. A camera turned 90 deg left then tilted 30 deg down then rolled 10 deg."""
-    from lenscraft.formats.conventions import nuke_euler_deg_from_rotation, rotation_from_nuke_euler_deg
+    from lenscraft.formats.conventions import (
+        nuke_euler_deg_from_rotation,
+        rotation_from_nuke_euler_deg,
+    )
 
     def about(axis, deg):
         return Rotation.from_rotvec(np.radians(deg) * np.eye(3)[axis]).as_matrix()

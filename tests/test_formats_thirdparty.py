@@ -8,12 +8,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import THIRDPARTY
 
 from lenscraft.formats import guess_format, import_file
 from lenscraft.geometry.lens import project
 from lenscraft.geometry.rotations import quat_to_matrix, yaw_pitch_roll
-
-from conftest import THIRDPARTY
 
 ET_SHOTS = ("2011_F_EuMeT2wBo_00014_00001", "2011_KAeAqaA0Llg_00005_00001", "2011_MCkKihQrNA4_00014_00000")
 
@@ -154,8 +153,9 @@ EXPECTED = {
     "datadop/text_rgbd_case1_transforms_cleaning.json": {"truckRight"},  # "moves right while yawing left"
     "datadop/text_rgbd_case2_transforms_cleaning.json": {"dollyIn", "truckLeft"},  # "moves left and forward"
     "datadop/text_rgbd_case3_transforms_cleaning.json": {"dollyIn"},  # "steadily moves forward"
-    # E.T.: the character moves; relative to it a camera trucking right may read as an arc
-    "et/traj/2011_F_EuMeT2wBo_00014_00001.txt": {"truckRight", "dollyIn"},
+    # E.T.: with a subject, a truck that keeps it framed reads as an arc the same way; when
+    # the character moves, the camera's motion relative to it may read as an arc
+    "et/traj/2011_F_EuMeT2wBo_00014_00001.txt": {"truckRight", "arcRight", "dollyIn"},
     "et/traj/2011_KAeAqaA0Llg_00005_00001.txt": {"truckLeft", "arcLeft", "track", "follow"},
     "et/traj/2011_MCkKihQrNA4_00014_00000.txt": {"truckRight", "arcLeft", "arcRight", "track", "follow"},
 }

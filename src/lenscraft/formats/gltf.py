@@ -9,7 +9,6 @@ rotation (its heading) and scale (its size) are animated. Floats are 32-bit, as 
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np

@@ -21,8 +21,14 @@ import numpy as np
 from lenscraft.errors import InputError
 from lenscraft.formats import conventions as cv
 from lenscraft.formats._common import (
-    Scene, build_trajectory, check_fps, check_options, default_focal, lens_from_normalized,
-    read_text, warn_notes,
+    Scene,
+    build_trajectory,
+    check_fps,
+    check_options,
+    default_focal,
+    lens_from_normalized,
+    read_text,
+    warn_notes,
 )
 from lenscraft.geometry.lens import DEFAULT_SENSOR_MM, focal_from_vertical_fov
 from lenscraft.trajectory import write_text_atomic

@@ -7,7 +7,6 @@ down -Z)."""
 from __future__ import annotations
 
 import json
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -15,11 +14,23 @@ import numpy as np
 from lenscraft.errors import InputError
 from lenscraft.formats import conventions as cv
 from lenscraft.formats._common import (
-    Scene, build_trajectory, check_fps, check_options, default_focal, lens_from_normalized,
-    normalized_from_lens, num, nums, numeric_rows, natural_key, read_text, snap_fps, warn_notes,
+    Scene,
+    build_trajectory,
+    check_fps,
+    check_options,
+    default_focal,
+    lens_from_normalized,
+    natural_key,
+    normalized_from_lens,
+    num,
+    numeric_rows,
+    nums,
+    read_text,
+    snap_fps,
+    warn_notes,
 )
 from lenscraft.geometry.lens import DEFAULT_SENSOR_MM
-from lenscraft.trajectory import SubjectTrack, write_text_atomic
+from lenscraft.trajectory import SubjectTrack, Trajectory, write_text_atomic
 
 COMMON_OPTIONS = ("fps", "unit_scale", "sensor_width_mm", "focal_mm")
 
@@ -53,7 +64,7 @@ def write_re10k(scene: Scene, path: Path) -> list[Path]:
     return [write_text_atomic(path, "\n".join(lines) + "\n")]
 
 
-def read_re10k(path: Path, **opts) -> "Trajectory":
+def read_re10k(path: Path, **opts) -> Trajectory:
     """Read a RealEstate10K pose file: 19 numbers a line (with ``timestamp_us``) or 18
     (without). The first line (the clip's URL) is skipped when it is not numbers. Options:
     fps (used when lines have no timestamps; default 30), sensor_width_mm (36), unit_scale."""
@@ -108,7 +119,7 @@ def write_motionctrl(scene: Scene, path: Path) -> list[Path]:
     return [write_text_atomic(path, json.dumps([m.ravel().tolist() for m in w2c]) + "\n")]
 
 
-def read_motionctrl(path: Path, **opts) -> "Trajectory":
+def read_motionctrl(path: Path, **opts) -> Trajectory:
     """A JSON list of world-to-camera poses, each 12 floats (3x4 row-major), a 3x4 or a 4x4
     nested list. Holds no focal length or frame rate: options focal_mm (default 37.52 with a
     warning), fps (30), unit_scale."""
@@ -147,7 +158,7 @@ def write_kitti(scene: Scene, path: Path) -> list[Path]:
     return [write_text_atomic(path, "".join(nums(m) + "\n" for m in c2w))]
 
 
-def read_kitti(path: Path, **opts) -> "Trajectory":
+def read_kitti(path: Path, **opts) -> Trajectory:
     """E.T./KITTI camera-to-world lines (12 floats, OpenCV). Options: char (path of an E.T.
     character track .npy, T x 3 in the same world -> a 1.7 m human box following it),
     intrinsics (path of a .npy fx, fy, cx, cy in pixels -> focal length and sensor aspect),
@@ -259,7 +270,7 @@ def write_colmap(scene: Scene, path: Path) -> list[Path]:
             write_text_atomic(folder / "points3D.txt", pts)]
 
 
-def read_colmap(path: Path, **opts) -> "Trajectory":
+def read_colmap(path: Path, **opts) -> Trajectory:
     """A COLMAP text model: ``path`` is its folder or its images.txt (cameras.txt beside it
     gives the focal length; without it the default, with a warning). Frames are the images
     in natural order of NAME. Options: fps (default: the ``# lenscraft fps`` comment, else

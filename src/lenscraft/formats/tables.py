@@ -16,8 +16,16 @@ import numpy as np
 from lenscraft.errors import InputError
 from lenscraft.formats import conventions as cv
 from lenscraft.formats._common import (
-    Scene, build_trajectory, check_fps, check_options, default_focal, num, nums, numeric_rows,
-    parse_numbers, read_text, warn_notes,
+    Scene,
+    build_trajectory,
+    check_fps,
+    check_options,
+    default_focal,
+    num,
+    numeric_rows,
+    nums,
+    parse_numbers,
+    read_text,
 )
 from lenscraft.geometry.lens import DEFAULT_SENSOR_MM, focal_from_vertical_fov
 from lenscraft.trajectory import write_text_atomic
