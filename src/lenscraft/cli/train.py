@@ -24,12 +24,18 @@ def register(app: typer.Typer) -> None:
         weights: str = typer.Option(None, "--weights",
                                     help="Loss weights init,rel,speed,clip,cycle (default 1,8,20,50,5)."),
         accelerator: str = typer.Option("auto", "--accelerator", help="auto | cpu | cuda."),
+        lr: float = typer.Option(1e-4, "--lr", help="AdamW learning rate (paper: 1e-4)."),
+        schedule_steps: int = typer.Option(None, "--schedule-steps",
+                                           help="Steps over which teacher/mask/noise schedules run (default: max steps)."),
+        val_every: int = typer.Option(200, "--val-every", help="Optimizer steps between validations."),
+        seed: int = typer.Option(0, "--seed", help="Seed of the data draw and the initialization."),
     ) -> None:
         """Train the network; writes OUT/model.safetensors (resumes from OUT/checkpoints/last.ckpt)."""
         from lenscraft.errors import InputError
         from lenscraft.train.run import run
 
-        extra = {"precision": precision, "teacher_forcing": not no_teacher}
+        extra = {"precision": precision, "teacher_forcing": not no_teacher, "lr": lr,
+                 "schedule_steps": schedule_steps, "val_every": val_every, "seed": seed}
         if weights:
             try:
                 w = [float(x) for x in weights.split(",")]

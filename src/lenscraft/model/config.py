@@ -44,10 +44,10 @@ class ModelConfig:
 
     name: str = "small"
     d_model: int = 128
-    n_enc_layers: int = 3
-    n_dec_layers: int = 3
+    n_enc_layers: int = 2
+    n_dec_layers: int = 2
     n_heads: int = 4
-    d_mlp: int = 512
+    d_mlp: int = 256
     dropout: float = 0.0
     max_frames: int = 64
     text_dim: int = 384

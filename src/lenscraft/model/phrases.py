@@ -62,10 +62,11 @@ class PhraseTable:
         """codes (B, F) long, -1 = missing -> (embeddings (B, F, E), present (B, F) bool).
         Missing fields get the field's mean embedding."""
         codes = codes.long()
+        f = codes.shape[1]
         present = codes >= 0
-        if torch.any(codes >= torch.from_numpy(self.sizes).to(codes.device)):
+        if torch.any(codes >= torch.from_numpy(self.sizes[:f]).to(codes.device)):
             raise InputError("phrase table: a field code is beyond its vocabulary")
-        flat_idx = torch.from_numpy(self.offsets).to(codes.device) + codes.clamp(min=0)
+        flat_idx = torch.from_numpy(self.offsets[:f]).to(codes.device) + codes.clamp(min=0)
         emb = self.flat.to(codes.device)[flat_idx]
         emb = torch.where(present[..., None], emb, self.mean.to(codes.device)[: codes.shape[1]])
         return emb, present

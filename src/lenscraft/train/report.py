@@ -1,0 +1,192 @@
+"""Measurements of a trained model for docs/results.md, each a function and a subcommand:
+
+    python -m lenscraft.train.report adherence [--weights W] [--n 1000]
+    python -m lenscraft.train.report keyframes [--weights W] [--n 500]
+    python -m lenscraft.train.report source    [--weights W] [--n 500]
+    python -m lenscraft.train.report ablation  [--steps 300] [--n-train 10000]
+
+Test shots are drawn by the dataset sampler and the simulator with seed 2 (training used
+seeds 0 and 1: independent draws). Adherence is read by the inspector (interface (I),
+``lenscraft.evaluate.adherence``) against the fields the description asked for, for the
+model and for the simulator itself on the same requests.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+
+import numpy as np
+
+from lenscraft.model.config import HIGH_FIELD_KEYS
+from lenscraft.model.keyframes import project
+from lenscraft.model.pipeline import load_model, sample
+from lenscraft.train.data import asked_codes, rows_from_simulator
+
+TEST_SEED = 2
+REPORT_FIELDS = ("initial.shot_size", "initial.camera_angle", "initial.subject_view",
+                 "initial.subject_framing", "movement.type", "movement.speed")
+
+
+def _subject(rows: dict) -> dict:
+    return {"center": rows["subject.center"], "yaw": rows["subject.yaw"], "size": rows["subject.size"],
+            "abox_offset": rows["subject.abox_offset"], "abox_size": rows["subject.abox_size"]}
+
+
+def _camera(rows: dict) -> dict:
+    return {"position": rows["camera.position"], "rotation": rows["camera.rotation"],
+            "focal_length_mm": rows["camera.focal_length_mm"]}
+
+
+def _shots(camera: dict, rows: dict):
+    from lenscraft.evaluate.features import ShotArrays
+
+    return ShotArrays(camera["position"], camera["rotation"], camera["focal_length_mm"], rows["subject.center"],
+                      rows["subject.size"], rows["subject.yaw"], rows["subject.abox_offset"],
+                      rows["subject.abox_size"], check=False)
+
+
+def _read(camera: dict, rows: dict, codes: dict) -> dict:
+    from lenscraft.evaluate.adherence import field_adherence, read_shots
+
+    return field_adherence(read_shots(_shots(camera, rows)), codes)
+
+
+def adherence(weights=None, n: int = 1000) -> dict:
+    """Per-field share of asked fields the inspector reads back, model vs simulator."""
+    model = load_model(weights)
+    rows = rows_from_simulator(n, TEST_SEED)
+    asked = asked_codes(rows)
+    t0 = time.perf_counter()
+    out = sample(model, asked, _subject(rows))
+    seconds = time.perf_counter() - t0
+    codes = {k: asked[:, i] for i, k in enumerate(HIGH_FIELD_KEYS)}
+    m, s = _read(out, rows, codes), _read(_camera(rows), rows, codes)
+    return {"n": n, "generate_seconds": round(seconds, 2),
+            "fields": {k: {"model": round(m[k], 3), "simulator": round(s[k], 3)} for k in REPORT_FIELDS}}
+
+
+def _pose_errors(pred: dict, gt: dict, rows: dict, mask: np.ndarray) -> dict:
+    """Mean position error / camera-subject distance and rotation error (deg) where mask (B, T)."""
+    from lenscraft.geometry.rotations import rotation_angle_between
+
+    dist = np.linalg.norm(gt["position"] - rows["subject.center"], axis=-1)
+    dpos = np.linalg.norm(pred["position"] - gt["position"], axis=-1) / np.maximum(dist, 1e-9)
+    ang = np.degrees(rotation_angle_between(pred["rotation"], gt["rotation"]))
+    return {"position_rel": float(dpos[mask].mean()), "rotation_deg": float(ang[mask].mean())}
+
+
+def keyframes(weights=None, n: int = 500, seed: int = 0) -> dict:
+    """1-10 random full-pose keyframes from the simulator's shot, with the asked prompt:
+    error at the keyframes of the network alone and after the keyframe projection."""
+    model = load_model(weights)
+    rows = rows_from_simulator(n, TEST_SEED)
+    gt = _camera(rows)
+    b, t = gt["position"].shape[:2]
+    g = np.random.default_rng(seed)
+    vis = np.zeros((b, t), bool)
+    for i in range(b):
+        vis[i, g.choice(t, size=g.integers(1, 11), replace=False)] = True
+    asked = asked_codes(rows)
+    raw = sample(model, asked, _subject(rows), gt, vis)
+    proj = {k: v.copy() for k, v in raw.items()}
+    for i in range(b):
+        kfs = [{"frame": int(f), "position": gt["position"][i, f], "rotation": gt["rotation"][i, f],
+                "focal_length_mm": float(gt["focal_length_mm"][i, f])} for f in np.flatnonzero(vis[i])]
+        proj["position"][i], proj["rotation"][i], proj["focal_length_mm"][i] = project(
+            raw["position"][i], raw["rotation"][i], raw["focal_length_mm"][i], kfs)
+    return {"n": n, "network_at_keyframes": _pose_errors(raw, gt, rows, vis),
+            "projected_at_keyframes": _pose_errors(proj, gt, rows, vis),
+            "projected_other_frames": _pose_errors(proj, gt, rows, ~vis)}
+
+
+def source(weights=None, n: int = 500) -> dict:
+    """Source trajectory: reconstruction without a prompt, and which attributes follow which
+    input when the prompt of shot B is given with the source of shot A."""
+    model = load_model(weights)
+    rows = rows_from_simulator(n, TEST_SEED)
+    gt, sub = _camera(rows), _subject(rows)
+    vis = np.ones(gt["position"].shape[:2], bool)
+    none = np.full((n, len(HIGH_FIELD_KEYS)), -1)
+    rec = sample(model, none, sub, gt, vis)
+    asked = asked_codes(rows)
+    perm = np.roll(np.arange(n), 1)  # prompt of shot B = the previous shot's request
+    mixed = sample(model, asked[perm], sub, gt, vis)
+    resolved = np.stack([rows[f"resolved.{k}"] for k in HIGH_FIELD_KEYS], 1)
+    follow_prompt = _read(mixed, rows, {k: asked[perm][:, i] for i, k in enumerate(HIGH_FIELD_KEYS)})
+    follow_source = _read(mixed, rows, {k: resolved[:, i] for i, k in enumerate(HIGH_FIELD_KEYS)})
+    return {"n": n, "reconstruction": _pose_errors(rec, gt, rows, vis),
+            "reconstruction_fields": {k: round(v, 3) for k, v in _read(
+                rec, rows, {k: resolved[:, i] for i, k in enumerate(HIGH_FIELD_KEYS)}).items() if k in REPORT_FIELDS},
+            "prompt_plus_source": {k: {"follows_prompt": round(follow_prompt[k], 3),
+                                       "follows_source": round(follow_source[k], 3)} for k in REPORT_FIELDS}}
+
+
+ABLATIONS = {
+    "full": {},
+    "no_clip": {"gamma": 0.0},
+    "no_init": {"w_init": 0.0},
+    "no_rel": {"alpha": 0.0},
+    "no_speed": {"beta": 0.0},
+    "no_cycle": {"lam": 0.0},
+    "no_teacher": {"teacher_forcing": False},
+    "world_frame": {"frame": "world"},
+    "euler": {"rotation": "euler"},
+}
+
+
+def ablation(steps: int = 300, n_train: int = 10_000, n_test: int = 300, out: str = "runs/ablation",
+             only: list[str] | None = None, lr: float = 5e-4, batch_size: int = 64) -> dict:
+    """Train the ``small`` config once per variant (same data, seed, steps) and read
+    prompt-only adherence on test shots."""
+    from pathlib import Path
+
+    from lenscraft.model.config import preset
+    from lenscraft.train.config import TrainConfig
+    from lenscraft.train.fit import fit, phrase_table
+    from lenscraft.train.run import low_level_fields
+
+    low = low_level_fields()
+    phrases = phrase_table(low)
+    train_rows, val_rows = rows_from_simulator(n_train, 0), rows_from_simulator(1000, 1)
+    results = {}
+    for name, change in ABLATIONS.items():
+        if only and name not in only:
+            continue
+        rep = {k: change.pop(k) for k in ("frame", "rotation") if k in change}
+        mcfg = preset("small", low_fields=tuple(low), **rep)
+        tcfg = TrainConfig(max_steps=steps, val_every=max(steps // 2, 1), lr=lr, batch_size=batch_size, **change)
+        change.update(rep)
+        res = fit(train_rows, val_rows, mcfg, tcfg, phrases, Path(out) / name, accelerator="cpu",
+                  progress=False, resume=False, info={"ablation": name})
+        a = adherence(res.weights, n_test)["fields"]
+        results[name] = {"val_loss": res.best_val_loss, **{k: v["model"] for k, v in a.items()}}
+        Path(out).mkdir(parents=True, exist_ok=True)
+        (Path(out) / "ablation.json").write_text(json.dumps(results, indent=1))
+    return results
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m lenscraft.train.report")
+    p.add_argument("what", choices=["adherence", "keyframes", "source", "ablation"])
+    p.add_argument("--weights", default=None)
+    p.add_argument("--n", type=int, default=None)
+    p.add_argument("--steps", type=int, default=300)
+    p.add_argument("--n-train", type=int, default=10_000)
+    p.add_argument("--only", nargs="*", default=None)
+    p.add_argument("--batch-size", type=int, default=64)
+    a = p.parse_args(argv)
+    if a.what == "ablation":
+        res = ablation(a.steps, a.n_train, a.n or 300, only=a.only, batch_size=a.batch_size)
+    else:
+        fn = {"adherence": adherence, "keyframes": keyframes, "source": source}[a.what]
+        res = fn(a.weights, a.n or (1000 if a.what == "adherence" else 500))
+    json.dump(res, sys.stdout, indent=1)
+    sys.stdout.write("\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
