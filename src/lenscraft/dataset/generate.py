@@ -143,8 +143,9 @@ def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], 
     resolved = draw.compiled.resolved_codes
     for key in FIELD_KEYS:
         cols[f"resolved.{key}"] = np.asarray(resolved[key], np.int64)
-    for name, col in instr.items():
-        cols[f"instruction.{name}"] = np.asarray(col)
+    for name, col in instr.items():  # the resolved high-level codes are already above
+        if name not in resolved:
+            cols[f"instruction.{name}"] = np.asarray(col)
     cols["caption"] = high_level_captions(draw.codes, r_text)
     cols["caption_low"] = low_level_captions(instr)
     arrays = {

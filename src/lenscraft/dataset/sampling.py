@@ -15,10 +15,12 @@ The balance (paper appendix "Dataset Generation"; issue 3):
   per-movement probability solved so that the *overall* rate is 50% while the movement
   marginal stays uniform. (Redrawing a follow-of-a-static-subject would otherwise leave
   ``follow`` at half the count of the other types, or move the overall rate to 54%.)
-- **the other high-level fields** are uniform over their values when specified; each is
-  left unspecified at :data:`UNSPECIFIED_RATE` so that the model learns "not specified".
-  Final fields are mostly unspecified: the compiler then derives the end from the
-  movement (dollyIn one size tighter, ...).
+- **the other high-level fields** are uniform: every initial field and the speed get a
+  uniform value for the compiler, and the *asked* description (the caption, the SCD
+  columns) hides each at :data:`UNSPECIFIED_RATE`, so that the model learns "not
+  specified" = any value. Final fields are mostly left to the compiler, which derives
+  the end from the movement (dollyIn one size tighter, ...); a specified one is the
+  implied end or a uniform value (see :func:`_draw_description`).
 - **rejections**: rows the compiler cannot film are redrawn (every field except the
   movement type and the subject flag, so that both marginals stay as designed) and each
   rejection is counted under its reason (``simulate.REJECT_REASONS``).
@@ -62,11 +64,14 @@ UNSPECIFIED_RATE: dict[str, float] = {
 }
 assert tuple(UNSPECIFIED_RATE) == FIELD_KEYS
 
+#: Share of specified final fields that state the end the movement implies (the rest are
+#: uniform draws, rejected where they contradict the movement).
+FINAL_IMPLIED_SHARE = 0.5
 #: Overall share of shots with a moving subject.
 MOVING_SHARE = 0.5
-#: Rounds of redrawing a rejected row before its final fields are cleared (then its
-#: movement is redrawn as a last resort; both counted in the rejections).
-MAX_REDRAWS = 24
+#: Rounds of redrawing a rejected row; after them its fields other than the movement are
+#: left unspecified (counted as ``gave_up_fields``), which the compiler can always film.
+MAX_REDRAWS = 16
 
 CLASS_NAMES: tuple[str, ...] = tuple(SUBJECT_CLASSES)
 DYNAMIC_CLASSES: np.ndarray = np.array(
@@ -77,15 +82,12 @@ MOVING_MOTIONS: np.ndarray = np.array(
     [i for i, m in enumerate(V.SUBJECT_MOTIONS) if m != "static"], dtype=np.int64
 )
 
-_PROBE_ROWS = 48
-_PROBE_SEED = 20_231_214
-
-
 def sampler_config() -> dict[str, Any]:
     """Everything the sampler's output depends on besides the seed (saved in the manifest)."""
     return {
         "unspecified_rate": dict(UNSPECIFIED_RATE),
         "moving_share": MOVING_SHARE,
+        "final_implied_share": FINAL_IMPLIED_SHARE,
         "max_redraws": MAX_REDRAWS,
         "vocabulary_hash": V.vocabulary_hash(),
     }
@@ -117,29 +119,23 @@ def stratified(n: int, k: int, rng: np.random.Generator) -> np.ndarray:
 def moving_probability(compile_codes=None) -> np.ndarray:
     """P(subject moves | movement type) for each of ``MOVEMENT_TYPES``, shape (M,).
 
-    Probes the compiler with a fixed seed: a (movement, moving) pair is feasible when any
-    of ``_PROBE_ROWS`` random descriptions with it is valid. Pairs feasible only with a
-    moving (static) subject get 1 (0); the rest share one probability chosen so that the
-    overall moving share is ``MOVING_SHARE`` under a uniform movement marginal.
-    Deterministic: every worker computes the same table.
+    Asks the compiler whether each movement, with every other field left to it, can be
+    filmed with a static and with a moving subject. Pairs feasible only with a moving
+    (static) subject get 1 (0); the rest share one probability chosen so that the overall
+    moving share is ``MOVING_SHARE`` under a uniform movement marginal. Deterministic:
+    every worker computes the same table.
     """
     if compile_codes is None:
         from lenscraft.simulate import compile_codes
     n_move = len(V.MOVEMENT_TYPES)
-    rng = np.random.default_rng(_PROBE_SEED)
-    rows = n_move * 2 * _PROBE_ROWS
-    codes = draw_fields(rows, rng)
-    movement = np.repeat(np.arange(n_move), 2 * _PROBE_ROWS)
-    moving = np.tile(np.repeat([False, True], _PROBE_ROWS), n_move)
-    codes[MOVEMENT_KEY] = movement
-    for key in FIELD_KEYS:  # final fields unspecified: probe what the movement allows
-        if key.startswith("final."):
-            codes[key][:] = -1
-    valid = np.asarray(compile_codes(codes, moving, rng).valid, bool)
-    ok = valid.reshape(n_move, 2, _PROBE_ROWS).any(axis=2)  # (M, [static, moving])
+    codes = {k: np.full(2 * n_move, -1, np.int64) for k in FIELD_KEYS}
+    codes[MOVEMENT_KEY] = np.repeat(np.arange(n_move), 2)
+    moving = np.tile([False, True], n_move)
+    valid = np.asarray(compile_codes(codes, moving, None).valid, bool)
+    ok = valid.reshape(n_move, 2)  # (M, [static, moving])
     if not ok.any(axis=1).all():
         bad = [V.MOVEMENT_TYPES[i] for i in np.flatnonzero(~ok.any(axis=1))]
-        raise LensCraftError(f"the compiler rejects every probe of movement(s) {bad}")
+        raise LensCraftError(f"the compiler cannot film movement(s) {bad} with any subject")
     only_moving = ok[:, 1] & ~ok[:, 0]
     both = ok[:, 0] & ok[:, 1]
     p = only_moving.astype(float)
@@ -172,6 +168,34 @@ def draw_subjects(moving: np.ndarray, rng: np.random.Generator) -> tuple[np.ndar
     return class_index, motion_index
 
 
+def _draw_description(movement, moving, rng, compile_codes) -> tuple[dict, dict]:
+    """(asked codes, codes given to the compiler) for rows of a given movement (B,) and
+    subject flag (B,).
+
+    Initial fields and speed always get a uniform value for the compiler; the *asked*
+    description hides it at ``UNSPECIFIED_RATE`` (the caption leaves it out), so "not
+    specified" in the data means "any value", and what the shots really are stays uniform
+    instead of piling up on the compiler's defaults. A final field is either left to the
+    compiler (it derives the end from the movement) or specified: with probability
+    ``FINAL_IMPLIED_SHARE`` as the end the compiler implies (dollyIn: one size tighter),
+    else as a uniform value (rejected where it contradicts the movement, then redrawn);
+    without the implied share the rejections would leave almost no final field specified.
+    """
+    b = len(movement)
+    full = {k: rng.integers(0, len(FIELD_VALUES[k]), size=b).astype(np.int64) for k in FIELD_KEYS}
+    hidden = {k: rng.random(b) < UNSPECIFIED_RATE[k] for k in FIELD_KEYS}
+    full[MOVEMENT_KEY] = np.asarray(movement, np.int64)
+    given = {k: (np.where(hidden[k], -1, v) if k.startswith("final.") else v) for k, v in full.items()}
+    start = {k: (np.full(b, -1, np.int64) if k.startswith("final.") else v) for k, v in given.items()}
+    implied = compile_codes(start, moving, rng).resolved_codes
+    for k in FIELD_KEYS:
+        if k.startswith("final."):
+            use = (given[k] >= 0) & (rng.random(b) < FINAL_IMPLIED_SHARE)
+            given[k] = np.where(use, np.asarray(implied[k], np.int64), given[k])
+    asked = {k: np.where(hidden[k], -1, v) for k, v in given.items()}
+    return asked, given
+
+
 def sample_shots(n: int, rng: np.random.Generator, compile_codes=None, reasons=None) -> Draw:
     """Draw ``n`` balanced, filmable shots and compile them.
 
@@ -187,13 +211,12 @@ def sample_shots(n: int, rng: np.random.Generator, compile_codes=None, reasons=N
     p_moving = moving_probability(compile_codes)
     movement = stratified(n, len(V.MOVEMENT_TYPES), rng)
     moving = rng.random(n) < p_moving[movement]
-    codes = draw_fields(n, rng)
-    codes[MOVEMENT_KEY] = movement
+    codes, given = _draw_description(movement, moving, rng, compile_codes)
     rejections: dict[str, int] = {}
     parts: list[tuple[np.ndarray, Any]] = []
     todo = np.arange(n)
-    for round_ in range(MAX_REDRAWS + 2):
-        sub = {k: v[todo] for k, v in codes.items()}
+    for round_ in range(MAX_REDRAWS + 2):  # the last round only checks the last resort
+        sub = {k: v[todo] for k, v in given.items()}
         compiled = compile_codes(sub, moving[todo], rng)
         valid = np.asarray(compiled.valid, bool)
         if valid.any():
@@ -205,16 +228,18 @@ def sample_shots(n: int, rng: np.random.Generator, compile_codes=None, reasons=N
         for r, c in zip(*np.unique(why, return_counts=True)):
             name = reasons[int(r)] if 0 <= int(r) < len(reasons) else f"reason{int(r)}"
             rejections[name] = rejections.get(name, 0) + int(c)
-        redraw = draw_fields(len(bad), rng, keys=[k for k in FIELD_KEYS if k != MOVEMENT_KEY])
-        if round_ >= MAX_REDRAWS:  # last resorts: no final fields, then a new movement
-            for k in FIELD_KEYS:
-                if k.startswith("final."):
-                    redraw[k][:] = -1
-            rejections["redrawn_without_final"] = rejections.get("redrawn_without_final", 0) + len(bad)
-        if round_ == MAX_REDRAWS + 1:
+        if round_ > MAX_REDRAWS:
             raise LensCraftError(f"{len(bad)} shots could not be made filmable after {round_} redraws")
-        for k, v in redraw.items():
-            codes[k][bad] = v
+        asked, redrawn = _draw_description(codes[MOVEMENT_KEY][bad], moving[bad], rng, compile_codes)
+        if round_ == MAX_REDRAWS:  # last resort: leave every other field to the compiler,
+            for k in FIELD_KEYS:  # which moving_probability checked can be filmed
+                if k != MOVEMENT_KEY:
+                    asked[k][:] = -1
+                    redrawn[k][:] = -1
+            rejections["gave_up_fields"] = rejections.get("gave_up_fields", 0) + len(bad)
+        for k in FIELD_KEYS:
+            codes[k][bad] = asked[k]
+            given[k][bad] = redrawn[k]
         todo = bad
     order = np.concatenate([idx for idx, _ in parts])
     merged = concat([c for _, c in parts], [len(idx) for idx, _ in parts])

@@ -60,7 +60,8 @@ def write_histograms(stats: dict[str, Any], out_dir: str | Path) -> list[Path]:
         for ax in list(axes.flat)[len(cols):]:
             ax.axis("off")
         fig.suptitle(f"{name.replace('_', ' ')} — {stats['rows']:,} shots", fontsize=11)
-        fig.tight_layout()
+        fig.subplots_adjust(left=0.05, right=0.98, top=1 - 0.35 / nrow, bottom=1.3 / (2.8 * nrow),
+                            hspace=1.5, wspace=0.12)
         written.append(_save(fig, out_dir / f"{name}.png", write_text_atomic))
         plt.close(fig)
     if stats["rejections"]:
@@ -68,7 +69,7 @@ def write_histograms(stats: dict[str, Any], out_dir: str | Path) -> list[Path]:
         names = list(stats["rejections"])
         ax.barh(names, [stats["rejections"][n] for n in names], color="#b5574a")
         ax.set_title("rejections (redrawn rows) by reason", fontsize=10)
-        fig.tight_layout()
+        fig.subplots_adjust(left=0.4, right=0.97)
         written.append(_save(fig, out_dir / "rejections.png", write_text_atomic))
         plt.close(fig)
     return written

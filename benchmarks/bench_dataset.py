@@ -1,0 +1,139 @@
+"""Benchmark of ``lenscraft dataset generate``: wall time and peak memory of the whole
+process tree (the CLI process and its workers), at 1 and 2 workers.
+
+Each configuration runs the real command in a fresh subprocess into a fresh folder; the
+wall time includes interpreter start-up, every shard written and the manifest. Memory is
+sampled every 0.1 s from /proc over the process and all its descendants: the sum of RSS
+(an over-estimate: shared pages count once per process) and the sum of PSS (shared pages
+split between the processes sharing them). Linux only (/proc).
+
+    python benchmarks/bench_dataset.py --samples 100000 --workers 1 2
+
+Targets (issue 3): 100,000 shots of 30 frames in <= 60 s wall, peak memory <= 2 GB.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+
+def _children(pid: int, table: dict[int, int]) -> list[int]:
+    out, stack = [], [pid]
+    while stack:
+        p = stack.pop()
+        out.append(p)
+        stack.extend(c for c, parent in table.items() if parent == p)
+    return out
+
+
+def _ppid_table() -> dict[int, int]:
+    table = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as fh:
+                    stat = fh.read()
+                table[int(entry)] = int(stat.rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                pass
+    return table
+
+
+def _kib(path: str, key: str) -> int:
+    try:
+        with open(path) as fh:
+            for line in fh:
+                if line.startswith(key):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return 0
+
+
+class TreeMemory(threading.Thread):
+    """Samples the memory of a process tree until stopped; keeps the peaks (bytes)."""
+
+    def __init__(self, pid: int, every_s: float = 0.1):
+        super().__init__(daemon=True)
+        self.pid, self.every_s = pid, every_s
+        self.peak_rss = self.peak_pss = 0
+        self.max_processes = 0
+        self._halt = threading.Event()
+
+    def run(self) -> None:
+        while not self._halt.is_set():
+            pids = _children(self.pid, _ppid_table())
+            rss = sum(_kib(f"/proc/{p}/status", "VmRSS:") for p in pids) * 1024
+            pss = sum(_kib(f"/proc/{p}/smaps_rollup", "Pss:") for p in pids) * 1024
+            self.peak_rss, self.peak_pss = max(self.peak_rss, rss), max(self.peak_pss, pss)
+            self.max_processes = max(self.max_processes, len(pids))
+            self._halt.wait(self.every_s)
+
+    def stop(self) -> None:
+        self._halt.set()
+        self.join()
+
+
+def run_once(samples: int, workers: int, frames: int, shard_size: int, seed: int, engine: str) -> dict:
+    out = Path(tempfile.mkdtemp(prefix="bench-dataset-"))
+    cmd = [sys.executable, "-m", "lenscraft", "dataset", "generate", "--samples", str(samples),
+           "--frames", str(frames), "--workers", str(workers), "--shard-size", str(shard_size),
+           "--seed", str(seed), "--engine", engine, "--out", str(out / "data")]
+    load_before = os.getloadavg()
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    mem = TreeMemory(proc.pid)
+    mem.start()
+    stdout, stderr = proc.communicate()
+    wall = time.perf_counter() - t0
+    mem.stop()
+    if proc.returncode != 0:
+        raise SystemExit(f"generate failed ({proc.returncode}): {stderr.strip()}")
+    manifest = json.loads((out / "data" / "manifest.json").read_text())
+    size = sum(p.stat().st_size for p in (out / "data").glob("shard-*.parquet"))
+    shards = {k: v["sha256"] for k, v in manifest["shards"].items()}
+    shutil.rmtree(out)
+    return {
+        "samples": samples, "frames": frames, "workers": workers, "engine": engine,
+        "wall_s": round(wall, 2), "shots_per_s": round(samples / wall, 1),
+        "generate_s": manifest["last_run"]["seconds"],
+        "peak_rss_sum_mb": round(mem.peak_rss / 2**20, 1),
+        "peak_pss_sum_mb": round(mem.peak_pss / 2**20, 1),
+        "processes": mem.max_processes, "dataset_mb": round(size / 2**20, 1),
+        "load_avg_before": [round(x, 2) for x in load_before],
+        "load_avg_after": [round(x, 2) for x in os.getloadavg()],
+        "shard_sha256": shards,
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--samples", type=int, default=100_000)
+    ap.add_argument("--frames", type=int, default=30)
+    ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--shard-size", type=int, default=2000)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--engine", default="local")
+    args = ap.parse_args()
+    results = []
+    for w in args.workers:
+        r = run_once(args.samples, w, args.frames, args.shard_size, args.seed, args.engine)
+        results.append(r)
+        print(json.dumps({k: v for k, v in r.items() if k != "shard_sha256"}), flush=True)
+    if len(results) > 1:
+        same = all(r["shard_sha256"] == results[0]["shard_sha256"] for r in results)
+        print(json.dumps({"same_bytes_across_workers": same}))
+    print(f"cpus: {os.cpu_count()}")
+
+
+if __name__ == "__main__":
+    main()
