@@ -148,3 +148,29 @@ def test_resampling_keeps_duration(fmt):
             assert back.fps == pytest.approx(10.0)
             assert abs(back.duration - traj.duration) <= 0.5 / 10.0 + 1e-9
         assert_same_poses(traj.position[:1], traj.rotation[:1], Trajectory(back.position[:1], back.rotation[:1], 35.0), 1e-6)
+
+
+def measure(n: int = 200) -> dict[str, dict[str, float]]:
+    """Largest round-trip errors per format over ``n`` random trajectories (docs/formats.md)."""
+    out = {}
+    for fmt, (_, _, holds) in sorted(CASES.items()):
+        worst = {"position_rel": 0.0, "rotation": 0.0, "focal_rel": 0.0}
+        for seed in range(n):
+            traj = random_trajectory(seed, common_fps=fmt == "re10k")
+            back = roundtrip(traj, fmt)
+            if "relative" in holds:
+                ref = prepare(traj, relative=True)
+                pos, rm = ref.position, ref.world_from_camera
+            else:
+                pos, rm = traj.position, rot(traj.rotation)
+            worst["position_rel"] = max(worst["position_rel"], float(np.abs(back.position - pos).max() / max(1.0, np.abs(pos).max())))
+            worst["rotation"] = max(worst["rotation"], float(np.abs(rot(back.rotation) - rm).max()))
+            if holds & {"lens", "focal", "focal_with_sensor"}:
+                worst["focal_rel"] = max(worst["focal_rel"], float(np.abs(back.focal_length_mm / traj.focal_length_mm - 1).max()))
+        out[fmt] = worst
+    return out
+
+
+if __name__ == "__main__":  # python tests/test_formats_roundtrip.py
+    for fmt, worst in measure().items():
+        print(f"{fmt:11s} " + "  ".join(f"{k} {v:.1e}" for k, v in worst.items()))
