@@ -232,3 +232,20 @@ def test_blender_script_runs_in_bpy(tmp_path):
         np.testing.assert_allclose(np.linalg.norm(b[:3, :3], axis=0), traj.subject.size[i][[0, 2, 1]], rtol=1e-5)
     mid = ZUP_FROM_WORLD.T @ np.array(out["half"])
     np.testing.assert_allclose(mid, traj.position[:2].mean(0), atol=1e-4)
+
+
+def test_glb_of_an_imported_et_shot_passes_validator(thirdparty, tmp_path):
+    """Real data through the whole path: E.T. KITTI + character -> Trajectory -> .glb."""
+    import warnings
+
+    from lenscraft.formats import import_file
+
+    name = "2011_MCkKihQrNA4_00014_00000"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = import_file(thirdparty / "et" / "traj" / f"{name}.txt", "kitti",
+                           char=thirdparty / "et" / "char" / f"{name}.npy",
+                           intrinsics=thirdparty / "et" / "intrinsics" / f"{name}.npy")
+    export(traj, "gltf", tmp_path / "et.glb")
+    issues = validate_gltf(tmp_path / "et.glb")["issues"]
+    assert issues["numErrors"] == 0 and issues["numWarnings"] == 0, issues["messages"]
