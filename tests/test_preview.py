@@ -8,8 +8,8 @@ from PIL import Image
 from lenscraft.errors import InputError
 from lenscraft.geometry.lens import project
 from lenscraft.geometry.rotations import look_at_quat
-from lenscraft.preview import render_storyboard, sample_frames
 from lenscraft.preview import geometry as G
+from lenscraft.preview import render_storyboard, sample_frames
 from lenscraft.preview.demo import demo_trajectory
 from lenscraft.trajectory import SubjectTrack, Trajectory
 
@@ -27,7 +27,7 @@ def test_storyboard_written_sized_and_not_blank(tmp_path, subject):
     size, px = _pixels(out)
     assert size == (1600, 900)
     assert px.std() > 20  # drawn on, not a flat page
-    assert len(np.unique(px.reshape(-1, 3), axis=0)) > 200  # many colours: views, ramp
+    assert _n_colors(px) > 200  # many colours: views, ramp
     assert [p.name for p in tmp_path.iterdir()] == ["preview.png"]  # no temp left
 
 
@@ -143,3 +143,29 @@ def test_near_clipping_keeps_the_part_in_front(rng):
     t = (0.1 - dep[0]) / (dep[1] - dep[0])
     expect, _ = project((a + t * (b - a))[None], pos, rot, 35.0)
     np.testing.assert_allclose(out[0, 1], expect[0], atol=1e-9)
+
+
+@pytest.mark.parametrize("shot", [["not", "a", "dict"], {"initial": {"shot_size": "bogus"}},
+                                  {"movement": "dollyIn"}, {}])
+def test_odd_shots_still_draw(tmp_path, shot):
+    """Imported files may carry a shot that is not an SCD: the storyboard still draws."""
+    traj = demo_trajectory(6)
+    traj.shot = shot
+    assert _pixels(render_storyboard(traj, tmp_path / "p.png"))[1].std() > 20
+
+
+def test_caption_and_facts():
+    from lenscraft.preview.describe import facts_line, shot_caption, shot_line
+
+    traj = demo_trajectory(6)
+    assert shot_caption(traj.shot).startswith("The shot opens in a full shot, at eye level")
+    assert shot_line(traj.shot) == ("initial: eye, fullShot, right, center | arcRight, "
+                                    "smoothStartStop | final: mediumShot, front")
+    assert "6 frames @ 24 fps" in facts_line(traj) and "human 50 cm x 1.75 m x 30 cm" in facts_line(traj)
+    assert "no subject" in facts_line(demo_trajectory(6, subject=False))
+
+
+def _n_colors(px):
+    """Number of distinct RGB colours of an image (H, W, 3)."""
+    rgb = px.astype(np.int64).reshape(-1, 3)
+    return len(np.unique(rgb[:, 0] << 16 | rgb[:, 1] << 8 | rgb[:, 2]))

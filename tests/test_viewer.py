@@ -18,7 +18,7 @@ NASTY = '</script><script>window.pwned=1</script><!-- & \u2028 \u2029 "quote" \\
 
 
 def _data(page: str) -> dict:
-    m = re.search(r'<script type="application/json" id="lenscraft-data">(.*?)</script>', page, re.S)
+    m = re.search(r'<script type="application/json" id="lenscraft-data">(.*?)</script>', page, re.DOTALL)
     assert m, "no data element"
     return json.loads(m.group(1))
 
@@ -39,7 +39,7 @@ def test_page_is_self_contained():
     page = build_page(demo_trajectory(8))
     assert not re.search(r"<script[^>]+\bsrc=", page)
     assert "<link" not in page
-    imports = json.loads(re.search(r'<script type="importmap">(.*?)</script>', page, re.S)
+    imports = json.loads(re.search(r'<script type="importmap">(.*?)</script>', page, re.DOTALL)
                          .group(1))["imports"]
     assert set(imports) == {"three", "three/core", "three/addons/controls/OrbitControls.js"}
     assert all(u.startswith("data:text/javascript;base64,") for u in imports.values())
@@ -49,7 +49,7 @@ def test_page_is_self_contained():
     sources = [base64.b64decode(u.split(",", 1)[1]).decode() for u in imports.values()]
     app = page[page.rindex('<script type="module">'):]
     for src in sources + [app]:
-        for spec in re.findall(r"^\s*(?:import|export)\b[^;]*?from\s+'([^']+)'", src, re.M):
+        for spec in re.findall(r"^\s*(?:import|export)\b[^;]*?from\s+'([^']+)'", src, re.MULTILINE):
             assert spec in imports, spec
     assert three_manifest()["version"] == "0.187.0"
 
@@ -83,7 +83,7 @@ def test_hostile_text_is_escaped(rng):
     d = _data(page)
     assert d["subject"]["class"] == NASTY and d["shot"]["note"] == NASTY  # intact
     assert d["title"] == "Camera trajectory"  # a shot that does not parse gets no caption
-    title = re.search(r"<title>(.*?)</title>", page, re.S).group(1)
+    title = re.search(r"<title>(.*?)</title>", page, re.DOTALL).group(1)
     assert "<" not in title
 
 

@@ -16,7 +16,7 @@ if find_chromium() is None:
     pytest.skip("no system Chromium (apt-get install chromium); .ci/run installs it",
                 allow_module_level=True)
 
-from PIL import Image  # noqa: E402
+from PIL import Image
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +47,7 @@ def test_renders_scrubs_and_plays(browser, tmp_path):
     world = _img(page.locator("#world-stage canvas").screenshot())
     shot0 = _img(page.locator("#shot-frame").screenshot())
     for view in (world, shot0):
-        assert view.std() > 10 and len(np.unique(view.reshape(-1, 3), axis=0)) > 50
+        assert view.std() > 10 and _n_colors(view) > 50
     # the subject's (translucent) blue is in the camera view, near the frame's centre
     bluish = shot0[..., 2] - shot0[..., 0] > 25
     h, w = bluish.shape
@@ -102,3 +102,9 @@ def test_hostile_text_stays_text(browser, tmp_path):
     assert nasty in page.locator("#world-legend").inner_text()
     assert page.locator("#world-legend img").count() == 0
     assert _errors(messages) == []
+
+
+def _n_colors(px):
+    """Number of distinct RGB colours of an image (H, W, 3)."""
+    rgb = px.astype(np.int64).reshape(-1, 3)
+    return len(np.unique(rgb[:, 0] << 16 | rgb[:, 1] << 8 | rgb[:, 2]))

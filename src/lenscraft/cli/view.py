@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -12,7 +11,7 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def view(
         trajectory: Path = typer.Argument(..., help="A lenscraft.trajectory JSON file."),
-        out: Optional[Path] = typer.Option(
+        out: Path | None = typer.Option(
             None, "--out", help="Where to write the page (default: TRAJ with .html)."),
         no_open: bool = typer.Option(
             False, "--no-open", help="Only write the page; do not open a browser."),

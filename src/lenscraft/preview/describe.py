@@ -3,14 +3,14 @@ of facts (frames, fps, lens, subject). Shared by the storyboard and the HTML vie
 
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
 from lenscraft.errors import InputError
 
 
-def shot_caption(shot: Optional[dict[str, Any]]) -> Optional[str]:
+def shot_caption(shot: dict[str, Any] | None) -> str | None:
     """The English caption (language/captions.py, style 0) of an SCD dict, or None when
     there is no shot or it does not parse (an imported path may carry foreign keys)."""
     if not shot:
@@ -24,10 +24,10 @@ def shot_caption(shot: Optional[dict[str, Any]]) -> Optional[str]:
         return None
 
 
-def shot_line(shot: Optional[dict[str, Any]]) -> Optional[str]:
+def shot_line(shot: dict[str, Any] | None) -> str | None:
     """The SCD as one compact line: ``initial: closeUp, eye, front | dollyIn
     (smoothStartStop) | final: extremeCloseUp``; None without a shot."""
-    if not shot:
+    if not isinstance(shot, dict) or not shot:
         return None
     parts = []
     for section in ("initial", "movement", "final"):
@@ -49,13 +49,14 @@ def facts_line(traj) -> str:
     ]
     if traj.subject is not None:
         w, h, d = traj.subject.size[0]
-        bits.append(f"subject {traj.subject.class_name} {_m(w)} x {_m(h)} x {_m(d)}")
+        bits.append(f"subject {traj.subject.class_name} {format_length(w)} x {format_length(h)} x "
+                    f"{format_length(d)}")
     else:
         bits.append("no subject (camera path only)")
     return " · ".join(bits)
 
 
-def _m(x: float) -> str:
+def format_length(x: float) -> str:
     """A length with a unit that suits it: 4 mm, 35 cm, 1.75 m, 30 m."""
     if x < 0.01:
         return f"{x * 1000:.3g} mm"

@@ -22,7 +22,7 @@ import numpy as np
 from lenscraft.errors import InputError
 from lenscraft.geometry.lens import box_corners, project
 from lenscraft.preview import geometry as G
-from lenscraft.preview.describe import facts_line, shot_caption, shot_line
+from lenscraft.preview.describe import facts_line, format_length, shot_caption, shot_line
 from lenscraft.trajectory import Trajectory, write_text_atomic
 
 # One palette for the storyboard and the HTML viewer (viewer/assets/viewer.js).
@@ -230,7 +230,7 @@ def _plan_frame(ax, pts: np.ndarray) -> None:
     ax.set_ylabel("z (m)", fontsize=9, color=COLORS["muted"])
     ax.set_title("Plan (top view, grid in metres)", loc="left", fontsize=11,
                  color=COLORS["text"], weight="bold")
-    bar = AnchoredSizeBar(ax.transData, step, f"{step:g} m", "lower right", pad=0.6,
+    bar = AnchoredSizeBar(ax.transData, step, format_length(step), "lower right", pad=0.6,
                           color=COLORS["text"], frameon=False, size_vertical=half * 0.008,
                           fontproperties={"size": 8.5})
     ax.add_artist(bar)
@@ -303,8 +303,8 @@ def _draw_view_key(ax, traj: Trajectory) -> None:
                label="rule of thirds"),
         Line2D([], [], color=COLORS["guides"], lw=0.8, alpha=0.7, ls=(0, (1, 2)),
                label=f"action-safe area ({SAFE_AREA:.0%})"),
-        Patch(facecolor=COLORS["ground"], label="ground (grid every "
-              f"{G.ground_step(traj):g} m) and sky"),
+        Patch(facecolor=COLORS["ground"],
+              label=f"ground (grid every {format_length(G.ground_step(traj))}) and sky"),
     ]
     ax.legend(handles=handles, loc="center left", fontsize=8.5, frameon=False,
               title="In the camera views", title_fontproperties={"size": 9.5, "weight": "bold"},

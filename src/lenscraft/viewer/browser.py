@@ -14,8 +14,8 @@ import contextlib
 import shutil
 import sys
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator, Optional
 
 from lenscraft.errors import MissingDependencyError
 
@@ -28,7 +28,7 @@ CHROMIUM_ARGS = (
 VIEWPORT = {"width": 1400, "height": 860}
 
 
-def find_chromium() -> Optional[str]:
+def find_chromium() -> str | None:
     """Path of the system Chromium, or None."""
     for name in ("chromium", "chromium-browser", "google-chrome"):
         path = shutil.which(name)
@@ -80,7 +80,7 @@ def set_frame(page, frame: int) -> None:
     page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
 
 
-def screenshot(traj_path: str | Path, out_png: str | Path, frame: Optional[int] = None) -> Path:
+def screenshot(traj_path: str | Path, out_png: str | Path, frame: int | None = None) -> Path:
     """Write the viewer page of a trajectory file and save a screenshot of it."""
     from lenscraft.trajectory import Trajectory
     from lenscraft.viewer.page import write_page
@@ -94,7 +94,7 @@ def screenshot(traj_path: str | Path, out_png: str | Path, frame: Optional[int] 
     return Path(out_png)
 
 
-def main(argv: Optional[list[str]] = None) -> int:
+def main(argv: list[str] | None = None) -> int:
     import argparse
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])

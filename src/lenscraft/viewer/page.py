@@ -23,7 +23,7 @@ import numpy as np
 
 from lenscraft.errors import LensCraftError
 from lenscraft.preview import geometry as G
-from lenscraft.preview.describe import _m, facts_line, shot_caption, shot_line
+from lenscraft.preview.describe import facts_line, format_length, shot_caption, shot_line
 from lenscraft.preview.storyboard import COLORS, SAFE_AREA, sample_frames, time_colors
 from lenscraft.trajectory import Trajectory, write_text_atomic
 
@@ -101,7 +101,7 @@ def payload(traj: Trajectory) -> dict[str, Any]:
         "sampled_frames": sampled.tolist(),
         "frustum_depth": depth,
         "scene": {"center": ((lo + hi) / 2).tolist(), "radius": radius},
-        "scale": G.scene_scale(traj), "ground_step": step, "ground_step_label": _m(step),
+        "scale": G.scene_scale(traj), "ground_step": step, "ground_step_label": format_length(step),
         "grid_reach": max(30 * step, 3 * radius),
         "fog_reach": max(14 * step, 2.0 * float(np.median(_subject_distance(traj)))),
     }
