@@ -217,3 +217,15 @@ def test_cli_import_et_with_character(thirdparty, tmp_path, capsys):
     traj = Trajectory.load(tmp_path / "et.json")
     assert traj.subject is not None and traj.fps == 25.0
     assert traj.focal_length_mm[0] == pytest.approx(456 / 640 * 36)
+
+
+def test_guess_one_line_files(tmp_path):
+    from lenscraft.formats import guess_format
+
+    (tmp_path / "k.txt").write_text(kitti_line(pose()))
+    assert guess_format(tmp_path / "k.txt") == "kitti"
+    (tmp_path / "r.txt").write_text("https://x\n" + "0 0.5 0.9 0.5 0.5 0 0 " + kitti_line(pose()))
+    assert guess_format(tmp_path / "r.txt") == "re10k"
+    (tmp_path / "u.txt").write_text("hello world\n")
+    with pytest.raises(InputError, match="cannot tell the camera format; give --format"):
+        guess_format(tmp_path / "u.txt")

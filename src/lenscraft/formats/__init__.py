@@ -121,7 +121,8 @@ def guess_format(path) -> str:
     if path.name == "images.txt":
         return "colmap"
     counts = [len(l.split()) for l in text.splitlines() if l.strip() and not l.lstrip().startswith("#")]
-    if counts and set(counts[1:]) <= {18, 19}:
+    rows = counts[1:] if counts and counts[0] == 1 else counts  # a URL line first, or not
+    if rows and set(rows) <= {18, 19}:
         return "re10k"
     if counts and set(counts) == {12}:
         return "kitti"
