@@ -74,6 +74,21 @@ def test_balance_at_20000_samples():
     assert all(isinstance(k, str) and v > 0 for k, v in draw.rejections.items())
 
 
+def test_captions_say_exactly_the_asked_fields(rng):
+    """The fast caption path equals ``caption(parse_shot(asked SCD))`` for sampled shots
+    (unspecified fields left out), in every style."""
+    from lenscraft.dataset.captions import high_level_captions, shot_dicts
+    from lenscraft.language.captions import N_STYLES, caption
+    from lenscraft.language.schema import parse_shot
+
+    draw = sample_shots(600, rng)
+    caps = high_level_captions(draw.codes, np.random.default_rng(5))
+    styles = np.random.default_rng(5).integers(0, N_STYLES, size=600)
+    assert set(styles) == set(range(N_STYLES))
+    for d, style, text in zip(shot_dicts(draw.codes), styles, caps):
+        assert text == caption(parse_shot(d), int(style))
+
+
 def test_split_is_a_function_of_sample_id():
     ids = np.arange(100_000)
     split = S.split_of(ids)
@@ -175,7 +190,12 @@ def test_read_rows_and_manifest(data2k):
     assert np.allclose(np.linalg.norm(every["camera.rotation"], axis=-1), 1, atol=1e-5)
     assert every["subject.size"].shape == (2000, 3)
     assert all(isinstance(c, str) and c.endswith(".") for c in every["caption"][:50])
-    assert all(isinstance(c, str) and c for c in every["caption_low"][:50])
+    from lenscraft.language.instruction import LOW_LEVEL_FIELDS, low_level_phrase
+
+    for i in range(50):  # the low-level caption holds the phrase of every categorical field
+        for name, values in LOW_LEVEL_FIELDS.items():
+            code = every[f"instruction.{name}"][i]
+            assert low_level_phrase(name, values[code]) in every["caption_low"][i]
     counts = np.bincount(every["resolved.movement.type"], minlength=len(V.MOVEMENT_TYPES))
     assert counts.tolist() == [m["value_counts"]["resolved.movement.type"][t] for t in V.MOVEMENT_TYPES]
     parts = [read_rows(data2k, split=s)["sample_id"] for s in S.SPLITS]

@@ -2,7 +2,7 @@
 
 The high-level caption is ``language.captions.caption`` of the asked description (the one
 home of the sentence templates); the shots are built with pydantic's ``model_construct``
-(no validation: the codes are valid by construction), which costs a few microseconds a row.
+(no validation: the codes are valid by construction), a few microseconds a row.
 The low-level caption joins the fixed phrases of the instruction's fields
 (``language.instruction``), in the order of ``LOW_LEVEL_FIELDS``.
 """
@@ -29,31 +29,35 @@ def shot_dicts(codes: dict[str, np.ndarray]) -> list[dict[str, dict[str, str]]]:
     return out
 
 
-def _shot(d: dict[str, dict[str, str]]) -> Shot:
-    final = d.get("final")
-    return Shot.model_construct(
-        initial=Setup.model_construct(**d.get("initial", {})),
-        movement=Movement.model_construct(**d.get("movement", {})),
-        final=None if final is None else Setup.model_construct(**final),
-    )
-
-
-def _fill(d: dict[str, str]) -> dict[str, str | None]:
-    return {f: d.get(f) for f in ("camera_angle", "shot_size", "subject_view", "subject_framing")}
+_SETUP_FIELDS = ("camera_angle", "shot_size", "subject_view", "subject_framing")
 
 
 def high_level_captions(codes: dict[str, np.ndarray], rng: np.random.Generator) -> np.ndarray:
-    """One English sentence per row in a random style. Returns (B,) object array of str."""
-    dicts = shot_dicts(codes)
-    styles = rng.integers(0, N_STYLES, size=len(dicts))
-    out = np.empty(len(dicts), dtype=object)
-    for i, d in enumerate(dicts):
-        full = {"initial": _fill(d.get("initial", {})),
-                "movement": {"type": d.get("movement", {}).get("type"),
-                             "speed": d.get("movement", {}).get("speed")}}
-        if "final" in d:
-            full["final"] = _fill(d["final"])
-        out[i] = caption(_shot(full), int(styles[i]))
+    """One English sentence per row in a random style. Returns (B,) object array of str.
+
+    Shots are built with ``model_construct`` (no validation: every code indexes its
+    vocabulary by construction), which is what makes 100,000 captions cheap.
+    """
+    n = len(codes[FIELD_KEYS[0]])
+    styles = rng.integers(0, N_STYLES, size=n)
+    names = {k: np.asarray((None,) + FIELD_VALUES[k], dtype=object)[np.asarray(codes[k]) + 1]
+             for k in FIELD_KEYS}  # -1 -> None
+    has_final = np.zeros(n, bool)
+    for f in _SETUP_FIELDS:
+        has_final |= np.asarray(codes[f"final.{f}"]) >= 0
+    setup, movement = Setup.model_construct, Movement.model_construct
+    ini = [names[f"initial.{f}"] for f in _SETUP_FIELDS]
+    fin = [names[f"final.{f}"] for f in _SETUP_FIELDS]
+    mt, sp = names["movement.type"], names["movement.speed"]
+    out = np.empty(n, dtype=object)
+    for i in range(n):
+        final = (setup(camera_angle=fin[0][i], shot_size=fin[1][i], subject_view=fin[2][i],
+                       subject_framing=fin[3][i]) if has_final[i] else None)
+        shot = Shot.model_construct(
+            initial=setup(camera_angle=ini[0][i], shot_size=ini[1][i], subject_view=ini[2][i],
+                          subject_framing=ini[3][i]),
+            movement=movement(type=mt[i], speed=sp[i]), final=final)
+        out[i] = caption(shot, int(styles[i]))
     return out
 
 

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from lenscraft.errors import InputError
 from lenscraft.geometry.lens import DEFAULT_FOCAL_MM
@@ -54,9 +53,20 @@ def characteristic_length(size):
     return np.max(np.asarray(size, float), axis=-1)
 
 
-def _yaw_rotation(yaw0) -> Rotation:
-    yaw0 = np.asarray(yaw0, float).reshape(-1)
-    return Rotation.from_rotvec(np.outer(yaw0, [0.0, 1.0, 0.0]))
+def _unyaw_vectors(v, yaw0):
+    """Rotate vectors (B, T, 3) by -yaw0 (B,) about +Y: world -> subject-at-frame-0 axes."""
+    c, s = np.cos(yaw0)[:, None], np.sin(yaw0)[:, None]
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    # R_y(a) maps (x, z) -> (c x + s z, -s x + c z); its inverse (angle -a) is below
+    return np.stack([c * x - s * z, y, s * x + c * z], axis=-1)
+
+
+def _unyaw_quats(q, yaw0):
+    """q_y(-yaw0) * q for quaternions (B, T, 4) [x, y, z, w] and yaw0 (B,)."""
+    h = -0.5 * yaw0[:, None]
+    bw, by = np.cos(h), np.sin(h)  # the yaw quaternion (0, by, 0, bw)
+    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    return np.stack([bw * x + by * z, bw * y + by * w, bw * z - by * x, bw * w - by * y], axis=-1)
 
 
 def to_canonical(camera_position, camera_rotation, focal_length_mm, subject_center,
@@ -83,14 +93,11 @@ def to_canonical(camera_position, camera_rotation, focal_length_mm, subject_cent
     size = np.asarray(subject_size, float).reshape(b, 3)
     yaw = np.asarray(subject_yaw, float).reshape(b, t)
     length = characteristic_length(size)  # (B,)
-    subject_from_world = _yaw_rotation(yaw[:, 0]).inv()  # B rotations
     origin = center[:, :1, :]  # (B, 1, 3)
-    # rotate every frame of shot b by rotation b: repeat the B rotations T times
-    rep = Rotation.from_quat(np.repeat(subject_from_world.as_quat(), t, axis=0))
-    cam = rep.apply((pos - origin).reshape(-1, 3)).reshape(b, t, 3) / length[:, None, None]
-    subj = rep.apply((center - origin).reshape(-1, 3)).reshape(b, t, 3) / length[:, None, None]
-    quat = (rep * Rotation.from_quat(np.asarray(camera_rotation, float).reshape(-1, 4))).as_quat()
-    quat = quat.reshape(b, t, 4)
+    yaw0 = yaw[:, 0]
+    cam = _unyaw_vectors(pos - origin, yaw0) / length[:, None, None]
+    subj = _unyaw_vectors(center - origin, yaw0) / length[:, None, None]
+    quat = _unyaw_quats(np.asarray(camera_rotation, float), yaw0)
     quat = np.where(quat[..., 3:4] < 0, -quat, quat)  # one hemisphere (w >= 0)
     return {
         "camera_position": cam,
