@@ -124,3 +124,25 @@ def test_write_page_atomic(tmp_path):
     with pytest.raises(InputError):
         write_page(demo_trajectory(4), tmp_path / "f" / "page.html")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
+
+
+def test_bundled_three_matches_its_manifest_and_npm(tmp_path):
+    """The committed three.js is what build_assets makes from the pinned npm package."""
+    import hashlib
+    from pathlib import Path
+
+    from lenscraft.viewer.build_assets import build
+    from lenscraft.viewer.page import asset
+
+    manifest = three_manifest()
+    for name, info in manifest["files"].items():
+        assert hashlib.sha256(asset(name).encode()).hexdigest() == info["sha256"], name
+    repo = Path(__file__).resolve().parents[1]
+    pinned = json.loads((repo / "package.json").read_text())["devDependencies"]["three"]
+    assert manifest["version"] == pinned
+    if not (repo / "node_modules" / "three").exists():
+        pytest.skip("node_modules absent (npm ci): cannot rebuild the assets to compare")
+    fresh = build(repo / "node_modules", tmp_path)
+    assert fresh == manifest
+    for name in manifest["files"]:
+        assert (tmp_path / name).read_text() == asset(name)
