@@ -153,9 +153,9 @@ EXPECTED = {
     "datadop/text_rgbd_case1_transforms_cleaning.json": {"truckRight"},  # "moves right while yawing left"
     "datadop/text_rgbd_case2_transforms_cleaning.json": {"dollyIn", "truckLeft"},  # "moves left and forward"
     "datadop/text_rgbd_case3_transforms_cleaning.json": {"dollyIn"},  # "steadily moves forward"
-    # E.T.: with a subject, a truck that keeps it framed reads as an arc the same way; when
-    # the character moves, the camera's motion relative to it may read as an arc
-    "et/traj/2011_F_EuMeT2wBo_00014_00001.txt": {"truckRight", "arcRight", "dollyIn"},
+    # E.T.: when the character moves, the camera's motion relative to it may read as an arc.
+    # F_EuMeT2wBo moves 13 cm right, 11 cm in and 5 cm up in a second: too small to name one
+    # word; its direction is checked above (test_et_moves_as_captioned...), here only "moves".
     "et/traj/2011_KAeAqaA0Llg_00005_00001.txt": {"truckLeft", "arcLeft", "track", "follow"},
     "et/traj/2011_MCkKihQrNA4_00014_00000.txt": {"truckRight", "arcLeft", "arcRight", "track", "follow"},
 }
