@@ -86,16 +86,16 @@ MOVE_RULES: dict[str, MoveRule] = {
     "pedestalUp": MoveRule("row", -1, ("camera_angle", "shot_size", "subject_view"), "transition", "up"),
     "pedestalDown": MoveRule("row", +1, ("camera_angle", "shot_size", "subject_view"), "transition", "down"),
     # arcLeft carries the camera to its own left: its azimuth in the subject frame shrinks
-    "arcLeft": MoveRule("view", -1, ("camera_angle", "shot_size"), "arc", "left"),
-    "arcRight": MoveRule("view", +1, ("camera_angle", "shot_size"), "arc", "right"),
-    "craneUp": MoveRule("angle", +1, ("shot_size", "subject_view"), "arc", "up"),
-    "craneDown": MoveRule("angle", -1, ("shot_size", "subject_view"), "arc", "down"),
+    "arcLeft": MoveRule("view", -1, ("camera_angle", "shot_size", "subject_framing"), "arc", "left"),
+    "arcRight": MoveRule("view", +1, ("camera_angle", "shot_size", "subject_framing"), "arc", "right"),
+    "craneUp": MoveRule("angle", +1, ("shot_size", "subject_view", "subject_framing"), "arc", "up"),
+    "craneDown": MoveRule("angle", -1, ("shot_size", "subject_view", "subject_framing"), "arc", "down"),
     "dollyOutZoomIn": MoveRule(None, 0, _ALL, "transition", "backward"),
     "dollyInZoomOut": MoveRule(None, 0, _ALL, "transition", "forward"),
     "dutchLeft": MoveRule(None, 0, _ALL, "rotation", "left"),
     "dutchRight": MoveRule(None, 0, _ALL, "rotation", "right"),
-    "zoomIn": MoveRule("shot", -1, ("camera_angle", "subject_view"), "rotation", "forward"),
-    "zoomOut": MoveRule("shot", +1, ("camera_angle", "subject_view"), "rotation", "backward"),
+    "zoomIn": MoveRule("shot", -1, ("camera_angle", "subject_view", "subject_framing"), "rotation", "forward"),
+    "zoomOut": MoveRule("shot", +1, ("camera_angle", "subject_view", "subject_framing"), "rotation", "backward"),
 }
 assert tuple(MOVE_RULES) == V.MOVEMENT_TYPES
 
@@ -285,9 +285,13 @@ def compile_codes(codes: dict[str, np.ndarray], moving, rng: Optional[np.random.
         out_fin[f] = np.where(sel, stepped, out_fin[f])
         steps = np.where(sel, np.where(given, np.maximum(k, 1), 1), steps)
         # free framing for shot / view / angle steps: a given final framing is kept
-        if rule.step in ("shot", "view", "angle"):
+        if rule.step in ("shot", "view", "angle") and "subject_framing" not in rule.keep:
             fr_given = sel & (fin["subject_framing"] >= 0)
             out_fin["subject_framing"] = np.where(fr_given, fin["subject_framing"], out_fin["subject_framing"])
+    # tilting down from a bird's-eye view would turn the camera past straight down
+    reject((mt == _MT["tiltDown"]) & (ini["camera_angle"] == _idx("camera_angle", "birdsEye")), "beyond_range")
+    # from a bird's-eye view a pedestal moves along the line of sight (a dolly)
+    reject(np.isin(mt, [_MT["pedestalUp"], _MT["pedestalDown"]]) & (ini["camera_angle"] == _idx("camera_angle", "birdsEye")), "beyond_range")
     # pedestalDown from a low angle would go below the ground
     reject((mt == _MT["pedestalDown"]) & (ini["camera_angle"] == _idx("camera_angle", "low")), "beyond_range")
 
@@ -393,6 +397,10 @@ def _explain(reason: str, shot: Shot, resolved: dict[str, np.ndarray]) -> str:
                 "is not given: name a movement (e.g. dollyIn, arcLeft, craneUp)")
     if reason == "beyond_range":
         f = _FIELD_OF_STEP.get(rule.step, "camera_angle")
+        if mt == "tiltDown":
+            return f"{what} contradicts initial.camera_angle 'birdsEye': the camera already looks nearly straight down"
+        if mt.startswith("pedestal") and ini("camera_angle") == "birdsEye":
+            return f"{what} contradicts initial.camera_angle 'birdsEye': looking straight down, a pedestal would be a dolly"
         if mt == "pedestalDown":
             return f"{what} contradicts initial.camera_angle 'low': the camera is already as low as the ground allows"
         return f"{what} cannot start from initial.{f} {ini(f)!r}: {rule.step and _RULE_TEXT[(rule.step, rule.sign)]}, and there is nothing beyond {ini(f)!r}"

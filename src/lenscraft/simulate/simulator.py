@@ -56,6 +56,9 @@ HEADING_SMOOTHING = 0.25
 DOLLY_ZOOM_SEARCH = np.geomspace(0.6, 1.6, 9)
 #: a dolly-in-zoom-out stops this many ROI radii (half diagonals) from the ROI centre
 DOLLY_ZOOM_MIN_RADII = 2.0
+#: dollies and zooms change the distance (focal length) by at least this factor, so a
+#: subject whose shot sizes look alike (a book: ABox = VBox) still gets a visible move
+DOLLY_MIN_CHANGE = 0.85
 
 
 @dataclass
@@ -162,6 +165,11 @@ def simulate(instruction: Union[InstructionBatch, Instruction], subjects: Subjec
     ndc0 = s0["ndc"]
 
     # --- the end of each movement ---------------------------------------------------
+    def carry(point0):
+        """A point (B, 3) placed at frame 0 carried to the last frame with the subject's pose."""
+        local = np.einsum("bji,bj->bi", srot[:, 0], point0 - c[:, 0])
+        return c[:, -1] + np.einsum("bij,bj->bi", srot[:, -1], local)
+
     solve_end = _group(mt, ("dollyIn", "dollyOut", "arcLeft", "arcRight", "craneUp", "craneDown"))
     p1 = p0.copy()
     f1 = f0.copy()
@@ -173,16 +181,42 @@ def simulate(instruction: Union[InstructionBatch, Instruction], subjects: Subjec
         p1 = np.where(solve_end[:, None], s1["position"], p1)
         f1 = np.where(solve_end, s1["focal"], f1)
         ndc1 = np.where(solve_end[:, None], s1["ndc"], ndc1)
+        rho0 = np.linalg.norm(p0 - roi0_c, axis=-1)
+        rho1 = np.linalg.norm(s1["position"] - roi1_c, axis=-1)
+        # dolly: straight along the line of sight to the ROI centre, at least
+        # DOLLY_MIN_CHANGE nearer (farther), the lens unchanged
+        dolly = _group(mt, ("dollyIn", "dollyOut"))
+        into = mt == _MT["dollyIn"]
+        d1 = np.where(into, np.minimum(rho1, DOLLY_MIN_CHANGE * rho0), np.maximum(rho1, rho0 / DOLLY_MIN_CHANGE))
+        u = (p0 - roi0_c) / rho0[:, None]
+        centre_in = inside_box(roi0_c, c[:, 0], box_half, srot[:, 0])
+        t_exit = np.where(centre_in, ray_exit(roi0_c, u, c[:, 0], box_half * 1.001, srot[:, 0]), 0.0)
+        d1 = np.where(into, np.maximum(d1, np.minimum(1.001 * t_exit, rho0)), d1)
+        p1 = np.where(dolly[:, None], carry(roi0_c + d1[:, None] * u), p1)
+        f1 = np.where(dolly, f0, f1)
+        # arcs and cranes keep their distance (static distance); the lens makes up the size
+        orbit_end = _group(mt, ("arcLeft", "arcRight", "craneUp", "craneDown"))
+        p1 = np.where(orbit_end[:, None], roi1_c + (s1["position"] - roi1_c) * (rho0 / rho1)[:, None], p1)
+        # ... but by less than half the angle travelled (in radians), so the orbit stays
+        # the dominant motion
+        turn = np.abs(ELEVATION_RAD[fa] - ELEVATION_RAD[ia]) + np.abs(np.angle(np.exp(1j * (VIEW_AZ[fview] - VIEW_AZ[iview]))))
+        lens = np.clip(np.log(s1["focal"] * rho0 / rho1 / f0), -0.5 * turn, 0.5 * turn)
+        f1 = np.where(orbit_end, np.clip(f0 * np.exp(lens), *FOCAL_RANGE_MM), f1)
     zoom = _group(mt, ("zoomIn", "zoomOut"))
     if np.any(zoom):
-        corners1 = box_corners_yaw(roi1_c, roi1_s, srot[:, -1])
-        fz = f0.copy()
-        for _ in range(4):
-            rz = compose(p0, roi1_c, ndc1, fz)
-            occ, hz = occupancy_and_half(project(corners1, p0, rz, fz)[0])
-            fz = np.clip(fz * SHOT_OCCUPANCY[fshot] / occ, *FOCAL_RANGE_MM)
-            ndc1 = np.where(zoom[:, None], target_ndc(ffr, hz), ndc1)
-        f1 = np.where(zoom, fz, f1)
+        # the occupancy with the ROI centred is exactly proportional to the focal length, so
+        # the lens change is the ratio of the two ROIs' centred occupancies from the start
+        centred = np.zeros_like(ndc0)
+        occ_c = []
+        for rc, rs, k in ((roi0_c, roi0_s, 0), (roi1_c, roi1_s, -1)):
+            rz = compose(p0, rc, centred, f0)
+            occ_c.append(occupancy_and_half(project(box_corners_yaw(rc, rs, srot[:, k]), p0, rz, f0)[0])[0])
+        fz = f0 * (SHOT_OCCUPANCY[fshot] / SHOT_OCCUPANCY[ishot]) * occ_c[0] / occ_c[1]
+        fz = np.where(mt == _MT["zoomIn"], np.maximum(fz, f0 / DOLLY_MIN_CHANGE), np.minimum(fz, f0 * DOLLY_MIN_CHANGE))
+        f1 = np.where(zoom, np.clip(fz, *FOCAL_RANGE_MM), f1)
+        rz = compose(p0, roi1_c, ndc1, f1)
+        hz = occupancy_and_half(project(box_corners_yaw(roi1_c, roi1_s, srot[:, -1]), p0, rz, f1)[0])[1]
+        ndc1 = np.where(zoom[:, None], target_ndc(ffr, hz), ndc1)
     dz = _group(mt, ("dollyOutZoomIn", "dollyInZoomOut"))
     if np.any(dz):
         u = p0 - roi0_c
@@ -195,39 +229,40 @@ def simulate(instruction: Union[InstructionBatch, Instruction], subjects: Subjec
         # perspective: closer than ~2 ROI radii no focal length keeps a deep box's size
         radius = 0.5 * np.linalg.norm(roi0_s, axis=-1)
         d1 = np.where(ins.dolly_zoom_ratio < 1, np.minimum(np.maximum(d1, DOLLY_ZOOM_MIN_RADII * radius), 0.85 * d0), d1)
-        p1 = np.where(dz[:, None], roi0_c + d1[:, None] * u + (c[:, -1] - c[:, 0]), p1)
+        p1 = np.where(dz[:, None], carry(roi0_c + d1[:, None] * u), p1)
         f1 = np.where(dz, f0 * d1 / d0, f1)
     truck = _group(mt, ("truckLeft", "truckRight"))
     ped = _group(mt, ("pedestalUp", "pedestalDown"))
     if np.any(truck | ped):
-        cam = np.einsum("bji,bj->bi", r0, roi1_c - p0)  # ROI centre in camera coords
+        cam = np.einsum("bji,bj->bi", r0, roi0_c - p0)  # ROI centre in camera coords
         depth = -cam[:, 2]
         kx, ky = f0 / (SENSOR[0] / 2), f0 / (SENSOR[1] / 2)
         dx = cam[:, 0] - ndc1[:, 0] * depth / kx
-        p1 = np.where(truck[:, None], p0 + dx[:, None] * r0[:, :, 0], p1)
+        p1 = np.where(truck[:, None], carry(p0 + dx[:, None] * r0[:, :, 0]), p1)
         up_cam = r0[:, 1, :]  # world +Y in camera coords (row 1 of R = column 1 of R^T)
         den = ndc1[:, 1] * up_cam[:, 2] + ky * up_cam[:, 1]
         den = np.where(np.abs(den) < 1e-6, 1e-6, den)
         dy = np.clip((ky * cam[:, 1] - ndc1[:, 1] * depth) / den, -0.6 * depth, 0.6 * depth)
-        p1 = np.where(ped[:, None], p0 + dy[:, None] * np.array([0.0, 1.0, 0.0]), p1)
+        p1 = np.where(ped[:, None], carry(p0 + dy[:, None] * np.array([0.0, 1.0, 0.0])), p1)
 
     # --- positions over the shot ------------------------------------------------------
     follow = _group(mt, ("follow", "track"))
     arc = _group(mt, ("arcLeft", "arcRight", "craneUp", "craneDown"))
-    carried = _group(mt, ("dollyIn", "dollyOut", "dollyOutZoomIn", "dollyInZoomOut"))
-    slide = truck | ped
+    carried = _group(mt, ("dollyIn", "dollyOut", "dollyOutZoomIn", "dollyInZoomOut")) | truck | ped
     aware = ins.interpolation == V.INTERPOLATIONS.index("subjectAware")
     ys = _smooth_yaw(yaw, max(2, int(round(HEADING_SMOOTHING * t_n)))) if np.any(follow) else None
-    travel = c - c[:, :1]  # (B, T, 3) subject translation since frame 0
-    l0, l1 = p0 - c[:, 0], p1 - c[:, -1]  # ends relative to the subject's centre
-    rel0, rel1 = p0 - roi0_c, p1 - roi1_c  # ends relative to the ROI centres
+    # ends in the subject's own frame, relative to its centre and to the ROI centres
+    to_local = lambda k, v: np.einsum("bji,bj->bi", srot[:, k], v)  # noqa: E731
+    l0, l1 = to_local(0, p0 - c[:, 0]), to_local(-1, p1 - c[:, -1])
+    rel0, rel1 = to_local(0, p0 - roi0_c), to_local(-1, p1 - roi1_c)
+    loc_roi0, loc_roi1 = to_local(0, roi0_c - c[:, 0]), to_local(-1, roi1_c - c[:, -1])
 
     def positions(p):
         pos = np.broadcast_to(p0[:, None], (b, t_n, 3)).copy()  # fixed point
-        pos = np.where(slide[:, None, None], _lerp(p0, p1, p), pos)
-        line = c + _lerp(l0, l1, p)
-        bulge_dir = (roi0_c - c[:, 0] - l0) + (roi1_c - c[:, -1] - l1)  # d0 + d1
+        line = _lerp(l0, l1, p)
+        bulge_dir = (loc_roi0 - l0) + (loc_roi1 - l1)  # d0 + d1 (see docs/simulator.md)
         line = line - (ins.alpha * aware)[:, None, None] * (p * (1 - p))[..., None] * bulge_dir[:, None]
+        line = c + np.einsum("btij,btj->bti", srot, line)
         pos = np.where(carried[:, None, None], line, pos)
         if np.any(arc):
             rho0, rho1 = np.linalg.norm(rel0, axis=-1), np.linalg.norm(rel1, axis=-1)
@@ -238,14 +273,14 @@ def simulate(instruction: Union[InstructionBatch, Instruction], subjects: Subjec
             daz = np.angle(np.exp(1j * (az1 - az0)))
             daz = np.where(left, -np.mod(az0 - az1, 2 * np.pi), daz)
             daz = np.where(right, np.mod(az1 - az0, 2 * np.pi), daz)
-            rho = rho0[:, None] * (rho1 / rho0)[:, None] ** p
+            rho = rho0[:, None] * (rho1 / rho0)[:, None] ** p  # equal ends: static distance
             el = el0[:, None] + p * (el1 - el0)[:, None]
             az = az0[:, None] + p * daz[:, None]
-            orbit = roi_c(p) + rho[..., None] * spherical(el, az)
+            orbit = roi_c(p) + np.einsum("btij,btj->bti", srot, rho[..., None] * spherical(el, az))
             pos = np.where(arc[:, None, None], orbit, pos)
         if ys is not None:
             turn = yaw_matrix(ys - ys[:, :1])  # (B, T, 3, 3)
-            ride = c + np.einsum("btij,bj->bti", turn, l0)
+            ride = c + np.einsum("btij,bj->bti", turn, p0 - c[:, 0])
             pos = np.where(follow[:, None, None], ride, pos)
         return pos
 
@@ -260,7 +295,7 @@ def simulate(instruction: Union[InstructionBatch, Instruction], subjects: Subjec
     limited = np.isfinite(ins.max_acceleration)
     if np.any(limited) and t_n >= 3:
         for _ in range(2):
-            rel = pos - travel
+            rel = np.einsum("btji,btj->bti", srot, pos - c)
             acc = np.linalg.norm(rel[:, 2:] - 2 * rel[:, 1:-1] + rel[:, :-2], axis=-1) * fps**2
             peak = acc.max(axis=1)
             cap = ins.max_acceleration * size[:, 1]
@@ -302,7 +337,9 @@ def simulate(instruction: Union[InstructionBatch, Instruction], subjects: Subjec
         focal[sub] = fz
         rot[sub] = compose(pos[sub], target[sub], ndc[sub], fz, roll[sub])
     fixed = _group(mt, ("static", "truckLeft", "truckRight", "pedestalUp", "pedestalDown"))
-    rot = np.where(fixed[:, None, None, None], r0[:, None], rot)
+    # a truck or pedestal keeps its orientation relative to the subject (fixed for a static one)
+    held = np.einsum("btij,bkj,bkl->btil", srot, srot[:, 0], r0)
+    rot = np.where(fixed[:, None, None, None], np.where((mt == _MT["static"])[:, None, None, None], r0[:, None], held), rot)
     focal = np.where(fixed[:, None], f0[:, None], focal)
     keep = fixed & ins.all_frames_visibility
     if np.any(keep):
