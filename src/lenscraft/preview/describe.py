@@ -41,7 +41,8 @@ def shot_line(shot: dict[str, Any] | None) -> str | None:
 def facts_line(traj) -> str:
     """Frames, fps, duration, lens and subject of a Trajectory in one line."""
     f = traj.focal_length_mm
-    lens = f"{f.min():.0f} mm" if np.ptp(f) < 0.5 else f"{f.min():.0f}-{f.max():.0f} mm"
+    lo, hi = f"{f.min():.0f}", f"{f.max():.0f}"
+    lens = f"{lo} mm" if lo == hi else f"{lo}-{hi} mm"
     bits = [
         f"{traj.n_frames} frames @ {traj.fps:g} fps ({traj.duration:.2f} s)",
         f"lens {lens} on {traj.sensor_mm[0]:g} x {traj.sensor_mm[1]:g} mm",
