@@ -16,8 +16,9 @@ except PackageNotFoundError:  # running from a source tree
 from lenscraft.errors import InputError, LensCraftError  # noqa: E402
 from lenscraft.language.schema import Setup, Movement, Shot, Spec  # noqa: E402
 from lenscraft.trajectory import SubjectTrack, Trajectory  # noqa: E402
+from lenscraft.api import shoot  # noqa: E402
 
 __all__ = [
     "InputError", "LensCraftError", "Setup", "Movement", "Shot", "Spec",
-    "SubjectTrack", "Trajectory", "__version__",
+    "SubjectTrack", "Trajectory", "__version__", "shoot",
 ]

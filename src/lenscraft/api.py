@@ -1,0 +1,264 @@
+"""``lenscraft.shoot``: one call from a shot (or a prompt) and a subject to a camera
+trajectory, behind which the engines sit (interface (E) of CONTRACTS.md).
+
+>>> import lenscraft
+>>> traj = lenscraft.shoot({"initial": {"shot_size": "closeUp"}, "movement": {"type": "dollyOut"}})
+>>> traj.n_frames, traj.engine
+(30, 'simulator')
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+from pathlib import Path
+from typing import Any, Optional, Union
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from lenscraft.errors import InputError, MissingDependencyError
+from lenscraft.language.schema import Shot, Spec, SubjectSpec, load_spec, parse_shot, parse_spec
+from lenscraft.trajectory import SubjectTrack, Trajectory
+
+#: engine name -> "module:function" (looked up lazily, so that the simulator needs no torch)
+ENGINES = {
+    "simulator": "lenscraft.api:_simulator_engine",
+    "model": "lenscraft.model.pipeline:generate",
+    "et": "lenscraft.evaluate.baselines:generate_et",
+    "ccd": "lenscraft.evaluate.baselines:generate_ccd",
+}
+_SCENE_KEYS = {"subject", "frames", "fps"}
+
+
+def shoot(
+    shot: Union[Shot, Spec, dict, str, Path, None] = None,
+    *,
+    prompt: Optional[str] = None,
+    subject: Union[SubjectSpec, SubjectTrack, dict, str, None] = None,
+    frames: Optional[int] = None,
+    fps: Optional[float] = None,
+    engine: str = "simulator",
+    keyframes: Optional[list[dict]] = None,
+    source: Optional[Trajectory] = None,
+    seed: int = 0,
+) -> Trajectory:
+    """Film a shot.
+
+    shot: a ``Shot``, a ``Spec`` (shot + subject, frames, fps), a dict of either, or the
+        path of a JSON/YAML spec file; None = every field left to the compiler's defaults.
+    prompt: free text, turned into a shot by ``lenscraft.text.translator.translate``;
+        fields given in ``shot`` win over the prompt's.
+    subject: a ``SubjectSpec`` (or its dict: class, size, motion, attention_box, ...), a
+        per-frame ``SubjectTrack``, a class name, or None (the spec's subject, else a
+        standing 1.75 m human).
+    frames, fps: default the spec's, else 30 frames at 30 fps (a track fixes the frames).
+    engine: "simulator" (default), "model", "et" or "ccd".
+    keyframes: [{"frame": i, "position"?: [3], "rotation"?: [x, y, z, w],
+        "focal_length_mm"?: f}, ...]; the simulator bends its path smoothly through them.
+    source: a full source camera trajectory (the learned engines condition on it).
+    seed: seeds the engine's random choices.
+
+    Returns a ``Trajectory`` in world metres with ``.subject``, ``.shot`` (the SCD asked
+    for) and ``.engine`` set. Raises ``InputError`` on bad input."""
+    spec = _as_spec(shot)
+    if prompt is not None:
+        spec = _merge_prompt(spec, prompt)
+    frames = spec.frames if frames is None else frames
+    fps = spec.fps if fps is None else fps
+    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)):
+        raise InputError(f"frames: expected a whole number of frames (>= 2), got {frames!r}")
+    if not isinstance(fps, (int, float, np.floating, np.integer)) or not (math.isfinite(fps) and fps > 0):
+        raise InputError(f"fps: must be a positive number, got {fps!r}")
+    frames, fps = int(frames), float(fps)
+    track = _as_track(spec.subject if subject is None else subject, frames, fps, seed)
+    if isinstance(subject, SubjectTrack):
+        frames = track.n_frames
+    if frames < 2:
+        raise InputError(f"frames: a shot needs at least 2 frames, got {frames}")
+    keyframes = _check_keyframes(keyframes, frames)
+    if engine not in ENGINES:
+        raise InputError(f"engine: unknown engine {engine!r}; engines: {', '.join(ENGINES)}")
+    generate = _load_engine(engine)
+    traj = generate(spec.shot(), track, frames, fps, keyframes=keyframes, source=source, seed=seed)
+    traj.engine = traj.engine or engine
+    if traj.shot is None:
+        traj.shot = spec.shot().to_dict()
+    if traj.subject is None:
+        traj.subject = track
+    return traj
+
+
+# --- inputs ---------------------------------------------------------------------------
+
+
+def _as_spec(shot) -> Spec:
+    if shot is None:
+        return Spec()
+    if isinstance(shot, Spec):
+        return shot
+    if isinstance(shot, Shot):
+        return Spec(initial=shot.initial, movement=shot.movement, final=shot.final)
+    if isinstance(shot, (str, Path)):
+        return load_spec(shot)
+    if isinstance(shot, dict):
+        if _SCENE_KEYS & set(shot):
+            return parse_spec(shot)
+        s = parse_shot(shot)
+        return Spec(initial=s.initial, movement=s.movement, final=s.final)
+    raise InputError(f"shot: expected a Shot, Spec, dict or spec file path, got {type(shot).__name__}")
+
+
+def _merge_prompt(spec: Spec, prompt: str) -> Spec:
+    try:
+        from lenscraft.text.translator import translate
+    except ImportError as err:
+        raise MissingDependencyError(
+            f"a prompt needs the translator (lenscraft.text.translator), which is not available: {err}"
+        ) from None
+    if not isinstance(prompt, str) or not prompt.strip():
+        raise InputError("prompt: expected some text describing the shot")
+    found = translate(prompt, top_k=1)[0].shot.to_dict()
+    given = spec.shot().to_dict()
+    for section, fields in given.items():
+        found.setdefault(section, {}).update(fields)
+    return parse_spec({**found, "subject": spec.subject.model_dump(by_alias=True, exclude_none=True),
+                       "frames": spec.frames, "fps": spec.fps})
+
+
+def _as_track(subject, frames: int, fps: float, seed: int) -> SubjectTrack:
+    from lenscraft.subject import track_from_spec
+
+    if isinstance(subject, SubjectTrack):
+        if not (np.all(np.isfinite(subject.center)) and np.all(np.isfinite(subject.yaw))):
+            raise InputError("subject: the track holds NaN or infinite values")
+        if np.any(subject.size <= 0) or np.any(subject.attention_size <= 0):
+            raise InputError("subject.size: every extent must be a positive number of metres")
+        return subject
+    if isinstance(subject, SubjectSpec):
+        return track_from_spec(subject, frames, fps, seed)
+    if subject is None or isinstance(subject, (str, dict)):
+        return track_from_spec(subject, frames, fps, seed)
+    raise InputError(f"subject: expected a SubjectSpec, SubjectTrack, dict or class name, got {type(subject).__name__}")
+
+
+def _check_keyframes(keyframes, frames: int) -> Optional[list[dict]]:
+    if keyframes is None:
+        return None
+    if not isinstance(keyframes, list):
+        raise InputError("keyframes: expected a list of {frame, position?, rotation?, focal_length_mm?}")
+    out = []
+    for k, kf in enumerate(keyframes):
+        if not isinstance(kf, dict) or "frame" not in kf:
+            raise InputError(f"keyframes[{k}]: expected a dict with a 'frame' key")
+        unknown = set(kf) - {"frame", "position", "rotation", "focal_length_mm"}
+        if unknown:
+            raise InputError(f"keyframes[{k}]: unknown keys {sorted(unknown)}; allowed: frame, position, rotation, focal_length_mm")
+        f = kf["frame"]
+        if isinstance(f, bool) or not isinstance(f, (int, np.integer)) or not 0 <= f < frames:
+            raise InputError(f"keyframes[{k}].frame: expected a frame index in 0..{frames - 1}, got {f!r}")
+        clean: dict[str, Any] = {"frame": int(f)}
+        for key, n in (("position", 3), ("rotation", 4)):
+            if key in kf:
+                v = np.asarray(kf[key], float).reshape(-1) if _numbers(kf[key]) else None
+                if v is None or v.shape != (n,) or not np.all(np.isfinite(v)):
+                    raise InputError(f"keyframes[{k}].{key}: expected {n} finite numbers")
+                if key == "rotation":
+                    if np.linalg.norm(v) < 1e-9:
+                        raise InputError(f"keyframes[{k}].rotation: a zero quaternion")
+                    v = v / np.linalg.norm(v)
+                clean[key] = v
+        if "focal_length_mm" in kf:
+            v = kf["focal_length_mm"]
+            if not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+                raise InputError(f"keyframes[{k}].focal_length_mm: expected a positive number, got {v!r}")
+            clean["focal_length_mm"] = float(v)
+        out.append(clean)
+    return out
+
+
+def _numbers(v) -> bool:
+    try:
+        np.asarray(v, float)
+        return True
+    except (TypeError, ValueError):
+        return False
+
+
+def _load_engine(name: str):
+    module, func = ENGINES[name].split(":")
+    try:
+        mod = importlib.import_module(module)
+    except ImportError as err:
+        raise MissingDependencyError(
+            f"engine {name!r} needs {module}, which could not be imported ({err}); "
+            "install lenscraft with its dependencies (pip install -e .)"
+        ) from None
+    fn = getattr(mod, func, None)
+    if fn is None:
+        raise MissingDependencyError(f"engine {name!r}: {module} has no {func}()")
+    return fn
+
+
+# --- the simulator engine -------------------------------------------------------------
+
+
+def _simulator_engine(shot: Optional[Shot], subject: SubjectTrack, n_frames: int, fps: float, *,
+                      keyframes: Optional[list[dict]] = None, source: Optional[Trajectory] = None,
+                      seed: int = 0) -> Trajectory:
+    """Engine "simulator": compile the shot (defaults for what is left out, no random
+    choices), simulate it around the subject, bend it through any keyframes."""
+    from lenscraft.simulate import compile_shot, simulate
+    from lenscraft.subject import SubjectBatch
+
+    if source is not None:
+        raise InputError("source: the simulator engine does not take a source trajectory; "
+                         "use engine='model' to restyle a source camera path")
+    if subject.n_frames != n_frames:
+        raise InputError(f"subject: the track has {subject.n_frames} frames, the shot {n_frames}")
+    shot = Shot() if shot is None else shot
+    batch = SubjectBatch.from_tracks([subject])
+    instruction = compile_shot(shot, bool(batch.moving[0]))
+    cam = simulate(instruction, batch, n_frames, fps, np.random.default_rng(seed))
+    traj = cam.trajectory(0, fps=fps, subject=subject, shot=shot.to_dict(), engine="simulator")
+    traj.extra["instruction"] = instruction.model_dump()
+    if keyframes:
+        traj = apply_keyframes(traj, keyframes)
+    return traj
+
+
+def apply_keyframes(traj: Trajectory, keyframes: list[dict]) -> Trajectory:
+    """Bend a trajectory through keyframes: the offsets (position, rotation as a rotation
+    vector, log focal length) needed at each keyframe are interpolated linearly between
+    keyframes and added to every frame; the first and last frames keep the simulated pose
+    unless they are keyframes themselves."""
+    t = np.arange(traj.n_frames)
+    pos, rot, focal = traj.position.copy(), Rotation.from_quat(traj.rotation), traj.focal_length_mm.copy()
+
+    def spread(frames, values):
+        frames, values = list(frames), [list(np.ravel(v)) for v in values]
+        for end in (0, traj.n_frames - 1):  # ends that are not keyframes keep the simulated pose
+            if end not in frames:
+                frames.append(end)
+                values.append([0.0] * len(values[0]))
+        order = np.argsort(frames)
+        fr, val = np.asarray(frames)[order], np.asarray(values, float)[order]
+        return np.stack([np.interp(t, fr, val[:, j]) for j in range(val.shape[1])], -1)
+
+    for key in ("position", "rotation", "focal_length_mm"):
+        hits = [kf for kf in keyframes if key in kf]
+        if not hits:
+            continue
+        frames = [kf["frame"] for kf in hits]
+        if key == "position":
+            pos = pos + spread(frames, [kf["position"] - pos[kf["frame"]] for kf in hits])
+        elif key == "focal_length_mm":
+            off = spread(frames, [[math.log(kf["focal_length_mm"] / focal[kf["frame"]])] for kf in hits])
+            focal = focal * np.exp(off[:, 0])
+        else:
+            offs = [(Rotation.from_quat(kf["rotation"]) * rot[kf["frame"]].inv()).as_rotvec() for kf in hits]
+            rot = Rotation.from_rotvec(spread(frames, offs)) * rot
+    quat = rot.as_quat()
+    quat = np.where(quat[:, 3:4] < 0, -quat, quat)
+    return Trajectory(pos, quat, focal, traj.fps, traj.sensor_mm, traj.subject, traj.shot,
+                      traj.engine, dict(traj.extra))
