@@ -108,3 +108,34 @@ def _n_colors(px):
     """Number of distinct RGB colours of an image (H, W, 3)."""
     rgb = px.astype(np.int64).reshape(-1, 3)
     return len(np.unique(rgb[:, 0] << 16 | rgb[:, 1] << 8 | rgb[:, 2]))
+
+
+def test_camera_view_projects_like_the_lens_module(browser, tmp_path):
+    """The page's camera (pose, focal length, sensor aspect) puts the attention box centre
+    where geometry/lens.py's project() does, at every frame tried."""
+    from lenscraft.geometry.lens import project
+    from lenscraft.preview.geometry import attention_box
+
+    from lenscraft.geometry.rotations import look_at_quat, rotate_about_axis
+
+    traj = demo_trajectory(48)
+    u = np.linspace(0, 1, 48)
+    # aim off the head, roll, and use a non-16:9 sensor, so nothing sits at the centre
+    target = traj.subject.center + np.stack([0.4 * np.sin(6 * u), 0.5 - 0.6 * u, 0.2 * u], -1)
+    traj.rotation = rotate_about_axis(look_at_quat(traj.position, target), [0, 0, 1], 0.3 * u)
+    traj.sensor_mm = np.array([24.0, 18.0])
+    page, messages = open_viewer(browser, write_page(traj, tmp_path / "p.html"))
+    seen = []
+    for i in (0, 11, 30, 47):
+        set_frame(page, i)
+        lines = page.evaluate("""() => [...document.querySelectorAll('#guides line')].slice(-2)
+            .map(l => ['x1', 'x2', 'y1', 'y2'].map(a => Number(l.getAttribute(a))))""")
+        x = (lines[0][0] + lines[0][1]) / 2
+        y = -(lines[1][2] + lines[1][3]) / 2  # SVG y runs down
+        center, _, _ = attention_box(traj.subject, i)
+        ndc, _ = project(center[None], traj.position[i], traj.rotation[i],
+                         traj.focal_length_mm[i], traj.sensor_mm)
+        np.testing.assert_allclose([x, y], ndc[0], atol=1e-4)
+        seen.append(ndc[0])
+    assert np.ptp(np.array(seen), axis=0).min() > 0.2  # the centre really moved about
+    assert _errors(messages) == []

@@ -44,7 +44,8 @@ def facts_line(traj) -> str:
     lo, hi = f"{f.min():.0f}", f"{f.max():.0f}"
     lens = f"{lo} mm" if lo == hi else f"{lo}-{hi} mm"
     bits = [
-        f"{traj.n_frames} frames @ {traj.fps:g} fps ({traj.duration:.2f} s)",
+        f"{traj.n_frames} frame{'s' if traj.n_frames != 1 else ''} @ {traj.fps:g} fps "
+        f"({traj.duration:.2f} s)",
         f"lens {lens} on {traj.sensor_mm[0]:g} x {traj.sensor_mm[1]:g} mm",
         f"engine {traj.engine}",
     ]
