@@ -12,7 +12,7 @@ from __future__ import annotations
 import importlib
 import math
 from pathlib import Path
-from typing import Any, Optional, Union
+from typing import Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -32,15 +32,15 @@ _SCENE_KEYS = {"subject", "frames", "fps"}
 
 
 def shoot(
-    shot: Union[Shot, Spec, dict, str, Path, None] = None,
+    shot: Shot | Spec | dict | str | Path | None = None,
     *,
-    prompt: Optional[str] = None,
-    subject: Union[SubjectSpec, SubjectTrack, dict, str, None] = None,
-    frames: Optional[int] = None,
-    fps: Optional[float] = None,
+    prompt: str | None = None,
+    subject: SubjectSpec | SubjectTrack | dict | str | None = None,
+    frames: int | None = None,
+    fps: float | None = None,
     engine: str = "simulator",
-    keyframes: Optional[list[dict]] = None,
-    source: Optional[Trajectory] = None,
+    keyframes: list[dict] | None = None,
+    source: Trajectory | None = None,
     seed: int = 0,
 ) -> Trajectory:
     """Film a shot.
@@ -142,7 +142,7 @@ def _as_track(subject, frames: int, fps: float, seed: int) -> SubjectTrack:
     raise InputError(f"subject: expected a SubjectSpec, SubjectTrack, dict or class name, got {type(subject).__name__}")
 
 
-def _check_keyframes(keyframes, frames: int) -> Optional[list[dict]]:
+def _check_keyframes(keyframes, frames: int) -> list[dict] | None:
     if keyframes is None:
         return None
     if not isinstance(keyframes, list):
@@ -203,8 +203,8 @@ def _load_engine(name: str):
 # --- the simulator engine -------------------------------------------------------------
 
 
-def _simulator_engine(shot: Optional[Shot], subject: SubjectTrack, n_frames: int, fps: float, *,
-                      keyframes: Optional[list[dict]] = None, source: Optional[Trajectory] = None,
+def _simulator_engine(shot: Shot | None, subject: SubjectTrack, n_frames: int, fps: float, *,
+                      keyframes: list[dict] | None = None, source: Trajectory | None = None,
                       seed: int = 0) -> Trajectory:
     """Engine "simulator": compile the shot (defaults for what is left out, no random
     choices), simulate it around the subject, bend it through any keyframes."""
@@ -262,3 +262,75 @@ def apply_keyframes(traj: Trajectory, keyframes: list[dict]) -> Trajectory:
     quat = np.where(quat[:, 3:4] < 0, -quat, quat)
     return Trajectory(pos, quat, focal, traj.fps, traj.sensor_mm, traj.subject, traj.shot,
                       traj.engine, dict(traj.extra))
+
+
+# --- writing a shot to a folder ---------------------------------------------------------
+
+
+def save_shot(traj: Trajectory, out, *, export: str | None = None) -> list[Path]:
+    """Write ``out/trajectory.json`` and ``out/preview.png`` (the storyboard of
+    ``lenscraft.preview.render_storyboard``; skipped with a warning when that is not
+    available), and with ``export`` the file(s) of ``lenscraft.formats.export`` as
+    ``out/trajectory_<format><ext>``. Everything is rendered before anything is renamed
+    into place, so a failure leaves no partial files. Returns the paths written."""
+    import os
+    import tempfile
+    import warnings
+
+    exporter = None
+    if export is not None:
+        try:
+            from lenscraft.formats import export as exporter
+        except ImportError:
+            raise InputError("--export: the formats module (lenscraft.formats) is not available") from None
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out: {out} exists and is not a folder")
+    out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    preview_tmp = None
+    try:
+        render = _storyboard()
+        if render is not None:
+            fd, name = tempfile.mkstemp(prefix=".preview.", suffix=".png", dir=out)
+            os.close(fd)
+            preview_tmp = Path(name)
+            render(traj, preview_tmp)
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(preview_tmp, 0o666 & ~umask)
+        if exporter is not None:
+            written += [Path(p) for p in exporter(traj, export, _export_path(out, export))]
+        written.insert(0, traj.save(out / "trajectory.json"))
+        if preview_tmp is not None:
+            os.replace(preview_tmp, out / "preview.png")
+            preview_tmp = None
+            written.insert(1, out / "preview.png")
+        else:
+            warnings.warn("no preview.png: the storyboard renderer (lenscraft.preview) is not available")
+    finally:
+        if preview_tmp is not None:
+            preview_tmp.unlink(missing_ok=True)
+    return written
+
+
+def _storyboard():
+    try:
+        from lenscraft.preview import render_storyboard
+    except ImportError:
+        return None
+    return render_storyboard
+
+
+def _export_path(out: Path, fmt: str) -> Path:
+    """Where ``--export FMT`` writes: OUT/trajectory_<fmt><ext> (the format's usual extension;
+    COLMAP writes a folder)."""
+    key = fmt.strip().lower()
+    try:
+        from lenscraft import formats
+
+        key = formats._check_format(fmt, formats.EXPORT_FORMATS, "export")
+        ext = formats._EXPORTERS[key][3]
+    except (AttributeError, KeyError):
+        ext = ".out"
+    return out / f"trajectory_{key}" if ext == "/" else out / f"trajectory_{key}{ext}"

@@ -18,7 +18,7 @@ from __future__ import annotations
 import hashlib
 import math
 import re
-from typing import Literal, Optional
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, field_validator
 
@@ -164,7 +164,7 @@ class Instruction(BaseModel):
     static_distance: bool = False
     all_frames_visibility: bool = True
     #: acceleration limit in subject heights per second squared; None = unlimited
-    max_acceleration: Optional[float] = None
+    max_acceleration: float | None = None
     dutch_angle_deg: float = 0.0
     zoom: Literal[ZOOM_VALUES] = "none"  # type: ignore[valid-type]
     dolly_zoom_ratio: float = 1.0
@@ -185,7 +185,7 @@ class Instruction(BaseModel):
 
     def low_level_values(self) -> dict[str, str]:
         """The categorical low-level fields as names of ``LOW_LEVEL_FIELDS`` values."""
-        yn = lambda b: "yes" if b else "no"  # noqa: E731
+        yn = lambda b: "yes" if b else "no"
         return {
             "mode": self.mode, "direction": self.direction, "scale": self.scale,
             "easing": self.easing, "interpolation": self.interpolation,

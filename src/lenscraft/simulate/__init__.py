@@ -2,12 +2,27 @@
 subject -> camera trajectory). Interface (S) of CONTRACTS.md."""
 
 from lenscraft.simulate.compiler import (
-    DEFAULTS, MOVE_RULES, REJECT_REASONS, CompiledBatch, compile_codes, compile_shot, shot_codes,
+    DEFAULTS,
+    MOVE_RULES,
+    REJECT_REASONS,
+    CompiledBatch,
+    compile_codes,
+    compile_shot,
+    shot_codes,
 )
 from lenscraft.simulate.instruction_batch import HIGH_KEYS, InstructionBatch
 from lenscraft.simulate.simulator import CameraBatch, simulate
 
 __all__ = [
-    "CameraBatch", "CompiledBatch", "DEFAULTS", "HIGH_KEYS", "InstructionBatch", "MOVE_RULES",
-    "REJECT_REASONS", "compile_codes", "compile_shot", "shot_codes", "simulate",
+    "DEFAULTS",
+    "HIGH_KEYS",
+    "MOVE_RULES",
+    "REJECT_REASONS",
+    "CameraBatch",
+    "CompiledBatch",
+    "InstructionBatch",
+    "compile_codes",
+    "compile_shot",
+    "shot_codes",
+    "simulate",
 ]

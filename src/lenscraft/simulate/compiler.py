@@ -17,7 +17,6 @@ both fields.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 
@@ -62,7 +61,7 @@ _FRONTBACK = np.array([v in ("front", "back") for v in V.SUBJECT_VIEWS])
 
 @dataclass(frozen=True)
 class MoveRule:
-    step: Optional[str]  # "shot", "angle", "view", "col", "row" or None
+    step: str | None  # "shot", "angle", "view", "col", "row" or None
     sign: int  # +1 / -1 along the stepped field (shot: + = wider; angle: + = higher;
     # view: + = azimuth grows; col: + = subject further right in frame; row: + = up)
     keep: tuple[str, ...]  # setup fields that must stay
@@ -181,7 +180,7 @@ def _progress(field_step, a, b, sign):
     return steps, keep_other
 
 
-def compile_codes(codes: dict[str, np.ndarray], moving, rng: Optional[np.random.Generator] = None) -> CompiledBatch:
+def compile_codes(codes: dict[str, np.ndarray], moving, rng: np.random.Generator | None = None) -> CompiledBatch:
     """Compile B high-level descriptions at once.
 
     ``codes``: the 10 dotted high-level keys (``HIGH_LEVEL_FIELDS`` order) -> (B,) int
@@ -385,7 +384,7 @@ def _explain(reason: str, shot: Shot, resolved: dict[str, np.ndarray]) -> str:
     given = shot.movement.type is not None
     what = f"movement.type {mt!r}" if given else f"the inferred movement {mt!r} (movement.type not given)"
     rule = MOVE_RULES[mt]
-    ini = lambda f: V.SETUP_FIELDS[f][int(resolved[f"initial.{f}"][0])]  # noqa: E731
+    ini = lambda f: V.SETUP_FIELDS[f][int(resolved[f"initial.{f}"][0])]
     if reason == "needs_moving_subject":
         return (f"{what} needs a moving subject, but subject.motion is static; give a subject motion "
                 f"(one of {', '.join(V.SUBJECT_MOTIONS[1:])}) or another movement")
@@ -413,7 +412,7 @@ def _explain(reason: str, shot: Shot, resolved: dict[str, np.ndarray]) -> str:
     return f"{what} contradicts final.{f} {fv!r} (initial.{f} is {ini(f)!r}): {why}"
 
 
-def compile_shot(shot: Shot, moving: bool = False, rng: Optional[np.random.Generator] = None) -> Instruction:
+def compile_shot(shot: Shot, moving: bool = False, rng: np.random.Generator | None = None) -> Instruction:
     """Compile one SCD. Raises ``InputError`` naming both fields of a contradiction (e.g.
     ``movement.type 'dollyIn' contradicts final.shot_size 'longShot'``)."""
     res = compile_codes(shot_codes(shot), np.array([bool(moving)]), rng)

@@ -8,14 +8,19 @@ the categorical low-level fields are int codes into ``LOW_LEVEL_FIELDS`` (boolea
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
-from typing import Sequence
 
 import numpy as np
 
 from lenscraft.language import vocabulary as V
 from lenscraft.language.instruction import (
-    DIRECTION_VALUES, DUTCH_BINS_DEG, LOW_LEVEL_FIELDS, ZOOM_VALUES, Instruction, ResolvedSetup,
+    DIRECTION_VALUES,
+    DUTCH_BINS_DEG,
+    LOW_LEVEL_FIELDS,
+    ZOOM_VALUES,
+    Instruction,
+    ResolvedSetup,
 )
 
 HIGH_KEYS: tuple[str, ...] = tuple(V.field_key(s, f) for s, f in V.HIGH_LEVEL_FIELDS)
@@ -71,7 +76,7 @@ class InstructionBatch:
         assert set(LOW_LEVEL_FIELDS) <= set(cols)
         return cols
 
-    def subset(self, index) -> "InstructionBatch":
+    def subset(self, index) -> InstructionBatch:
         kw = {}
         for f in fields(self):
             v = getattr(self, f.name)
@@ -106,7 +111,7 @@ class InstructionBatch:
         )
 
     @classmethod
-    def from_instructions(cls, items: Sequence[Instruction]) -> "InstructionBatch":
+    def from_instructions(cls, items: Sequence[Instruction]) -> InstructionBatch:
         """Stack pydantic ``Instruction``s into a batch."""
         items = list(items)
         codes = {}
@@ -118,7 +123,7 @@ class InstructionBatch:
                 codes[key] = np.array([vals.index(getattr(it, attr)) for it in items])
             else:
                 codes[key] = np.array([vals.index(getattr(getattr(it, section), f)) for it in items])
-        arr = lambda fn, dt=float: np.array([fn(it) for it in items], dt)  # noqa: E731
+        arr = lambda fn, dt=float: np.array([fn(it) for it in items], dt)
         return cls(
             codes=codes,
             mode=arr(lambda it: V.MOVEMENT_MODES.index(it.mode), int),

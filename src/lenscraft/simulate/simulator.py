@@ -22,7 +22,6 @@ box. docs/simulator.md describes each choice.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Union
 
 import numpy as np
 
@@ -33,9 +32,23 @@ from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 from lenscraft.language.instruction import Instruction
 from lenscraft.simulate.framing import (
-    BOX_MARGIN, ELEVATION_RAD, FOCAL_RANGE_MM, SENSOR, SHOT_FACTOR, SHOT_OCCUPANCY, VIEW_AZ,
-    box_corners_yaw, compose, occupancy_and_half, project, push_out, ray_exit, solve_setup,
-    spherical, target_ndc, inside_box,
+    BOX_MARGIN,
+    ELEVATION_RAD,
+    FOCAL_RANGE_MM,
+    SENSOR,
+    SHOT_FACTOR,
+    SHOT_OCCUPANCY,
+    VIEW_AZ,
+    box_corners_yaw,
+    compose,
+    inside_box,
+    occupancy_and_half,
+    project,
+    push_out,
+    ray_exit,
+    solve_setup,
+    spherical,
+    target_ndc,
 )
 from lenscraft.simulate.instruction_batch import InstructionBatch
 from lenscraft.subject.batch import SubjectBatch
@@ -74,8 +87,8 @@ class CameraBatch:
     def __len__(self) -> int:
         return len(self.position)
 
-    def trajectory(self, i: int, fps: float = 30.0, subject: Optional[SubjectTrack] = None,
-                   shot: Optional[dict] = None, engine: str = "simulator") -> Trajectory:
+    def trajectory(self, i: int, fps: float = 30.0, subject: SubjectTrack | None = None,
+                   shot: dict | None = None, engine: str = "simulator") -> Trajectory:
         """Shot ``i`` as a ``Trajectory``."""
         return Trajectory(self.position[i], self.rotation[i], self.focal_length_mm[i], fps,
                           self.sensor_mm, subject, shot, engine)
@@ -115,8 +128,8 @@ def _lerp(a, b, p):
     return a[:, None] + p.reshape(shape) * (b - a)[:, None]
 
 
-def simulate(instruction: Union[InstructionBatch, Instruction], subjects: SubjectBatch,
-             n_frames: int, fps: float, rng: Optional[np.random.Generator] = None) -> CameraBatch:
+def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch,
+             n_frames: int, fps: float, rng: np.random.Generator | None = None) -> CameraBatch:
     """Simulate B shots.
 
     ``instruction``: an ``InstructionBatch`` of B rows (or one ``Instruction``);
@@ -252,7 +265,7 @@ def simulate(instruction: Union[InstructionBatch, Instruction], subjects: Subjec
     aware = ins.interpolation == V.INTERPOLATIONS.index("subjectAware")
     ys = _smooth_yaw(yaw, max(2, int(round(HEADING_SMOOTHING * t_n)))) if np.any(follow) else None
     # ends in the subject's own frame, relative to its centre and to the ROI centres
-    to_local = lambda k, v: np.einsum("bji,bj->bi", srot[:, k], v)  # noqa: E731
+    to_local = lambda k, v: np.einsum("bji,bj->bi", srot[:, k], v)
     l0, l1 = to_local(0, p0 - c[:, 0]), to_local(-1, p1 - c[:, -1])
     rel0, rel1 = to_local(0, p0 - roi0_c), to_local(-1, p1 - roi1_c)
     loc_roi0, loc_roi1 = to_local(0, roi0_c - c[:, 0]), to_local(-1, roi1_c - c[:, -1])

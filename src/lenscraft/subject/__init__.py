@@ -2,7 +2,10 @@
 over T frames as arrays)."""
 
 from lenscraft.subject.batch import (
-    CLASS_NAMES, SubjectBatch, sample_subjects, track_from_spec,
+    CLASS_NAMES,
+    SubjectBatch,
+    sample_subjects,
+    track_from_spec,
 )
 from lenscraft.subject.classes import SUBJECT_CLASSES, SubjectClass, subject_class
 from lenscraft.subject.motion import motion_tracks

@@ -9,15 +9,18 @@ Shapes: B batch, T frames. ``center`` (B, T, 3) VBox centre in world metres, ``s
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Optional, Sequence
 
 import numpy as np
 
 from lenscraft.errors import InputError
 from lenscraft.language.vocabulary import SUBJECT_MOTIONS
 from lenscraft.subject.classes import (
-    DEFAULT_SUBJECT_CLASS, SUBJECT_CLASSES, scaled_attention_box, subject_class,
+    DEFAULT_SUBJECT_CLASS,
+    SUBJECT_CLASSES,
+    scaled_attention_box,
+    subject_class,
 )
 from lenscraft.subject.motion import motion_tracks
 from lenscraft.trajectory import SubjectTrack
@@ -36,7 +39,7 @@ class SubjectBatch:
     abox_size: np.ndarray  # (B, 3)
     class_index: np.ndarray  # (B,)
     motion_index: np.ndarray  # (B,)
-    class_names: Optional[list[str]] = None  # names for class_index == -1 rows
+    class_names: list[str] | None = None  # names for class_index == -1 rows
 
     def __post_init__(self):
         self.center = np.asarray(self.center, float)
@@ -77,7 +80,7 @@ class SubjectBatch:
             attention_center=self.abox_offset[i].copy(), attention_size=self.abox_size[i].copy(),
         )
 
-    def subset(self, index) -> "SubjectBatch":
+    def subset(self, index) -> SubjectBatch:
         """Rows ``index`` (a boolean mask or integer indices) as a new batch."""
         names = None if self.class_names is None else list(np.asarray(self.class_names, object)[index])
         return SubjectBatch(
@@ -86,7 +89,7 @@ class SubjectBatch:
         )
 
     @classmethod
-    def from_tracks(cls, tracks: Sequence[SubjectTrack]) -> "SubjectBatch":
+    def from_tracks(cls, tracks: Sequence[SubjectTrack]) -> SubjectBatch:
         """Stack per-frame tracks (all with the same number of frames) into a batch. A track's
         size is taken from its first frame (boxes do not change size during a shot)."""
         if not tracks:
@@ -142,8 +145,9 @@ def track_from_spec(spec, n_frames: int = 30, fps: float = 30.0, seed: int = 0) 
     class prior or the given ``size``; the given attention box or the class's scaled to
     the size; ``motion`` from ``position`` and ``yaw`` at ``speed_mps`` (default a
     size-scaled speed drawn from ``seed``)."""
-    from lenscraft.language.schema import SubjectSpec
     from pydantic import ValidationError
+
+    from lenscraft.language.schema import SubjectSpec
 
     _check_frames(n_frames, fps)
     if spec is None:
