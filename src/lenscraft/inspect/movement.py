@@ -3,32 +3,47 @@
 The movement is read from the camera alone (position, rotation, focal length) and, when
 there is one, the subject's box: nothing the simulator knows and a camera file does not
 hold. The words are those of DESIGN.md §1, named from the camera's own point of view.
+Every channel is a change from the first to the last frame in radian-like units, so that
+channels compare: angles in radians, focal length and distance as log ratios, travel as a
+fraction of the camera's distance to the subject (or of ``Thresholds.scene_distance``
+without a subject).
 
-Channels (each a change from the first to the last frame, in radian-like units so that
-they compare: translations are divided by the camera's distance to the subject, or by
-``Thresholds.scene_distance`` without a subject):
+1. **Standing still** (the camera's excursion is below ``fixed_position``): the largest of
+   zoom (log focal length), pan, tilt and roll — rotations about the camera's own frame-0
+   Y and X axes (accumulated frame to frame, so well defined looking straight down) and
+   roll, the turn about its view axis as far as the horizon tilts with it (views within 15
+   degrees of vertical have no horizon: the turn about the view axis), positive = left,
+   up, up-vector leaning left. With a subject, a turn that merely keeps
+   the subject where it was in the view (a moving subject) does not count against the
+   other channels: pan and tilt are taken relative to the subject's sight line when that
+   is smaller. Nothing above ``static``: ``static`` (or a pan/tilt following the subject).
+2. **Travelling with a subject** — relative to the point P (the frame-0 measured ROI
+   centre, carried with the subject), read in the frame in which the camera travels least:
+   the world (a camera sliding past a moving subject), P's position with the subject's
+   frame-0 axes (a camera carried along by the subject), or the subject's own turning frame
+   (a camera riding with it round a curve); for a static subject the three are one:
+   - *without turning* (in that frame; a turn below
+     ``turn_with`` of the angle travelled round P): a straight move. Along the sight line to
+     P within ``dolly_cone`` is a dolly; otherwise the largest of its travel towards P,
+     along its own frame-0 X (truck) and along world Y (pedestal);
+   - *turning*: a move round P — the largest of log distance (dolly), orbit angle about
+     the vertical through P (arc; counted only as far as the camera turns with it, so a
+     path passing over P does not read as an orbit) and elevation seen from P (crane);
+   - distance and focal length changing in the same log direction, the zoom at least
+     ``dolly_zoom`` of the distance change, is a dolly-zoom (other focal changes of a
+     travelling camera are lens adjustments: a zoom is made from a fixed point);
+   - a moving subject that the camera travels with (relative pose nearly fixed while the
+     subject travels, no relative channel above ``relative_move``) is ``follow`` when the
+     camera is behind the subject's direction of travel and ``track`` otherwise.
+3. **Travelling without a subject**: the largest of its travel along its own view (dolly),
+   frame-0 X (truck) and world Y (pedestal); dolly and zoom against each other make a
+   dolly-zoom. Arcs and cranes need a subject to be told from trucks and
+   pedestals.
 
-- rotation at a fixed position: yaw (pan, + = left), pitch (tilt, + = up), roll (dutch,
-  + = up leans left), log focal length (zoom, + = in);
-- translation relative to the subject point P (the frame-0 measured ROI centre, carried
-  with the subject), in the subject's frame: log distance (dolly, - = in), orbit angle
-  about the vertical through P (arc or truck: the camera turning with the orbit, by at
-  least half its angle, makes it an arc; - = to the camera's left), elevation about P
-  (crane or pedestal: pitching against it makes a crane);
-- a moving subject that the camera moves with (its pose relative to the subject nearly
-  fixed while the subject travels) is ``follow`` when the camera is behind the subject's
-  direction of travel and ``track`` otherwise (alongside, or leading it);
-- distance and focal length changing together in the same log direction (by at least
-  half as much) is a dolly-zoom.
-
-Without a subject the translation is split along the camera's own frame-0 axes (truck
-along its X, pedestal along world Y, dolly along its view) and the largest channel wins;
-arcs and cranes need a subject to be told from trucks and pedestals.
-
-The speed class comes from the profile of the dominant channel's per-frame speed: its
-time centroid (late = ``slowToFast``, early = ``fastToSlow``) and, when centred, the share
-of the motion in the middle half of the shot (``smoothStartStop`` above the midpoint
-between linear's 0.5 and a sine ease's 0.71, else ``constant``).
+The speed class comes from the profile of the chosen channel's per-frame speed: its time
+centroid (late = ``slowToFast``, early = ``fastToSlow``) and, when centred, the share of
+the motion in the middle half of the shot (``smoothStartStop`` above the midpoint between
+linear's 0.5 and a sine ease's 0.71, else ``constant``).
 """
 
 from __future__ import annotations
@@ -36,6 +51,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from lenscraft.geometry.rotations import camera_axes, quat_to_matrix, yaw_pitch_roll
 from lenscraft.inspect.frames import SubjectArrays
@@ -44,24 +60,31 @@ from lenscraft.language import vocabulary as V
 MT = {name: i for i, name in enumerate(V.MOVEMENT_TYPES)}
 SPEED = {name: i for i, name in enumerate(V.MOVEMENT_SPEEDS)}
 
-#: speed channel names, in the order of the stacked channel series
-CHANNELS = ("none", "zoom", "yaw", "pitch", "roll", "distance", "orbit", "lateral",
+#: channel series a speed class can be read from (``speed_channel`` indexes this)
+CHANNELS = ("none", "zoom", "pan", "tilt", "roll", "distance", "orbit", "lateral",
             "vertical", "elevation", "forward", "path")
+_CH = {c: i for i, c in enumerate(CHANNELS)}
+#: a shot whose view comes within 15 degrees of straight up or down has no horizon: its
+#: roll is read as the turn about the view axis
+VERTICAL_VIEW = np.radians(75.0)
 
 
 @dataclass(frozen=True)
 class Thresholds:
     """Tolerances of the movement reading (radian-like units unless named otherwise).
 
-    fixed_position: camera excursion / distance below which the camera counts as standing
-        still (so only rotations and zoom can be its movement).
-    static: largest channel below which the shot is ``static`` (0.01 rad = 0.57 deg, or a
-        1% zoom).
-    subject_moves: subject excursion / distance above which the subject counts as moving.
-    moves_with: the camera moves with the subject when its excursion relative to the
-        subject is below this fraction of the subject's excursion.
-    turn_with: an orbit (or elevation change) is an arc (or crane) when the camera turns with
-        it by at least this fraction of its angle.
+    fixed_position: camera excursion / distance below which the camera stands still.
+    static: largest channel below which nothing moved (0.01 rad = 0.57 deg, or 1% zoom).
+    subject_moves: subject excursion / distance above which the subject travels.
+    moves_with: the camera travels with the subject when its excursion relative to the
+        subject is below this fraction of the subject's excursion ...
+    relative_move: ... and no relative channel (distance, orbit, elevation) exceeds this.
+    turn_with: a travelling camera turns (moves round the subject rather than trucking,
+        pedestalling or dollying straight) when it turns by more than this fraction of the
+        angle it travels round the subject, and by more than ``still_rotation``.
+    still_rotation: turns below this (radians, 1.7 deg) count as none (hand-held shake).
+    dolly_cone: a straight move within this angle (radians, 15 deg) of the sight line to
+        the subject is a dolly.
     dolly_zoom: a dolly-zoom needs |log focal change| >= this fraction of |log distance change|.
     scene_distance: metres a translation is divided by when there is no subject.
     """
@@ -70,7 +93,10 @@ class Thresholds:
     static: float = 0.01
     subject_moves: float = 0.05
     moves_with: float = 0.35
-    turn_with: float = 0.5
+    relative_move: float = 0.1
+    turn_with: float = 0.25
+    still_rotation: float = 0.03
+    dolly_cone: float = np.radians(15.0)
     dolly_zoom: float = 0.5
     scene_distance: float = 1.0
 
@@ -89,18 +115,30 @@ def _pick(sign_positive, if_positive: str, if_negative: str):
     return np.where(sign_positive, MT[if_positive], MT[if_negative])
 
 
-def camera_channels(position, rotation, focal_mm):
-    """Per-frame camera-only series (each (B, T)): yaw, pitch, roll (unwrapped, radians) and
-    log focal length; and the camera's frame-0 axes (right, up, forward), each (B, 3)."""
-    yaw, pitch, roll = yaw_pitch_roll(rotation)
-    series = {
-        "yaw": np.unwrap(yaw, axis=1),
-        "pitch": pitch,
-        "roll": np.unwrap(roll, axis=1),
-        "zoom": np.log(focal_mm),
-    }
-    right0, up0, fwd0 = camera_axes(rotation[:, 0])
-    return series, (right0, up0, fwd0)
+def _argmax_pick(values, types, channels):
+    """Per row the type (B,) and channel (B,) of the largest of ``values`` (B, C)."""
+    best = np.argmax(values, -1)
+    return (np.take_along_axis(types, best[:, None], -1)[:, 0],
+            np.take_along_axis(channels, best[:, None], -1)[:, 0], best)
+
+
+def accumulated_rotation(matrices, frame: str = "local") -> np.ndarray:
+    """Rotation accumulated frame to frame (B, T, 3) as rotation-vector components.
+
+    ``matrices`` (B, T, 3, 3). ``frame="local"``: about the frame-0 body axes (each step
+    R_k^T R_k+1 taken in the body frame, mapped to frame 0); ``"fixed"``: about the fixed
+    axes of the space the matrices map into (steps R_k+1 R_k^T). Summing small steps keeps
+    turns beyond 180 degrees and stays well defined looking straight down."""
+    b, t = matrices.shape[:2]
+    if frame == "local":
+        steps = np.einsum("btji,btjk->btik", matrices[:, :-1], matrices[:, 1:])
+    else:
+        steps = np.einsum("btij,btkj->btik", matrices[:, 1:], matrices[:, :-1])
+    rv = Rotation.from_matrix(steps.reshape(-1, 3, 3)).as_rotvec().reshape(b, t - 1, 3)
+    if frame == "local":  # body-frame steps -> frame-0 axes
+        to0 = np.einsum("bji,btjk->btik", matrices[:, 0], matrices[:, :-1])
+        rv = np.einsum("btij,btj->bti", to0, rv)
+    return np.concatenate([np.zeros((b, 1, 3)), np.cumsum(rv, 1)], 1)
 
 
 def read_movement(position, rotation, focal_mm, subject: SubjectArrays | None,
@@ -116,73 +154,81 @@ def read_movement(position, rotation, focal_mm, subject: SubjectArrays | None,
     MOVEMENT_TYPES / MOVEMENT_SPEEDS (speed -1 for a static shot), ``speed_channel`` (B,)
     index into CHANNELS, and the channel values (each (B,)) the decision used.
     """
-    cam, (right0, up0, fwd0) = camera_channels(position, rotation, focal_mm)
-    d_zoom, d_yaw, d_pitch, d_roll = (_ends(cam[k]) for k in ("zoom", "yaw", "pitch", "roll"))
-    rot_channels = np.stack([np.abs(d_zoom), np.abs(d_yaw), np.abs(d_pitch), np.abs(d_roll)], -1)
-    rot_type = np.stack([
-        _pick(d_zoom > 0, "zoomIn", "zoomOut"),
-        _pick(d_yaw > 0, "panLeft", "panRight"),
-        _pick(d_pitch > 0, "tiltUp", "tiltDown"),
-        _pick(d_roll > 0, "dutchLeft", "dutchRight"),
-    ], -1)
-    rot_best = np.argmax(rot_channels, -1)
-    rot_mag = rot_channels.max(-1)
-    rot_reading = np.where(rot_mag < thresholds.static, MT["static"],
-                           np.take_along_axis(rot_type, rot_best[:, None], -1)[:, 0])
-    rot_speed = np.array([1, 2, 3, 4])[rot_best]  # CHANNELS index: zoom, yaw, pitch, roll
+    th = thresholds
+    world_from_cam = quat_to_matrix(rotation)  # (B, T, 3, 3)
+    turn = accumulated_rotation(world_from_cam, "local")  # (B, T, 3): tilt, pan, roll
+    # roll is the horizon's tilt (a pan about world +Y of a pitched camera has a local-Z
+    # part but keeps the horizon level); looking nearly straight down there is no horizon,
+    # and the turn about the view axis is the roll
+    _, pitch, horizon_roll = yaw_pitch_roll(rotation)
+    vertical_view = np.abs(pitch).max(-1, keepdims=True) > VERTICAL_VIEW
+    horizon = np.unwrap(horizon_roll, axis=1) - horizon_roll[:, :1]
+    # a roll is a turn about the view axis that also tilts the horizon: a camera panned
+    # about its own Y axis while pitched tilts the horizon without turning about its view,
+    # one panned about world +Y turns about its view without tilting the horizon
+    agree = np.sign(horizon[:, -1:]) == np.sign(turn[:, -1:, 2])
+    smaller = np.where(np.abs(horizon[:, -1:]) < np.abs(turn[:, -1:, 2]), horizon, turn[..., 2])
+    roll = np.where(vertical_view, turn[..., 2], np.where(agree, smaller, 0.0 * horizon))
+    series = {"zoom": np.log(focal_mm), "tilt": turn[..., 0], "pan": turn[..., 1],
+              "roll": roll, "path": _path_length(position)}
+    axes0 = camera_axes(rotation[:, 0])
+    out = {"zoom": _ends(series["zoom"]), "pan": _ends(series["pan"]),
+           "tilt": _ends(series["tilt"]), "roll": _ends(series["roll"])}
 
+    anchor = None
+    if subject is not None:
+        offset = np.zeros((len(position), 3)) if roi_offset is None else np.asarray(roi_offset, float)
+        anchor = subject.to_world(np.broadcast_to(offset[:, None], position.shape))  # (B, T, 3)
+    still_type, still_channel = _standing_still(position, world_from_cam, anchor, out, th)
     if subject is None:
-        series, out = _translation_without_subject(position, right0, fwd0, cam, d_zoom, thresholds)
+        moving = _travel_without_subject(position, axes0, series, out, th)
     else:
-        series, out = _translation_with_subject(position, rotation, cam, (right0, up0, fwd0),
-                                                d_zoom, d_yaw, d_pitch, subject, roi_offset,
-                                                thresholds)
-    fixed = out.pop("fixed")
-    mtype = np.where(fixed, rot_reading, out.pop("type"))
-    channel = np.where(fixed, rot_speed, out.pop("channel"))
+        moving = _travel_with_subject(position, world_from_cam, axes0, anchor, subject,
+                                      series, out, th)
+    fixed = out["camera_excursion"] < th.fixed_position
+    mtype = np.where(fixed, still_type, moving[0])
+    channel = np.where(fixed, still_channel, moving[1])
     channel = np.where(mtype == MT["static"], 0, channel)
 
-    stacked = np.stack([np.zeros_like(cam["yaw"])] + [series[c] for c in CHANNELS[1:]], 1)
+    stacked = np.stack([np.zeros_like(series["zoom"])] + [series[c] for c in CHANNELS[1:]], 1)
     chosen = np.take_along_axis(stacked, channel[:, None, None], 1)[:, 0]  # (B, T)
-    speed = speed_class(chosen)
-    speed = np.where(mtype == MT["static"], -1, speed)
-    return {
-        "movement_type": mtype, "movement_speed": speed, "speed_channel": channel,
-        "zoom": d_zoom, "yaw": d_yaw, "pitch": d_pitch, "roll": d_roll, **out,
-    }
+    speed = np.where(mtype == MT["static"], -1, speed_class(chosen))
+    return {"movement_type": mtype, "movement_speed": speed, "speed_channel": channel, **out}
 
 
-def _translation_without_subject(position, right0, fwd0, cam, d_zoom, th: Thresholds):
-    """Camera translation along its own frame-0 axes (truck X, pedestal world Y, dolly view)."""
-    rel = (position - position[:, :1]) / th.scene_distance  # (B, T, 3)
-    lateral = np.einsum("btj,bj->bt", rel, right0)
-    vertical = rel[..., 1]
-    forward = np.einsum("btj,bj->bt", rel, fwd0)
-    excursion = _excursion(position, th.scene_distance)
-    d_lat, d_vert, d_fwd = _ends(lateral), _ends(vertical), _ends(forward)
-    trans = np.stack([np.abs(d_lat), np.abs(d_vert), np.abs(d_fwd)], -1)
-    best = np.argmax(trans, -1)
+def _standing_still(position, world_from_cam, anchor, out, th: Thresholds):
+    """Type and channel (B,) for a camera that does not travel: zoom, pan, tilt, roll."""
+    pan, tilt = out["pan"], out["tilt"]
+    if anchor is not None:
+        # where the subject point P is seen in the current view: a turn that keeps it in
+        # place follows the subject; what the camera does besides moves P across the view
+        # (a pan left moves it right, a tilt up moves it down) and is used when smaller
+        sight = np.einsum("btji,btj->bti", world_from_cam, anchor - position)
+        across = np.unwrap(np.arctan2(sight[..., 0], -sight[..., 2]), axis=1)
+        rise = np.arctan2(sight[..., 1], np.hypot(sight[..., 0], sight[..., 2]))
+        pan_rel, tilt_rel = _ends(across), -_ends(rise)
+        pan = np.where(np.abs(pan_rel) < np.abs(pan), pan_rel, pan)
+        tilt = np.where(np.abs(tilt_rel) < np.abs(tilt), tilt_rel, tilt)
+    values = np.abs(np.stack([out["zoom"], pan, tilt, out["roll"]], -1))
     types = np.stack([
-        _pick(d_lat < 0, "truckLeft", "truckRight"),
-        _pick(d_vert > 0, "pedestalUp", "pedestalDown"),
-        _pick(d_fwd > 0, "dollyIn", "dollyOut"),
+        _pick(out["zoom"] > 0, "zoomIn", "zoomOut"),
+        _pick(pan > 0, "panLeft", "panRight"),
+        _pick(tilt > 0, "tiltUp", "tiltDown"),
+        _pick(out["roll"] > 0, "dutchLeft", "dutchRight"),
     ], -1)
-    mtype = np.take_along_axis(types, best[:, None], -1)[:, 0]
-    channel = np.array([CHANNELS.index(c) for c in ("lateral", "vertical", "forward")])[best]
-    # a zoom against the dolly (in while moving back) is a dolly-zoom; a bigger zoom is a zoom
-    dz = (np.abs(d_zoom) >= th.dolly_zoom * np.abs(d_fwd)) & (np.sign(d_zoom) == -np.sign(d_fwd))
-    dz &= best == 2
-    mtype = np.where(dz, _pick(d_zoom > 0, "dollyOutZoomIn", "dollyInZoomOut"), mtype)
-    zoom_wins = (np.abs(d_zoom) > trans.max(-1)) & ~dz
-    mtype = np.where(zoom_wins, _pick(d_zoom > 0, "zoomIn", "zoomOut"), mtype)
-    channel = np.where(zoom_wins, CHANNELS.index("zoom"), channel)
-    series = {**cam, "lateral": lateral, "vertical": vertical, "forward": forward,
-              "distance": -forward, "orbit": lateral, "elevation": vertical,
-              "path": _path_length(position)}
-    fixed = excursion < th.fixed_position
-    return series, {"fixed": fixed, "type": mtype, "channel": channel,
-                    "camera_excursion": excursion, "lateral": d_lat, "vertical": d_vert,
-                    "forward": d_fwd}
+    channels = np.broadcast_to(np.array([_CH["zoom"], _CH["pan"], _CH["tilt"], _CH["roll"]]),
+                               types.shape)
+    mtype, channel, _ = _argmax_pick(values, types, channels)
+    # nothing beyond following the subject: a pan or tilt that follows it, or static
+    follow_pan = np.abs(out["pan"]) >= np.abs(out["tilt"])
+    follow_type = np.where(follow_pan, _pick(out["pan"] > 0, "panLeft", "panRight"),
+                           _pick(out["tilt"] > 0, "tiltUp", "tiltDown"))
+    follow_turn = np.maximum(np.abs(out["pan"]), np.abs(out["tilt"]))
+    quiet = values.max(-1) < th.static
+    mtype = np.where(quiet, np.where(follow_turn >= th.static, follow_type, MT["static"]), mtype)
+    channel = np.where(quiet, np.where(follow_pan, _CH["pan"], _CH["tilt"]), channel)
+    out["pan_effective"], out["tilt_effective"] = pan, tilt
+    return mtype, channel
 
 
 def _path_length(position):
@@ -191,107 +237,155 @@ def _path_length(position):
     return np.concatenate([np.zeros_like(step[:, :1]), np.cumsum(step, 1)], 1)
 
 
-def _angle_between(u, v):
-    """Angle (B,) between vectors (B, 3)."""
-    cos = np.sum(u * v, -1) / np.maximum(np.linalg.norm(u, axis=-1) * np.linalg.norm(v, axis=-1), 1e-300)
-    return np.arccos(np.clip(cos, -1.0, 1.0))
+def _dolly_zoom(mtype, is_dolly, d_dist, out, th: Thresholds):
+    """A dolly whose focal length changes with its log distance (in the same direction, by
+    at least ``dolly_zoom`` of it) is a dolly-zoom. Other focal changes of a travelling
+    camera are lens adjustments: a zoom is made from a fixed point."""
+    d_zoom = out["zoom"]
+    is_dolly = is_dolly & np.isin(mtype, [MT["dollyIn"], MT["dollyOut"]])
+    dz = is_dolly & (np.sign(d_zoom) == np.sign(d_dist)) & (np.abs(d_zoom) >= th.static) & (
+        np.abs(d_zoom) >= th.dolly_zoom * np.abs(d_dist))
+    return np.where(dz, _pick(d_dist > 0, "dollyOutZoomIn", "dollyInZoomOut"), mtype)
 
 
-def _translation_with_subject(position, rotation, cam, axes0, d_zoom, d_yaw, d_pitch,
-                              subject: SubjectArrays, roi_offset, th: Thresholds):
-    """Movement relative to the subject point P (frame-0 ROI centre carried with the subject).
-
-    Everything is taken in the subject's own frame, so a camera keeping its pose relative
-    to a moving subject reads like one standing still beside a static one. If the camera
-    keeps P where it was in the view (P drifts by less than ``1 - turn_with`` of the angle
-    the camera travels round P) the move is read in spherical coordinates about P (dolly =
-    distance, arc = orbit, crane = elevation); otherwise along the camera's own frame-0 axes
-    (dolly = its view, truck = its X, pedestal = world Y)."""
-    b = position.shape[0]
+def _travel_without_subject(position, axes0, series, out, th: Thresholds):
+    """Camera translation along its own frame-0 axes (truck X, pedestal world Y, dolly view)."""
     right0, _, fwd0 = axes0
-    offset = np.zeros((b, 3)) if roi_offset is None else np.asarray(roi_offset, float)
-    anchor = subject.to_world(np.broadcast_to(offset[:, None], position.shape))  # (B, T, 3)
-    rel_world = position - anchor
-    rot = subject.world_from_subject()  # (B, T, 3, 3)
-    rel = np.einsum("btji,btj->bti", rot, rel_world)  # camera in the subject's frame
-    dist = np.linalg.norm(rel, axis=-1)
-    d0 = np.maximum(dist[:, 0], 1e-12)
-    log_dist = np.log(np.maximum(dist, 1e-12))
-    orbit = np.unwrap(np.arctan2(rel[..., 0], rel[..., 2]), axis=1)
-    elevation = np.arcsin(np.clip(rel[..., 1] / np.maximum(dist, 1e-12), -1, 1))
-    subject_yaw = np.unwrap(subject.yaw, axis=1)
-    step = (rel - rel[:, :1]) / d0[:, None, None]  # camera travel relative to the subject
-    lateral = np.einsum("btj,bj->bt", step, np.einsum("bji,bj->bi", rot[:, 0], right0))
-    forward = np.einsum("btj,bj->bt", step, np.einsum("bji,bj->bi", rot[:, 0], fwd0))
-    vertical = step[..., 1]
-
-    d_dist, d_orbit, d_elev = _ends(log_dist), _ends(orbit), _ends(elevation)
-    d_lat, d_fwd, d_vert = _ends(lateral), _ends(forward), _ends(vertical)
-    d_yaw_rel = d_yaw - _ends(subject_yaw)  # the camera's turn relative to the subject's
-
-    # does the camera keep P where it was in its view while it travels round P?
-    world_from_cam = quat_to_matrix(rotation[:, [0, -1]])  # (B, 2, 3, 3)
-    sight = np.einsum("btji,btj->bti", world_from_cam, -rel_world[:, [0, -1]])  # P, camera axes
-    drift = _angle_between(sight[:, 0], sight[:, 1])
-    travel = _angle_between(rel[:, 0], rel[:, -1])
-    keeps = drift < (1.0 - th.turn_with) * travel
-
-    ch = {c: CHANNELS.index(c) for c in CHANNELS}
-    cos_el = np.cos(0.5 * (elevation[:, 0] + elevation[:, -1]))
-    sph = np.stack([np.abs(d_dist), np.abs(d_orbit) * cos_el, np.abs(d_elev)], -1)
-    sph_type = np.stack([
-        _pick(d_dist < 0, "dollyIn", "dollyOut"),
-        _pick(d_orbit < 0, "arcLeft", "arcRight"),
-        _pick(d_elev > 0, "craneUp", "craneDown"),
-    ], -1)
-    sph_channel = np.array([ch["distance"], ch["orbit"], ch["elevation"]])
-    axes = np.stack([np.abs(d_fwd), np.abs(d_lat), np.abs(d_vert)], -1)
-    axes_type = np.stack([
+    rel = (position - position[:, :1]) / th.scene_distance  # (B, T, 3)
+    series["lateral"] = np.einsum("btj,bj->bt", rel, right0)
+    series["vertical"] = rel[..., 1]
+    series["forward"] = np.einsum("btj,bj->bt", rel, fwd0)
+    series["distance"], series["orbit"], series["elevation"] = (
+        -series["forward"], series["lateral"], series["vertical"])
+    d_lat, d_vert, d_fwd = (_ends(series[k]) for k in ("lateral", "vertical", "forward"))
+    values = np.abs(np.stack([d_fwd, d_lat, d_vert], -1))
+    types = np.stack([
         _pick(d_fwd > 0, "dollyIn", "dollyOut"),
         _pick(d_lat < 0, "truckLeft", "truckRight"),
         _pick(d_vert > 0, "pedestalUp", "pedestalDown"),
     ], -1)
-    axes_channel = np.array([ch["forward"], ch["lateral"], ch["vertical"]])
-    best = np.where(keeps, np.argmax(sph, -1), np.argmax(axes, -1))
-    mtype = np.where(keeps, np.take_along_axis(sph_type, best[:, None], -1)[:, 0],
-                     np.take_along_axis(axes_type, best[:, None], -1)[:, 0])
-    channel = np.where(keeps, sph_channel[best], axes_channel[best])
-    trans_mag = np.where(keeps, sph.max(-1), axes.max(-1))
+    channels = np.broadcast_to(np.array([_CH["forward"], _CH["lateral"], _CH["vertical"]]),
+                               types.shape)
+    mtype, channel, best = _argmax_pick(values, types, channels)
+    # distance to the scene grows when moving back: log distance ~ -forward travel
+    mtype = _dolly_zoom(mtype, best == 0, -d_fwd, out, th)
+    out.update(camera_excursion=_excursion(position, th.scene_distance), lateral=d_lat,
+               vertical=d_vert, forward=d_fwd)
+    return mtype, channel
 
-    # dolly-zoom: distance and focal length change together (the subject keeps its size)
-    dolly = best == 0
-    dz = dolly & (np.sign(d_zoom) == np.sign(d_dist)) & (
-        np.abs(d_zoom) >= th.dolly_zoom * np.abs(d_dist))
-    mtype = np.where(dz, _pick(d_dist > 0, "dollyOutZoomIn", "dollyInZoomOut"), mtype)
-    channel = np.where(dz, ch["distance"], channel)
-    zoom_wins = (np.abs(d_zoom) > trans_mag) & ~dz
-    mtype = np.where(zoom_wins, _pick(d_zoom > 0, "zoomIn", "zoomOut"), mtype)
-    channel = np.where(zoom_wins, ch["zoom"], channel)
 
-    # follow / track: the subject travels and the camera travels with it
-    camera_exc = _excursion(position, d0)
+def _travel_with_subject(position, world_from_cam, axes0, anchor, subject: SubjectArrays,
+                         series, out, th: Thresholds):
+    """Movement of a travelling camera relative to the subject point P (``anchor`` (B, T, 3)).
+
+    It is read in the frame in which the camera travels least (so described as simply as
+    it can be): the world (a camera sliding past a moving subject), P's position with the
+    subject's frame-0 axes (a camera carried along by the subject), or the subject's own
+    turning frame (a camera riding with it round a curve). For a static subject the three
+    are one."""
+    rot = subject.world_from_subject()  # (B, T, 3, 3)
+    frames = {
+        "carried": (anchor, np.broadcast_to(rot[:, :1], rot.shape)),
+        "riding": (anchor, rot),
+        "world": (np.broadcast_to(anchor[:, :1], anchor.shape), np.broadcast_to(rot[:, :1], rot.shape)),
+    }
+    readings = [_relative_travel(position, world_from_cam, axes0, a, r, th) for a, r in frames.values()]
+    excursion = np.stack([r[2]["relative_excursion_frame"] for r in readings], -1)
+    pick = np.argmin(excursion, -1)  # ties: the first (carried)
+
+    def choose(values):
+        stacked = np.stack(values, -1)
+        return np.take_along_axis(stacked, pick.reshape(pick.shape + (1,) * (stacked.ndim - 1)), -1)[..., 0]
+
+    mtype = choose([r[0] for r in readings])
+    channel = choose([r[1] for r in readings])
+    for key in readings[0][2]:
+        out[key] = choose([r[2][key] for r in readings])
+    for key in readings[0][3]:
+        series[key] = choose([r[3][key] for r in readings])
+    out["frame"] = pick
+    out["camera_excursion"] = _excursion(position, out["d0"])
+    out["subject_travel"] = _excursion(anchor, out["d0"])
+    mtype = _dolly_zoom(mtype, out["is_dolly"] > 0, out["distance"], out, th)
+    return mtype, channel
+
+
+def _relative_travel(position, world_from_cam, axes0, anchor, rot, th: Thresholds):
+    """Read a travelling camera relative to the point ``anchor`` (B, T, 3) in the frame
+    ``rot`` (B, T, 3, 3) -> (type (B,), channel (B,), values, series)."""
+    rel_world = position - anchor
+    rel = np.einsum("btji,btj->bti", rot, rel_world)  # camera in that frame
+    dist = np.linalg.norm(rel, axis=-1)
+    d0 = np.maximum(dist[:, 0], 1e-12)
+    series = {
+        "distance": np.log(np.maximum(dist, 1e-12)),
+        "orbit": np.unwrap(np.arctan2(rel[..., 0], rel[..., 2]), axis=1),
+        "elevation": np.arcsin(np.clip(rel[..., 1] / np.maximum(dist, 1e-12), -1, 1)),
+    }
+    step = (rel - rel[:, :1]) / d0[:, None, None]  # travel in that frame
+    right0 = np.einsum("bji,bj->bi", rot[:, 0], axes0[0])  # camera right, that frame
+    series["lateral"] = np.einsum("btj,bj->bt", step, right0)
+    series["forward"] = np.einsum("btj,bj->bt", step, -rel[:, 0] / d0[:, None])  # towards P
+    series["vertical"] = step[..., 1]
+    d_dist, d_orbit, d_elev = (_ends(series[k]) for k in ("distance", "orbit", "elevation"))
+    d_lat, d_tow, d_vert = (_ends(series[k]) for k in ("lateral", "forward", "vertical"))
+
+    # how far the camera turns in that frame while travelling
+    cam_in_frame = np.einsum("btji,btjk->btik", rot, world_from_cam)
+    turn_vec = accumulated_rotation(cam_in_frame, "fixed")  # about that frame's axes
+    turn = np.linalg.norm(turn_vec, axis=-1).max(-1)
+    cos_travel = np.sum(rel * rel[:, :1], -1) / np.maximum(dist * dist[:, :1], 1e-300)
+    travel = np.arccos(np.clip(cos_travel, -1.0, 1.0)).max(-1)
+    straight = turn < np.maximum(th.still_rotation, th.turn_with * travel)
+
+    # straight: a dolly inside the cone round the sight line, else the largest axis
+    axes_v = np.abs(np.stack([d_tow, d_lat, d_vert], -1))
+    axes_t = np.stack([
+        _pick(d_tow > 0, "dollyIn", "dollyOut"),
+        _pick(d_lat < 0, "truckLeft", "truckRight"),
+        _pick(d_vert > 0, "pedestalUp", "pedestalDown"),
+    ], -1)
+    axes_c = np.broadcast_to(np.array([_CH["forward"], _CH["lateral"], _CH["vertical"]]), axes_t.shape)
+    chord = np.linalg.norm(step[:, -1], axis=-1)
+    in_cone = np.abs(d_tow) >= np.cos(th.dolly_cone) * chord
+    s_type, s_channel, s_best = _argmax_pick(
+        np.where(in_cone[:, None], np.array([1.0, 0.0, 0.0]), axes_v), axes_t, axes_c)
+
+    # turning: round P; the orbit counts only as far as the camera turns about the vertical
+    turn_y = _ends(turn_vec[..., 1])
+    orbit = np.where(np.sign(turn_y) == np.sign(d_orbit),
+                     np.sign(d_orbit) * np.minimum(np.abs(d_orbit), np.abs(turn_y)), 0.0)
+    sph_v = np.abs(np.stack([d_dist, orbit, d_elev], -1))
+    sph_t = np.stack([
+        _pick(d_dist < 0, "dollyIn", "dollyOut"),
+        _pick(d_orbit < 0, "arcLeft", "arcRight"),
+        _pick(d_elev > 0, "craneUp", "craneDown"),
+    ], -1)
+    sph_c = np.broadcast_to(np.array([_CH["distance"], _CH["orbit"], _CH["elevation"]]), sph_t.shape)
+    r_type, r_channel, r_best = _argmax_pick(sph_v, sph_t, sph_c)
+
+    mtype = np.where(straight, s_type, r_type)
+    channel = np.where(straight, s_channel, r_channel)
+    is_dolly = np.where(straight, s_best == 0, r_best == 0)
+
+    # follow / track: P travels and the camera travels with it
     subject_exc = _excursion(anchor, d0)
-    rel_exc = np.minimum(_excursion(rel, d0), _excursion(rel_world, d0))
-    moves_with = (subject_exc > th.subject_moves) & (rel_exc < th.moves_with * subject_exc)
+    rel_exc = _excursion(rel, d0)
+    moves_with = ((subject_exc > th.subject_moves) & (rel_exc < th.moves_with * subject_exc)
+                  & (sph_v.max(-1) < th.relative_move))
     velocity = np.gradient(anchor, axis=1)[..., [0, 2]]
     offset_h = rel_world[..., [0, 2]]
     cos_behind = np.sum(velocity * offset_h, -1) / np.maximum(
         np.linalg.norm(velocity, axis=-1) * np.linalg.norm(offset_h, axis=-1), 1e-12)
     behind = cos_behind.mean(-1) < -np.cos(np.radians(67.5))
-    fixed = camera_exc < th.fixed_position
-    follow = moves_with & ~fixed
-    mtype = np.where(follow, _pick(behind, "follow", "track"), mtype)
-    channel = np.where(follow, ch["path"], channel)
+    mtype = np.where(moves_with, _pick(behind, "follow", "track"), mtype)
+    channel = np.where(moves_with, _CH["path"], channel)
 
-    series = {**cam, "distance": log_dist, "orbit": orbit, "lateral": lateral,
-              "vertical": vertical, "elevation": elevation, "forward": forward,
-              "path": _path_length(position)}
-    return series, {"fixed": fixed, "type": mtype, "channel": channel,
-                    "camera_excursion": camera_exc, "subject_excursion": subject_exc,
-                    "relative_excursion": rel_exc, "distance": d_dist, "orbit": d_orbit,
-                    "elevation": d_elev, "yaw_relative": d_yaw_rel, "lateral": d_lat,
-                    "forward": d_fwd, "vertical": d_vert, "view_drift": drift,
-                    "travel_angle": travel}
+    values = dict(d0=d0, relative_excursion_frame=rel_exc, subject_excursion=subject_exc,
+                  distance=d_dist, orbit=d_orbit, orbit_turned=orbit, elevation=d_elev,
+                  lateral=d_lat, towards=d_tow, vertical=d_vert, turn=turn, travel_angle=travel,
+                  is_dolly=is_dolly.astype(float))
+    return mtype, channel, values, series
 
 
 def speed_class(series) -> np.ndarray:

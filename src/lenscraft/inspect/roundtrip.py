@@ -157,9 +157,9 @@ def _cause(rt: RoundTrip, key: str, i: int) -> str:
         x, y = r["framing_ndc"][i, frame]
         return f"ROI centre at NDC ({x:+.2f}, {y:+.2f})"
     if key == "movement.type":
-        ch = {c: r[c][i] for c in ("camera_excursion", "distance", "orbit", "elevation", "zoom",
-                                   "yaw", "pitch", "roll", "view_drift", "travel_angle",
-                                   "subject_excursion", "relative_excursion") if c in r}
+        ch = {c: r[c][i] for c in ("camera_excursion", "distance", "orbit", "orbit_turned", "elevation", "zoom", "pan_effective", "tilt_effective",
+                                   "pan", "tilt", "roll", "travel_angle", "towards", "lateral", "vertical",
+                                   "subject_travel", "frame", "turn") if c in r}
         return ", ".join(f"{k} {v:+.2f}" for k, v in ch.items())
     if key == "movement.speed":
         return f"speed channel {r['speed_channel'][i]}"
