@@ -114,9 +114,8 @@ def test_camera_view_projects_like_the_lens_module(browser, tmp_path):
     """The page's camera (pose, focal length, sensor aspect) puts the attention box centre
     where geometry/lens.py's project() does, at every frame tried."""
     from lenscraft.geometry.lens import project
-    from lenscraft.preview.geometry import attention_box
-
     from lenscraft.geometry.rotations import look_at_quat, rotate_about_axis
+    from lenscraft.preview.geometry import attention_box
 
     traj = demo_trajectory(48)
     u = np.linspace(0, 1, 48)
