@@ -9,6 +9,9 @@ split between the processes sharing them). Linux only (/proc).
 
     python benchmarks/bench_dataset.py --samples 100000 --workers 1 2
 
+Also reported: CPU seconds of the tree (user + sys; on a shared machine the wall time
+depends on the others' load, the CPU time much less) and the load average around the run.
+
 Targets (issue 3): 100,000 shots of 30 frames in <= 60 s wall, peak memory <= 2 GB.
 """
 
@@ -17,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -89,12 +93,15 @@ def run_once(samples: int, workers: int, frames: int, shard_size: int, seed: int
            "--frames", str(frames), "--workers", str(workers), "--shard-size", str(shard_size),
            "--seed", str(seed), "--engine", engine, "--out", str(out / "data")]
     load_before = os.getloadavg()
+    cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     mem = TreeMemory(proc.pid)
     mem.start()
     stdout, stderr = proc.communicate()
     wall = time.perf_counter() - t0
+    cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)  # the CLI and its (waited-for) workers
+    cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
     mem.stop()
     if proc.returncode != 0:
         raise SystemExit(f"generate failed ({proc.returncode}): {stderr.strip()}")
@@ -106,6 +113,7 @@ def run_once(samples: int, workers: int, frames: int, shard_size: int, seed: int
         "samples": samples, "frames": frames, "workers": workers, "engine": engine,
         "wall_s": round(wall, 2), "shots_per_s": round(samples / wall, 1),
         "generate_s": manifest["last_run"]["seconds"],
+        "cpu_s": round(cpu, 2), "cpu_shots_per_s": round(samples / cpu, 1),
         "peak_rss_sum_mb": round(mem.peak_rss / 2**20, 1),
         "peak_pss_sum_mb": round(mem.peak_pss / 2**20, 1),
         "processes": mem.max_processes, "dataset_mb": round(size / 2**20, 1),

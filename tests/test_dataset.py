@@ -4,7 +4,6 @@ readers, normalization, bad input, and the inspector round trip over a generated
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 import time
@@ -20,15 +19,17 @@ from lenscraft.errors import InputError
 from lenscraft.language import vocabulary as V
 from lenscraft.subject.classes import SUBJECT_CLASSES
 
-pytest.importorskip("lenscraft.simulate", reason="the simulator (interface S) is not in the tree yet")
-
-from lenscraft.dataset import (  # noqa: E402
-    Normalization, TrajectoryDataset, generate, load_manifest, read_rows, row_trajectory,
+from lenscraft.dataset import (
+    Normalization,
+    TrajectoryDataset,
+    generate,
+    load_manifest,
+    read_rows,
     to_canonical,
 )
-from lenscraft.dataset import shard as S  # noqa: E402
-from lenscraft.dataset.sampling import FIELD_KEYS, UNSPECIFIED_RATE, sample_shots  # noqa: E402
-from lenscraft.trajectory import Trajectory  # noqa: E402
+from lenscraft.dataset import shard as S
+from lenscraft.dataset.sampling import FIELD_KEYS, UNSPECIFIED_RATE, sample_shots
+from lenscraft.trajectory import Trajectory
 
 
 def shard_bytes(root: Path) -> dict[str, bytes]:

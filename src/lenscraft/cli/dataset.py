@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -24,7 +23,7 @@ def register(app: typer.Typer) -> None:
         fps: float = typer.Option(30.0, "--fps", help="Frame rate."),
         workers: int = typer.Option(1, "--workers", help="Processes (local) or CPUs of a local Ray."),
         engine: str = typer.Option("local", "--engine", help="'local' (processes) or 'ray'."),
-        ray_address: Optional[str] = typer.Option(None, "--ray-address", help="Existing Ray cluster (engine ray)."),
+        ray_address: str | None = typer.Option(None, "--ray-address", help="Existing Ray cluster (engine ray)."),
         shard_size: int = typer.Option(2000, "--shard-size", help="Rows per Parquet shard."),
     ) -> None:
         """Simulate a balanced dataset of shots into Parquet shards with a manifest."""
@@ -44,7 +43,7 @@ def register(app: typer.Typer) -> None:
     @group.command()
     def stats(
         root: Path = typer.Argument(..., help="Dataset directory."),
-        plots: Optional[Path] = typer.Option(None, "--plots", help="Folder for the PNG histograms (default DIR/stats)."),
+        plots: Path | None = typer.Option(None, "--plots", help="Folder for the PNG histograms (default DIR/stats)."),
         as_json: bool = typer.Option(False, "--json", help="Print the counts as JSON instead of a table."),
     ) -> None:
         """Print per-field value counts and rejections; write histograms (PNG)."""
@@ -78,7 +77,7 @@ def register(app: typer.Typer) -> None:
     def show(
         root: Path = typer.Argument(..., help="Dataset directory."),
         index: int = typer.Option(..., "--index", help="Row number (0-based, in sample-id order)."),
-        out: Optional[Path] = typer.Option(None, "--out", help="Write the lenscraft.trajectory file here."),
+        out: Path | None = typer.Option(None, "--out", help="Write the lenscraft.trajectory file here."),
     ) -> None:
         """Write one row as a lenscraft.trajectory file (stdout without --out)."""
         from lenscraft.dataset import row_trajectory
@@ -97,7 +96,13 @@ class _progress:
         self.bar = None
         if sys.stderr.isatty():
             from rich.console import Console
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeRemainingColumn,
+            )
 
             self.bar = Progress(TextColumn("shots"), BarColumn(), MofNCompleteColumn(),
                                 TimeRemainingColumn(), console=Console(stderr=True), transient=True)

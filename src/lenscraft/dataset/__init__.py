@@ -15,8 +15,16 @@ from lenscraft.dataset.normalization import Normalization, to_canonical
 from lenscraft.dataset.readers import DatasetInfo, open_dataset, read_rows, row_trajectory
 
 __all__ = [
-    "GenerateSettings", "generate", "load_manifest", "Normalization", "to_canonical",
-    "DatasetInfo", "open_dataset", "read_rows", "row_trajectory", "TrajectoryDataset",
+    "DatasetInfo",
+    "GenerateSettings",
+    "Normalization",
+    "TrajectoryDataset",
+    "generate",
+    "load_manifest",
+    "open_dataset",
+    "read_rows",
+    "row_trajectory",
+    "to_canonical",
 ]
 
 

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from lenscraft.dataset.sampling import FIELD_KEYS, FIELD_VALUES
 from lenscraft.language.captions import N_STYLES, caption
 from lenscraft.language.schema import Movement, Setup, Shot
-from lenscraft.dataset.sampling import FIELD_KEYS, FIELD_VALUES
 
 
 def shot_dicts(codes: dict[str, np.ndarray]) -> list[dict[str, dict[str, str]]]:

@@ -24,13 +24,13 @@ from typing import Any
 
 import numpy as np
 
-from lenscraft.errors import InputError, LensCraftError, MissingDependencyError
-from lenscraft.language import vocabulary as V
-from lenscraft.trajectory import write_text_atomic
 from lenscraft.dataset import normalization as N
 from lenscraft.dataset import shard as S
 from lenscraft.dataset.captions import high_level_captions, low_level_captions
 from lenscraft.dataset.sampling import FIELD_KEYS, sample_shots, sampler_config
+from lenscraft.errors import InputError, LensCraftError, MissingDependencyError
+from lenscraft.language import vocabulary as V
+from lenscraft.trajectory import write_text_atomic
 
 MANIFEST = "manifest.json"
 ENGINES = ("local", "ray")
@@ -53,7 +53,7 @@ class GenerateSettings:
     fps: float = 30.0
     shard_size: int = 2000
 
-    def validate(self) -> "GenerateSettings":
+    def validate(self) -> GenerateSettings:
         def need(ok: bool, msg: str) -> None:
             if not ok:
                 raise InputError(msg)
@@ -112,35 +112,22 @@ def _low_level_vocab() -> dict[str, tuple]:
             if isinstance(v, (tuple, list)) and v and all(isinstance(x, str) for x in v)}
 
 
-def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], bytes]:
-    """Generate shard ``index``: returns (summary, Parquet bytes). The summary holds the row
-    count, SHA-256, value counts, rejection counts and normalization sums."""
-    from lenscraft.simulate import simulate
-    from lenscraft.subject import sample_subjects
-
-    n = settings.shard_rows(index)
-    if n <= 0:
-        raise LensCraftError(f"shard {index} is past the end of {settings.samples} samples")
-    seeds = np.random.SeedSequence([int(settings.seed), int(index)]).spawn(4)
-    r_shot, r_subject, r_sim, r_text = (np.random.default_rng(s) for s in seeds)
-    draw = sample_shots(n, r_shot)
-    subjects = sample_subjects(draw.class_index, draw.motion_index, settings.frames, settings.fps, r_subject)
-    camera = simulate(draw.compiled.instruction, subjects, settings.frames, settings.fps, rng=r_sim)
-    ids = index * settings.shard_size + np.arange(n, dtype=np.int64)
-    instr = draw.compiled.instruction.to_columns()
-    low_values = _low_level_vocab()
-
+def _shot_columns(draw, instr: dict[str, np.ndarray], ids: np.ndarray, seed: int,
+                  r_text: np.random.Generator) -> dict[str, Any]:
+    """Per-shot columns: ids, split, subject, asked and resolved high-level codes, the
+    low-level instruction and the two captions (module ``shard`` lists them)."""
+    n = len(ids)
     cols: dict[str, Any] = {
         "sample_id": ids,
-        "seed": np.full(n, settings.seed, dtype=np.int64),
+        "seed": np.full(n, seed, dtype=np.int64),
         "split": S.split_of(ids),
         "moving": np.asarray(draw.moving, bool),
         "subject.class": draw.class_index,
         "subject.motion": draw.motion_index,
     }
+    resolved = draw.compiled.resolved_codes
     for key in FIELD_KEYS:
         cols[key] = draw.codes[key]
-    resolved = draw.compiled.resolved_codes
     for key in FIELD_KEYS:
         cols[f"resolved.{key}"] = np.asarray(resolved[key], np.int64)
     for name, col in instr.items():  # the resolved high-level codes are already above
@@ -148,6 +135,11 @@ def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], 
             cols[f"instruction.{name}"] = np.asarray(col)
     cols["caption"] = high_level_captions(draw.codes, r_text)
     cols["caption_low"] = low_level_captions(instr)
+    return cols
+
+
+def _array_columns(camera, subjects, index: int) -> dict[str, np.ndarray]:
+    """Camera and subject arrays (B, T, ...) as stored (checked finite)."""
     arrays = {
         "camera.position": camera.position,
         "camera.rotation": camera.rotation,
@@ -159,10 +151,32 @@ def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], 
         "subject.abox_size": subjects.abox_size,
     }
     for name, a in arrays.items():
-        a = np.asarray(a)
         if not np.all(np.isfinite(a)):
             raise LensCraftError(f"shard {index}: the simulator returned non-finite {name}")
-        cols[name] = a
+    return {k: np.asarray(v) for k, v in arrays.items()}
+
+
+def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], bytes]:
+    """Generate shard ``index``: returns (summary, Parquet bytes). The summary holds the row
+    count, SHA-256, value counts, rejection counts and normalization sums."""
+    from lenscraft.simulate import simulate
+    from lenscraft.subject import sample_subjects
+
+    n = settings.shard_rows(index)
+    if n <= 0:
+        raise LensCraftError(f"shard {index} is past the end of {settings.samples} samples")
+    # four independent streams, so that e.g. caption styles never shift the trajectories
+    seeds = np.random.SeedSequence([int(settings.seed), int(index)]).spawn(4)
+    r_shot, r_subject, r_sim, r_text = (np.random.default_rng(s) for s in seeds)
+    draw = sample_shots(n, r_shot)
+    subjects = sample_subjects(draw.class_index, draw.motion_index, settings.frames, settings.fps, r_subject)
+    camera = simulate(draw.compiled.instruction, subjects, settings.frames, settings.fps, rng=r_sim)
+    ids = index * settings.shard_size + np.arange(n, dtype=np.int64)
+    instr = draw.compiled.instruction.to_columns()
+    low_values = _low_level_vocab()
+    cols = _shot_columns(draw, instr, ids, settings.seed, r_text)
+    arrays = _array_columns(camera, subjects, index)
+    cols.update(arrays)
     sensor = [float(x) for x in np.asarray(camera.sensor_mm).reshape(2)]
     meta = {
         "format": S.FORMAT_NAME, "format_version": S.FORMAT_VERSION, "shard": int(index),
@@ -170,10 +184,9 @@ def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], 
         "shard_size": int(settings.shard_size), "sensor_mm": sensor,
         "low_level_values": {k: list(v) for k, v in low_values.items() if k in cols},
     }
-    table = S.build_table(cols, meta)
-    data = S.to_parquet_bytes(table)
+    data = S.to_parquet_bytes(S.build_table(cols, meta))
     # statistics from the stored float32 values, so they describe exactly what readers get
-    f32 = {k: np.asarray(cols[k], np.float32) for k in arrays}
+    f32 = {k: v.astype(np.float32) for k, v in arrays.items()}
     canonical = N.to_canonical(f32["camera.position"], f32["camera.rotation"],
                                f32["camera.focal_length_mm"], f32["subject.center"],
                                f32["subject.size"], f32["subject.yaw"])
@@ -187,9 +200,12 @@ def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], 
     return summary, data
 
 
+_SETTING_KEYS = ("samples", "seed", "frames", "fps", "shard_size")
+
+
 def _write_shard(settings_dict: dict, index: int, out_dir: str) -> dict[str, Any]:
     """Process-pool task: make shard ``index`` and write it atomically into ``out_dir``."""
-    settings = GenerateSettings(**{k: settings_dict[k] for k in ("samples", "seed", "frames", "fps", "shard_size")})
+    settings = GenerateSettings(**{k: settings_dict[k] for k in _SETTING_KEYS})
     summary, data = make_shard(settings, index)
     write_text_atomic(Path(out_dir) / summary["file"], data)
     return summary
@@ -198,7 +214,7 @@ def _write_shard(settings_dict: dict, index: int, out_dir: str) -> dict[str, Any
 def _shard_bytes(settings_dict: dict, index: int) -> tuple[dict[str, Any], bytes]:
     """Ray task: the shard's summary and bytes (the driver writes them, so a cluster needs no
     shared file system)."""
-    settings = GenerateSettings(**{k: settings_dict[k] for k in ("samples", "seed", "frames", "fps", "shard_size")})
+    settings = GenerateSettings(**{k: settings_dict[k] for k in _SETTING_KEYS})
     return make_shard(settings, index)
 
 

@@ -117,7 +117,7 @@ def partial_sums(canonical: dict[str, np.ndarray]) -> dict[str, list]:
     out = {}
     for name, ch in FEATURES.items():
         x = canonical[name].reshape(-1, ch)
-        out[name] = [int(len(x)), x.sum(axis=0).tolist(), np.square(x).sum(axis=0).tolist()]
+        out[name] = [len(x), x.sum(axis=0).tolist(), np.square(x).sum(axis=0).tolist()]
     return out
 
 
@@ -143,7 +143,7 @@ class Normalization:
     count: dict[str, int]
 
     @classmethod
-    def from_sums(cls, sums: dict[str, list], min_std: float = 1e-6) -> "Normalization":
+    def from_sums(cls, sums: dict[str, list], min_std: float = 1e-6) -> Normalization:
         mean, std, count = {}, {}, {}
         for name, (n, s, q) in sums.items():
             n_ = max(int(n), 1)
@@ -171,7 +171,7 @@ class Normalization:
         }
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Normalization":
+    def from_dict(cls, d: dict) -> Normalization:
         if not isinstance(d, dict) or d.get("format") != FORMAT:
             raise InputError(f"not a {FORMAT} file")
         feats = d.get("features", {})
@@ -185,7 +185,7 @@ class Normalization:
         return write_text_atomic(path, json.dumps(self.to_dict(), indent=1) + "\n")
 
     @classmethod
-    def load(cls, path: str | Path) -> "Normalization":
+    def load(cls, path: str | Path) -> Normalization:
         path = Path(path)
         if path.is_dir():
             path = path / FILE_NAME

@@ -16,10 +16,10 @@ from typing import Any
 
 import numpy as np
 
-from lenscraft.errors import InputError
 from lenscraft.dataset import shard as S
 from lenscraft.dataset.generate import MANIFEST, load_manifest
 from lenscraft.dataset.sampling import CLASS_NAMES, FIELD_KEYS, FIELD_VALUES
+from lenscraft.errors import InputError
 
 #: columns every reader returns unless asked otherwise (captions are strings: opt in)
 NUMERIC_COLUMNS = (

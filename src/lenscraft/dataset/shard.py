@@ -41,9 +41,9 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from lenscraft.dataset.sampling import CLASS_NAMES, FIELD_KEYS, FIELD_VALUES
 from lenscraft.errors import InputError
 from lenscraft.language import vocabulary as V
-from lenscraft.dataset.sampling import CLASS_NAMES, FIELD_KEYS, FIELD_VALUES
 
 FORMAT_NAME = "lenscraft.dataset"
 FORMAT_VERSION = 1

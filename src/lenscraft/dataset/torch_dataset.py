@@ -17,7 +17,7 @@ import torch
 
 from lenscraft.dataset import shard as S
 from lenscraft.dataset.normalization import FILE_NAME, Normalization, to_canonical
-from lenscraft.dataset.readers import _split_code, _schema_names, open_dataset
+from lenscraft.dataset.readers import _schema_names, _split_code, open_dataset
 from lenscraft.dataset.sampling import FIELD_KEYS
 
 _ARRAY_ITEMS = {  # item key -> column
