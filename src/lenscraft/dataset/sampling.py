@@ -186,12 +186,16 @@ def _draw_description(movement, moving, rng, compile_codes) -> tuple[dict, dict]
     hidden = {k: rng.random(b) < UNSPECIFIED_RATE[k] for k in FIELD_KEYS}
     full[MOVEMENT_KEY] = np.asarray(movement, np.int64)
     given = {k: (np.where(hidden[k], -1, v) if k.startswith("final.") else v) for k, v in full.items()}
-    start = {k: (np.full(b, -1, np.int64) if k.startswith("final.") else v) for k, v in given.items()}
-    implied = compile_codes(start, moving, rng).resolved_codes
-    for k in FIELD_KEYS:
-        if k.startswith("final."):
-            use = (given[k] >= 0) & (rng.random(b) < FINAL_IMPLIED_SHARE)
-            given[k] = np.where(use, np.asarray(implied[k], np.int64), given[k])
+    finals = [k for k in FIELD_KEYS if k.startswith("final.")]
+    use = {k: (given[k] >= 0) & (rng.random(b) < FINAL_IMPLIED_SHARE) for k in finals}
+    rows = np.flatnonzero(np.any([use[k] for k in finals], axis=0))
+    if len(rows):  # compile only the rows that state an implied end
+        start = {k: (np.full(len(rows), -1, np.int64) if k in use else v[rows]) for k, v in given.items()}
+        implied = compile_codes(start, np.asarray(moving)[rows], rng).resolved_codes
+        for k in finals:
+            value = given[k].copy()
+            value[rows] = np.asarray(implied[k], np.int64)
+            given[k] = np.where(use[k], value, given[k])
     asked = {k: np.where(hidden[k], -1, v) for k, v in given.items()}
     return asked, given
 
