@@ -35,7 +35,7 @@ FR_ROW = np.array([M.FRAMING_CELL[f][1] for f in V.SUBJECT_FRAMINGS])
 BOX_MARGIN = 0.02
 #: focal lengths the micro alignment may use (mm)
 FOCAL_RANGE_MM = (6.0, 1200.0)
-SOLVE_STEPS = 8
+SOLVE_STEPS = 12
 
 
 def rot_x(a):
@@ -185,13 +185,15 @@ def solve_setup(roi_center, roi_size, subject_rot, elevation, azimuth, occ_targe
         el = np.maximum(elevation, lift)
         return roi_center + dist[:, None] * spherical(el, azimuth), el
 
-    for _ in range(SOLVE_STEPS):
+    for step in range(SOLVE_STEPS):
         pos, _el = place(d)
         ndc_t = target_ndc(framing, half)
         rot = compose(pos, roi_center, ndc_t, f)
         ndc, _ = project(corners, pos, rot, f)
-        occ, half = occupancy_and_half(ndc)
-        d = delta + (d - delta) * occ / occ_target
+        occ, new_half = occupancy_and_half(ndc)
+        # damped: outer framings feed the ROI's extent back into its position
+        half = np.where(np.isfinite(new_half), 0.5 * (half + new_half), half) if step else new_half
+        d = delta + (d - delta) * (occ / occ_target) ** 0.8
         d = np.maximum(d, 1.05 * delta + 1e-9)
     pos, el = place(d)
     # micro: keep out of the subject's box by a small change of position, then focal length

@@ -65,10 +65,8 @@ VISIBLE_NDC = 0.9
 #: the subject's heading that carries follow / track cameras is smoothed over this
 #: fraction of the shot, so a zigzagging subject does not swing the camera
 HEADING_SMOOTHING = 0.25
-#: focal-length multipliers tried per frame by dolly-zooms before refining
-DOLLY_ZOOM_SEARCH = np.geomspace(0.6, 1.6, 9)
 #: a dolly-in-zoom-out stops this many ROI radii (half diagonals) from the ROI centre
-DOLLY_ZOOM_MIN_RADII = 2.0
+DOLLY_ZOOM_MIN_RADII = 2.5
 #: dollies and zooms change the distance (focal length) by at least this factor, so a
 #: subject whose shot sizes look alike (a book: ABox = VBox) still gets a visible move
 DOLLY_MIN_CHANGE = 0.85
@@ -330,8 +328,6 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         sub = np.flatnonzero(dz)
         corners = box_corners_yaw(target[sub], roi_s[sub], srot[sub])
         fz = focal[sub]
-        dist0 = np.linalg.norm(p0[sub] - roi0_c[sub], axis=-1)
-        guess = f0[sub, None] * np.linalg.norm(pos[sub] - target[sub], axis=-1) / dist0[:, None]
         want = SHOT_OCCUPANCY[ishot[sub]][:, None]
         args = (pos[sub], target[sub], ndc[sub])
 
@@ -340,13 +336,20 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
             occ = occupancy_and_half(project(corners, pos[sub], rz, fz)[0])[0]
             return np.log(occ / want)
 
-        # off-axis framings make the projected size non-monotonic in the focal length at
-        # wide angles: take the best of a few candidates, then two damped refinements
-        cands = guess[..., None] * DOLLY_ZOOM_SEARCH
-        errs = np.stack([size_error(cands[..., k]) for k in range(cands.shape[-1])], -1)
-        fz = np.take_along_axis(cands, np.argmin(np.abs(errs), -1)[..., None], -1)[..., 0]
-        for _ in range(2):
+        # the size seen by a camera looking straight at the ROI centre is exactly
+        # proportional to the focal length: hold it (one step, no search) ...
+        f_sub = f0[sub, None]
+        straight = compose(pos[sub], target[sub], np.zeros_like(ndc[sub]), f_sub)
+        occ_c = occupancy_and_half(project(corners, pos[sub], straight, np.broadcast_to(f_sub, pos[sub].shape[:2]))[0])[0]
+        fz = np.clip(f_sub * occ_c[:, :1] / occ_c, *FOCAL_RANGE_MM)
+        # ... then correct for the off-axis framing with damped steps, keeping the best
+        best, best_err = fz, np.abs(size_error(fz))
+        for _ in range(3):
             fz = np.clip(fz * np.exp(-0.7 * size_error(fz)), *FOCAL_RANGE_MM)
+            err = np.abs(size_error(fz))
+            better = err < best_err
+            best, best_err = np.where(better, fz, best), np.where(better, err, best_err)
+        fz = best
         focal[sub] = fz
         rot[sub] = compose(pos[sub], target[sub], ndc[sub], fz, roll[sub])
     fixed = _group(mt, ("static", "truckLeft", "truckRight", "pedestalUp", "pedestalDown"))
