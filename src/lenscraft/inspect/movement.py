@@ -13,15 +13,15 @@ without a subject).
    Y and X axes (accumulated frame to frame, so well defined looking straight down) and
    roll, the turn about its view axis as far as the horizon tilts with it (views within 15
    degrees of vertical have no horizon: the turn about the view axis), positive = left,
-   up, up-vector leaning left. With a subject, a turn that merely keeps
-   the subject where it was in the view (a moving subject) does not count against the
-   other channels: pan and tilt are taken relative to the subject's sight line when that
-   is smaller. Nothing above ``static``: ``static`` (or a pan/tilt following the subject).
+   up, up-vector leaning left. With a subject, a turning camera's pan and tilt are read
+   from how the subject point moves across its view (so a turn that merely follows a
+   moving subject is not a pan and does not hide a zoom); for a static subject that is the
+   turn itself. Nothing above ``static``: ``static`` (or a pan/tilt following the subject).
 2. **Travelling with a subject** — relative to the point P (the frame-0 measured ROI
-   centre, carried with the subject), read in the frame in which the camera travels least:
-   the world (a camera sliding past a moving subject), P's position with the subject's
-   frame-0 axes (a camera carried along by the subject), or the subject's own turning frame
-   (a camera riding with it round a curve); for a static subject the three are one:
+   centre, carried with the subject), in the subject's own frame (so an orbit is a change
+   of view, as DESIGN.md defines views), or in the world when the camera travels less than
+   half as far there (a camera sliding past a moving subject); for a static subject the two
+   are one:
    - *without turning* (in that frame; a turn below
      ``turn_with`` of the angle travelled round P): a straight move. Along the sight line to
      P within ``dolly_cone`` is a dolly; otherwise the largest of its travel towards P,
@@ -33,8 +33,9 @@ without a subject).
      ``dolly_zoom`` of the distance change, is a dolly-zoom (other focal changes of a
      travelling camera are lens adjustments: a zoom is made from a fixed point);
    - a moving subject that the camera travels with (relative pose nearly fixed while the
-     subject travels, no relative channel above ``relative_move``) is ``follow`` when the
-     camera is behind the subject's direction of travel and ``track`` otherwise.
+     subject travels, with or without the subject's turns, no relative channel above
+     ``relative_move``) is ``follow`` when the camera is behind the subject's direction of
+     travel and ``track`` otherwise.
 3. **Travelling without a subject**: the largest of its travel along its own view (dolly),
    frame-0 X (truck) and world Y (pedestal); dolly and zoom against each other make a
    dolly-zoom. Arcs and cranes need a subject to be told from trucks and
@@ -86,6 +87,8 @@ class Thresholds:
     dolly_cone: a straight move within this angle (radians, 15 deg) of the sight line to
         the subject is a dolly.
     dolly_zoom: a dolly-zoom needs |log focal change| >= this fraction of |log distance change|.
+    world_frame: a travelling camera is read in the world (not carried by a moving subject)
+        when it travels less than this fraction as far in the world as relative to P.
     scene_distance: metres a translation is divided by when there is no subject.
     """
 
@@ -98,6 +101,7 @@ class Thresholds:
     still_rotation: float = 0.03
     dolly_cone: float = np.radians(15.0)
     dolly_zoom: float = 0.5
+    world_frame: float = 0.5
     scene_distance: float = 1.0
 
 
@@ -201,14 +205,17 @@ def _standing_still(position, world_from_cam, anchor, out, th: Thresholds):
     pan, tilt = out["pan"], out["tilt"]
     if anchor is not None:
         # where the subject point P is seen in the current view: a turn that keeps it in
-        # place follows the subject; what the camera does besides moves P across the view
-        # (a pan left moves it right, a tilt up moves it down) and is used when smaller
+        # place follows the subject; what a turning camera does besides moves P across the
+        # view (a pan left moves it right, a tilt up moves it down). For a static subject
+        # this is the turn itself; a camera that does not turn is not credited with the
+        # subject walking across its view
         sight = np.einsum("btji,btj->bti", world_from_cam, anchor - position)
         across = np.unwrap(np.arctan2(sight[..., 0], -sight[..., 2]), axis=1)
         rise = np.arctan2(sight[..., 1], np.hypot(sight[..., 0], sight[..., 2]))
         pan_rel, tilt_rel = _ends(across), -_ends(rise)
-        pan = np.where(np.abs(pan_rel) < np.abs(pan), pan_rel, pan)
-        tilt = np.where(np.abs(tilt_rel) < np.abs(tilt), tilt_rel, tilt)
+        turns = np.hypot(pan, tilt) >= th.still_rotation
+        pan = np.where(turns, pan_rel, pan)
+        tilt = np.where(turns, tilt_rel, tilt)
     values = np.abs(np.stack([out["zoom"], pan, tilt, out["roll"]], -1))
     types = np.stack([
         _pick(out["zoom"] > 0, "zoomIn", "zoomOut"),
@@ -278,20 +285,21 @@ def _travel_with_subject(position, world_from_cam, axes0, anchor, subject: Subje
                          series, out, th: Thresholds):
     """Movement of a travelling camera relative to the subject point P (``anchor`` (B, T, 3)).
 
-    It is read in the frame in which the camera travels least (so described as simply as
-    it can be): the world (a camera sliding past a moving subject), P's position with the
-    subject's frame-0 axes (a camera carried along by the subject), or the subject's own
-    turning frame (a camera riding with it round a curve). For a static subject the three
+    Movements are read relative to the subject's pose (P and the subject's own axes, so
+    that an orbit changes the view, which DESIGN.md defines in the subject's frame), unless
+    the camera travels less than ``world_frame`` as much in the world (a camera sliding
+    past a moving subject, or standing while it walks by). For a static subject the frames
     are one."""
     rot = subject.world_from_subject()  # (B, T, 3, 3)
+    rot0 = np.broadcast_to(rot[:, :1], rot.shape)
     frames = {
-        "carried": (anchor, np.broadcast_to(rot[:, :1], rot.shape)),
-        "riding": (anchor, rot),
-        "world": (np.broadcast_to(anchor[:, :1], anchor.shape), np.broadcast_to(rot[:, :1], rot.shape)),
+        "subject": (anchor, rot, rot),
+        "world": (np.broadcast_to(anchor[:, :1], anchor.shape), rot0, rot0),
     }
-    readings = [_relative_travel(position, world_from_cam, axes0, a, r, th) for a, r in frames.values()]
-    excursion = np.stack([r[2]["relative_excursion_frame"] for r in readings], -1)
-    pick = np.argmin(excursion, -1)  # ties: the first (carried)
+    readings = [_relative_travel(position, world_from_cam, axes0, a, r, ride, th)
+                for a, r, ride in frames.values()]
+    carried, world = (r[2]["relative_excursion_frame"] for r in readings)
+    pick = (world < th.world_frame * carried).astype(int)  # 0 with the subject, 1 world
 
     def choose(values):
         stacked = np.stack(values, -1)
@@ -310,9 +318,10 @@ def _travel_with_subject(position, world_from_cam, axes0, anchor, subject: Subje
     return mtype, channel
 
 
-def _relative_travel(position, world_from_cam, axes0, anchor, rot, th: Thresholds):
-    """Read a travelling camera relative to the point ``anchor`` (B, T, 3) in the frame
-    ``rot`` (B, T, 3, 3) -> (type (B,), channel (B,), values, series)."""
+def _relative_travel(position, world_from_cam, axes0, anchor, rot, ride, th: Thresholds):
+    """Read a travelling camera relative to the point ``anchor`` (B, T, 3) with the axes
+    ``rot`` (B, T, 3, 3) -> (type (B,), channel (B,), values, series). ``ride`` (B, T, 3, 3)
+    is the subject's own turning frame, where a camera riding with it stands still."""
     rel_world = position - anchor
     rel = np.einsum("btji,btj->bti", rot, rel_world)  # camera in that frame
     dist = np.linalg.norm(rel, axis=-1)
@@ -371,8 +380,12 @@ def _relative_travel(position, world_from_cam, axes0, anchor, rot, th: Threshold
     # follow / track: P travels and the camera travels with it
     subject_exc = _excursion(anchor, d0)
     rel_exc = _excursion(rel, d0)
-    moves_with = ((subject_exc > th.subject_moves) & (rel_exc < th.moves_with * subject_exc)
-                  & (sph_v.max(-1) < th.relative_move))
+    riding = np.einsum("btji,btj->bti", ride, rel_world)
+    ride_exc = np.minimum(rel_exc, _excursion(riding, d0))
+    ride_orbit = np.abs(_ends(np.unwrap(np.arctan2(riding[..., 0], riding[..., 2]), axis=1)))
+    relative = np.minimum(sph_v.max(-1), np.maximum(ride_orbit, sph_v[:, [0, 2]].max(-1)))
+    moves_with = ((subject_exc > th.subject_moves) & (ride_exc < th.moves_with * subject_exc)
+                  & (relative < th.relative_move))
     velocity = np.gradient(anchor, axis=1)[..., [0, 2]]
     offset_h = rel_world[..., [0, 2]]
     cos_behind = np.sum(velocity * offset_h, -1) / np.maximum(
