@@ -193,6 +193,8 @@ def test_read_rows_and_manifest(data2k):
     assert all(isinstance(c, str) and c.endswith(".") for c in every["caption"][:50])
     from lenscraft.language.instruction import LOW_LEVEL_FIELDS, low_level_phrase
 
+    for name in LOW_LEVEL_FIELDS:  # also under the bare names train/data.py reads
+        assert every[name] is every[f"instruction.{name}"]
     for i in range(50):  # the low-level caption holds the phrase of every categorical field
         for name, values in LOW_LEVEL_FIELDS.items():
             code = every[f"instruction.{name}"][i]

@@ -95,7 +95,9 @@ def read_rows(root: str | Path, split: str | None = "train", columns=None,
     categorical columns (N,) int64 codes (-1 = not specified), ``sample_id`` (N,) int64,
     ``moving`` (N,) bool, captions (N,) object arrays when ``captions=True``.
     ``columns`` picks others (default :data:`NUMERIC_COLUMNS` plus every
-    ``instruction.*`` column).
+    ``instruction.*`` column). Each ``instruction.<name>`` array is also returned under the
+    bare low-level field name ``<name>`` (the same array, not a copy), as the training
+    code (``train/data.py``) and ``InstructionBatch.to_columns()`` name them.
     """
     info = open_dataset(root)
     code = _split_code(split)
@@ -114,7 +116,11 @@ def read_rows(root: str | Path, split: str | None = "train", columns=None,
         for c in columns:
             a = S.column_numpy(table, c)
             parts[c].append(a if keep is None else a[keep])
-    return {c: np.concatenate(v) if v else np.empty(0) for c, v in parts.items()}
+    out = {c: np.concatenate(v) if v else np.empty(0) for c, v in parts.items()}
+    for c in list(out):  # low-level fields also under their bare LOW_LEVEL_FIELDS names
+        if c.startswith("instruction."):
+            out.setdefault(c.split(".", 1)[1], out[c])
+    return out
 
 
 def locate(info: DatasetInfo, index: int) -> tuple[int, int]:
