@@ -210,6 +210,9 @@ FAMILIES: dict[str, tuple[str, ...]] = {
                       "[By the last frame we have {S1}][, though we opened on {S0}][; {MOVE}[ {SPEED}]]."),
     "stop_on": ("[{MOVE}[ {SPEED}]][ out of {S0}][ and stop on {S1}].",
                 "[Kick off with {S0}][, {MOVE}[ {SPEED}]][, and come to rest on {S1}]."),
+    "caption_like": ("[The shot opens on {S0}][, then the camera {MOVES}[ {SPEED}]][, ending on {S1}].",
+                     "[The camera {MOVES}[ {SPEED}]][, starting on {S0}][ and finishing on {S1}].",
+                     "[Start on {S0}][; {MOVE}[ {SPEED}]][; end on {S1}]."),
     # --- test families (never seen in training)
     "end_after": ("[End on {S1}][ after starting on {S0}][, {MOVING}[ {SPEED}]].",
                   "[End up in {S1}][ after opening on {S0}][; {MOVE}[ {SPEED}] to get there]."),
