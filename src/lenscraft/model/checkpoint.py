@@ -24,6 +24,14 @@ from lenscraft.model.network import LensCraftNet
 from lenscraft.model.phrases import PhraseTable
 from lenscraft.model.representation import Normalization
 
+def _low_phrase_hash() -> str:
+    try:
+        from lenscraft.language.instruction import low_level_phrase_hash
+    except ImportError:
+        return "none"
+    return low_level_phrase_hash()
+
+
 FORMAT = "lenscraft.model"
 VERSION = "1"
 WEIGHTS_DIR = Path(__file__).resolve().parents[1] / "weights"
@@ -60,6 +68,7 @@ def save(path: str | Path, net: LensCraftNet, phrases: PhraseTable, normalizatio
         "text_encoder": phrases.encoder_id,
         "vocabulary_hash": vocabulary_hash(),
         "phrase_table_hash": phrase_table_hash(),
+        "low_phrase_hash": _low_phrase_hash(),
         "info": json.dumps(info or {}),
     }
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -93,7 +102,10 @@ def load(path: str | Path | None = None) -> Checkpoint:
     if meta.get("format") != FORMAT or meta.get("version") != VERSION:
         raise InputError(f"model weights: {path} is not a {FORMAT} v{VERSION} checkpoint "
                          f"(format={meta.get('format')!r}, version={meta.get('version')!r})")
-    for key, now in (("vocabulary_hash", vocabulary_hash()), ("phrase_table_hash", phrase_table_hash())):
+    checks = [("vocabulary_hash", vocabulary_hash()), ("phrase_table_hash", phrase_table_hash())]
+    if json.loads(meta.get("config", "{}")).get("low_fields"):
+        checks.append(("low_phrase_hash", _low_phrase_hash()))
+    for key, now in checks:
         if meta.get(key) != now:
             raise InputError(f"model weights: {path} was trained with {key} {meta.get(key)!r} but this "
                              f"LensCraft has {now!r}; retrain with `lenscraft train`")

@@ -168,9 +168,52 @@ def ablation(steps: int = 300, n_train: int = 10_000, n_test: int = 300, out: st
     return results
 
 
+def curves(run_dir: str, png: str) -> dict:
+    """Plot the CSV log of a run (training loss per step, validation losses) to ``png``."""
+    import csv
+    from pathlib import Path
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from lenscraft.trajectory import write_text_atomic
+
+    logs = sorted(Path(run_dir).glob("logs/version_*/metrics.csv"), key=lambda p: int(p.parent.name.split("_")[1]))
+    rows = [r for r in csv.DictReader(open(logs[-1]))]
+    def series(key):
+        pts = [(int(r["step"]), float(r[key])) for r in rows if r.get(key) not in (None, "")]
+        return np.array(pts).reshape(-1, 2)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    tr = series("train/loss")
+    if len(tr):
+        k = max(1, len(tr) // 50)
+        smooth = np.convolve(tr[:, 1], np.ones(k) / k, mode="valid")
+        axes[0].plot(tr[:, 0], tr[:, 1], alpha=0.3, label="train loss")
+        axes[0].plot(tr[k - 1:, 0], smooth, label=f"train loss (mean of {k})")
+    va = series("val_loss")
+    axes[0].plot(va[:, 0], va[:, 1], "o-", label="val loss (prompt only)")
+    axes[0].set_yscale("log"), axes[0].set_xlabel("optimizer step"), axes[0].legend()
+    for key in ("init", "rel", "speed", "clip", "cycle"):
+        v = series(f"val/{key}")
+        if len(v):
+            axes[1].plot(v[:, 0], v[:, 1], "o-", label=f"val L_{key}")
+    axes[1].set_yscale("log"), axes[1].set_xlabel("optimizer step"), axes[1].legend()
+    fig.suptitle(f"LensCraft training: {run_dir}")
+    fig.tight_layout()
+    import io
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    write_text_atomic(png, buf.getvalue())
+    return {"png": png, "last_val_loss": float(va[-1, 1]) if len(va) else None,
+            "steps": int(tr[-1, 0]) if len(tr) else 0}
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m lenscraft.train.report")
-    p.add_argument("what", choices=["adherence", "keyframes", "source", "ablation"])
+    p.add_argument("what", choices=["adherence", "keyframes", "source", "ablation", "curves"])
+    p.add_argument("--run", default="runs/small")
+    p.add_argument("--png", default="docs/img/training_small.png")
     p.add_argument("--weights", default=None)
     p.add_argument("--n", type=int, default=None)
     p.add_argument("--steps", type=int, default=300)
@@ -178,7 +221,9 @@ def main(argv=None) -> int:
     p.add_argument("--only", nargs="*", default=None)
     p.add_argument("--batch-size", type=int, default=64)
     a = p.parse_args(argv)
-    if a.what == "ablation":
+    if a.what == "curves":
+        res = curves(a.run, a.png)
+    elif a.what == "ablation":
         res = ablation(a.steps, a.n_train, a.n or 300, only=a.only, batch_size=a.batch_size)
     else:
         fn = {"adherence": adherence, "keyframes": keyframes, "source": source}[a.what]
