@@ -44,7 +44,8 @@ def register(app: typer.Typer) -> None:
             None, "--out", help="Weights file to write (default: the shipped judge weights)."
         ),
         samples: int = typer.Option(20000, help="Training samples when simulating."),
-        steps: int = typer.Option(3000, help="Optimizer steps."),
+        steps: int = typer.Option(1500, help="Optimizer steps."),
+        batch: int = typer.Option(128, help="Batch size (in-batch negatives)."),
         seed: int = typer.Option(7919, help="Judge data seed (must differ from the generators')."),
     ) -> None:
         """Train the independent judge and write its weights."""
@@ -52,7 +53,7 @@ def register(app: typer.Typer) -> None:
 
         result = train_judge(
             out=out or DEFAULT_WEIGHTS, data_dir=data, samples=samples, steps=steps, seed=seed,
-            progress=True,
+            batch=batch, progress=True,
         )
         typer.echo(json.dumps(result.summary(), indent=2))
 
@@ -60,11 +61,15 @@ def register(app: typer.Typer) -> None:
     def report(
         data: Path = typer.Option(..., "--data", help="Dataset directory whose test split is judged."),
         out: Path = typer.Option(..., "--out", help="Report directory (report.md + figures)."),
-        samples: int = typer.Option(512, help="Test samples per subset."),
-        engines: str = typer.Option(
-            "simulator,model,et,ccd", help="Comma-separated engines to run."
-        ),
+        samples: int = typer.Option(512, help="Test shots per subset (static, dynamic)."),
+        engines: str = typer.Option("simulator,model,et,ccd", help="Comma-separated engines to run."),
         seed: int = typer.Option(0, help="Sampling seed of the generators."),
+        judge_weights: Optional[Path] = typer.Option(None, "--judge", help="Judge weights (default: shipped)."),
+        model_weights: Optional[Path] = typer.Option(None, "--model-weights", help="LensCraft checkpoint."),
+        ablation: Optional[Path] = typer.Option(None, "--ablation", help="Folder of ablation checkpoints."),
+        speed: bool = typer.Option(True, "--speed/--no-speed", help="Measure the speed table."),
+        ccd_steps: Optional[int] = typer.Option(None, help="Time this many CCD steps and scale to 1000."),
+        thirdparty: Optional[Path] = typer.Option(None, help="Folder with et/ and datadop/ real samples."),
     ) -> None:
         """Run every available engine on the test split and write report.md."""
         from lenscraft.evaluate.report import build_report
@@ -72,5 +77,40 @@ def register(app: typer.Typer) -> None:
         path = build_report(
             data_dir=data, out_dir=out, samples=samples,
             engines=[e.strip() for e in engines.split(",") if e.strip()], seed=seed, progress=True,
+            judge_path=judge_weights, model_weights=model_weights, ablation_dir=ablation, speed=speed,
+            ccd_steps=ccd_steps, thirdparty=thirdparty,
         )
         typer.echo(str(path))
+
+    baseline = typer.Typer(help="The E.T.-style and CCD-style baselines.", no_args_is_help=True)
+    group.add_typer(baseline, name="baseline")
+
+    @baseline.command("train")
+    def baseline_train(
+        kind: str = typer.Option(..., "--kind", help="'et' or 'ccd'."),
+        data: Path = typer.Option(..., "--data", help="Dataset directory (its train split)."),
+        out: Optional[Path] = typer.Option(None, "--out", help="Weights file (default: where engines look)."),
+        preset: str = typer.Option("small", help="Network size: paper, small, tiny."),
+        steps: int = typer.Option(10000, help="Optimizer steps (match the LensCraft run's)."),
+        batch: int = typer.Option(128, help="Batch size (match the LensCraft run's)."),
+        lr: float = typer.Option(1e-4, help="AdamW learning rate."),
+        seed: int = typer.Option(0),
+    ) -> None:
+        """Train a baseline on a dataset with a given step/batch budget."""
+        from tqdm import tqdm
+
+        from lenscraft.evaluate.baselines import default_weights_path, train_baseline
+        from lenscraft.evaluate.judge import dataset_pairs
+
+        pairs = dataset_pairs(data, "train")
+        bar = tqdm(total=steps, desc=f"train {kind}")
+
+        def tick(step, loss):
+            bar.update(1)
+            if step % 20 == 0:
+                bar.set_postfix(loss=f"{loss:.4f}")
+
+        _, result = train_baseline(kind, pairs.shots, pairs.captions, preset=preset, steps=steps, batch=batch,
+                                   lr=lr, seed=seed, out=out or default_weights_path(kind), progress=tick)
+        bar.close()
+        typer.echo(json.dumps(result.summary(), indent=2))

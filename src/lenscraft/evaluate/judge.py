@@ -44,13 +44,13 @@ class JudgeConfig:
     """Architecture of the judge (saved in the weights file's metadata)."""
 
     n_features: int = N_FEATURES
-    frames: int = 30
-    width: int = 128
-    layers: int = 3
+    frames: int = 15  # shots are resampled to this many frames (camera paths are smooth)
+    width: int = 96
+    layers: int = 2
     heads: int = 4
-    mlp: int = 256
+    mlp: int = 192
     dropout: float = 0.1
-    embed_dim: int = 256
+    embed_dim: int = 128
     text_dim: int = 384
     text_encoder: str = "minilm"
 
@@ -286,6 +286,7 @@ class ShotPairs:
     shot_keys: list[str]
     codes: Optional[dict] = None  # asked high-level codes, dotted field -> (B,) int, -1 unset
     moving: Optional[np.ndarray] = None  # (B,) bool
+    extra: dict = field(default_factory=dict)  # other (B, ...) columns: class_index, motion_index
 
     def __len__(self) -> int:
         return len(self.captions)
@@ -294,7 +295,8 @@ class ShotPairs:
         idx = np.atleast_1d(np.arange(len(self))[idx])
         return ShotPairs(self.shots[idx], [self.captions[i] for i in idx], [self.shot_keys[i] for i in idx],
                          None if self.codes is None else {k: np.asarray(v)[idx] for k, v in self.codes.items()},
-                         None if self.moving is None else np.asarray(self.moving)[idx])
+                         None if self.moving is None else np.asarray(self.moving)[idx],
+                         {k: np.asarray(v)[idx] for k, v in self.extra.items()})
 
 
 def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0, batch: int = 2048,
@@ -318,7 +320,7 @@ def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0,
     n_classes = len(list(SUBJECT_CLASSES))
     moving_motions = [i for i, m in enumerate(V.SUBJECT_MOTIONS) if m != "static"]
     static_motion = V.SUBJECT_MOTIONS.index("static")
-    parts, caps, keys, asked, movers = [], [], [], [], []
+    parts, caps, keys, asked, movers, extras = [], [], [], [], [], []
     while len(caps) < samples:
         b = batch
         codes = {}
@@ -345,6 +347,7 @@ def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0,
                     for k, v in compiled.resolved_codes.items()}
         parts.append(shots)
         asked.append({k: codes[k][idx] for k in codes})
+        extras.append({"class_index": cls_idx[idx], "motion_index": motion[idx]})
         movers.append(moving[idx])
         for shot in shots_from_codes(resolved):
             caps.append(captions_for(shot, rng))
@@ -353,7 +356,8 @@ def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0,
             progress(min(len(caps), samples))
     codes_all = {k: np.concatenate([a[k] for a in asked])[:samples] for k in asked[0]}
     return ShotPairs(ShotArrays.concat(parts)[:samples], caps[:samples], keys[:samples], codes_all,
-                     np.concatenate(movers)[:samples])
+                     np.concatenate(movers)[:samples],
+                     {k: np.concatenate([e[k] for e in extras])[:samples] for k in extras[0]})
 
 
 def simulate_judge_data(samples: int, seed: int = JUDGE_SEED, frames: int = 30, fps: float = 30.0,
@@ -381,7 +385,9 @@ def dataset_pairs(data_dir: str | Path, split: str = "train", limit: Optional[in
     caps = [str(c) for c in np.asarray(rows["caption"])[:n]]
     keys = asked_shot_keys(rows, n) or caps
     moving = np.asarray(rows["moving"], bool)[:n] if "moving" in rows else None
-    return ShotPairs(shots, caps, keys, codes or None, moving)
+    extra = {name: np.asarray(rows[col])[:n].astype(int)
+             for name, col in (("class_index", "subject.class"), ("motion_index", "subject.motion")) if col in rows}
+    return ShotPairs(shots, caps, keys, codes or None, moving, extra)
 
 
 def dataset_judge_data(data_dir: str | Path, split: str = "train", limit: Optional[int] = None) -> JudgeData:
@@ -463,7 +469,9 @@ def fit_judge(data: JudgeData, cfg: JudgeConfig = JudgeConfig(), steps: int = 30
     _, key_id = np.unique(np.asarray(data.shot_keys), return_inverse=True)
     x_all, e_all, k_all = torch.from_numpy(feats), torch.from_numpy(text), torch.from_numpy(key_id)
     opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=0.01)
-    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=lr, total_steps=max(steps, 1), pct_start=0.05)
+    warm = max(1, steps // 20)
+    sched = torch.optim.lr_scheduler.LambdaLR(  # linear warm-up, then cosine decay to 0
+        opt, lambda i: min(1.0, (i + 1) / warm) * 0.5 * (1 + math.cos(math.pi * min(i, steps) / max(steps, 1))))
     net.train()
     loss_ema = float("nan")
     batch = min(batch, len(data))
@@ -515,8 +523,9 @@ def judge_retrieval(judge: Judge, data: JudgeData, pool: int = 32, n_pools: int 
 
 
 def train_judge(out: str | Path | None = DEFAULT_WEIGHTS, data_dir: str | Path | None = None,
-                samples: int = 20000, steps: int = 3000, seed: int = JUDGE_SEED, heldout: float = 0.1,
-                cfg: JudgeConfig = JudgeConfig(), progress: bool = False) -> JudgeTrainResult:
+                samples: int = 20000, steps: int = 1500, seed: int = JUDGE_SEED, heldout: float = 0.1,
+                cfg: JudgeConfig = JudgeConfig(), batch: int = 128, lr: float = 1e-3,
+                progress: bool = False) -> JudgeTrainResult:
     """Build the judge's data (a dataset dir, or the simulator with ``seed``), train, report
     held-out retrieval, and write the weights to ``out`` (None: don't write)."""
     import time
@@ -534,7 +543,7 @@ def train_judge(out: str | Path | None = DEFAULT_WEIGHTS, data_dir: str | Path |
             bar.update(n - last[0])
             last[0] = n
 
-        data = simulate_judge_data(samples, seed, cfg.frames, progress=tick)
+        data = simulate_judge_data(samples, seed, 30, progress=tick)
         bar.close()
     # held-out split by shot, so that no held-out shot was seen in training
     keys = np.asarray(data.shot_keys)
@@ -549,11 +558,11 @@ def train_judge(out: str | Path | None = DEFAULT_WEIGHTS, data_dir: str | Path |
         bar.update(1)
         bar.set_postfix(loss=f"{loss:.3f}")
 
-    judge, loss = fit_judge(train, cfg, steps=steps, seed=seed, progress=step_tick)
+    judge, loss = fit_judge(train, cfg, steps=steps, batch=batch, lr=lr, seed=seed, progress=step_tick)
     bar.close()
     retrieval = judge_retrieval(judge, test) if len(test) > 1 else {}
     judge.meta = {"seed": seed, "samples": len(data), "train": len(train), "heldout": len(test),
-                  "steps": steps, "retrieval": retrieval,
+                  "steps": steps, "batch": batch, "lr": lr, "final_loss": float(loss), "retrieval": retrieval,
                   "data": "simulator" if data_dir is None else str(data_dir)}
     path = judge.save(out) if out is not None else None
     return JudgeTrainResult(path, steps, len(train), len(test), float(loss), retrieval,
