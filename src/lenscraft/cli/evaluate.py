@@ -94,6 +94,7 @@ def register(app: typer.Typer) -> None:
         steps: int = typer.Option(10000, help="Optimizer steps (match the LensCraft run's)."),
         batch: int = typer.Option(128, help="Batch size (match the LensCraft run's)."),
         lr: float = typer.Option(1e-4, help="AdamW learning rate."),
+        limit: Optional[int] = typer.Option(None, help="Use only the first N training shots."),
         seed: int = typer.Option(0),
     ) -> None:
         """Train a baseline on a dataset with a given step/batch budget."""
@@ -102,7 +103,7 @@ def register(app: typer.Typer) -> None:
         from lenscraft.evaluate.baselines import default_weights_path, train_baseline
         from lenscraft.evaluate.judge import dataset_pairs
 
-        pairs = dataset_pairs(data, "train")
+        pairs = dataset_pairs(data, "train", limit=limit)
         bar = tqdm(total=steps, desc=f"train {kind}")
 
         def tick(step, loss):

@@ -97,6 +97,10 @@ def sentence_embeddings(texts: Sequence[str]) -> np.ndarray:
     texts = [str(t) for t in texts]
     if not texts:
         return np.zeros((0, TEXT_DIM), np.float32)
+    for t in texts:  # MiniLM's sentence embedding is the normalized mean of its token states
+        if t not in _SENT and t in _TOK and len(_TOK[t]) < MAX_TOKENS:
+            m = _TOK[t].mean(0)
+            _SENT[t] = (m / np.linalg.norm(m)).astype(np.float32)
     _fill(_SENT, texts, _backend()[0])
     return np.stack([_SENT[t] for t in texts])
 
