@@ -35,7 +35,7 @@ FR_ROW = np.array([M.FRAMING_CELL[f][1] for f in V.SUBJECT_FRAMINGS])
 BOX_MARGIN = 0.02
 #: focal lengths the micro alignment may use (mm)
 FOCAL_RANGE_MM = (6.0, 1200.0)
-SOLVE_STEPS = 12
+SOLVE_STEPS = 10
 
 
 def rot_x(a):
@@ -56,24 +56,51 @@ def rot_z(a):
     return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
 
 
+def _cross(a, b):
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], -1)
+
+
+def _unit(v):
+    return v / np.maximum(np.sqrt(np.sum(v * v, -1, keepdims=True)), 1e-300)
+
+
 def compose(position, target, ndc, focal_mm, roll=None):
     """``world_from_camera`` matrices (..., 3, 3) of cameras at ``position`` (..., 3) that see
     ``target`` (..., 3) at ``ndc`` (..., 2) with ``focal_mm`` (...,), rolled by ``roll``
     (...,) radians about the line of sight (+ = up leans to the camera's left).
 
     R = look_at(position, target) . Rz(roll) . Ry(a) . Rx(b), with (a, b) the turn about the
-    camera's own Y then X axes that moves the target from the centre to ``ndc``."""
+    camera's own Y then X axes that moves the target from the centre to ``ndc``; written
+    out column by column (the batched 3x3 products are the simulator's hot path).
+    Looking straight down or up, the look-at's up is world -Z / +Z as in
+    ``geometry.rotations.look_at_matrix``."""
     f = np.asarray(focal_mm, float)
     vx = ndc[..., 0] * SENSOR[0] / (2.0 * f)
     vy = ndc[..., 1] * SENSOR[1] / (2.0 * f)
     beta = -np.arctan(vy)  # tan(b) = vy / vz with vz = -1
-    zp = vy * np.sin(beta) - np.cos(beta)
+    cb, sb = np.cos(beta), np.sin(beta)
+    zp = vy * sb - cb
     alpha = np.arctan(-vx / zp)
-    m = rot_y(alpha) @ rot_x(beta)
-    r = look_at_matrix(position, target)
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    # look-at columns x, y, z (camera +Z points back at the eye)
+    z = _unit(np.asarray(position, float) - np.asarray(target, float))
+    x = np.stack([z[..., 2], np.zeros_like(z[..., 0]), -z[..., 0]], -1)  # cross(+Y, z)
+    n = np.sqrt(np.sum(x * x, -1, keepdims=True))
+    alt = np.where(z[..., 1:2] > 0, -1.0, 1.0)  # up = -Z world looking down, +Z looking up
+    x_alt = np.stack([-alt[..., 0] * z[..., 1], alt[..., 0] * z[..., 0], np.zeros_like(z[..., 0])], -1)
+    x = np.where(n < 1e-9, _unit(x_alt), x / np.maximum(n, 1e-300))
+    y = _cross(z, x)
     if roll is not None:
-        r = r @ rot_z(np.broadcast_to(np.asarray(roll, float), f.shape))
-    return r @ m
+        g = np.broadcast_to(np.asarray(roll, float), f.shape)
+        cg, sg = np.cos(g)[..., None], np.sin(g)[..., None]
+        x, y = cg * x + sg * y, cg * y - sg * x
+    ca, sa, cb, sb = (v[..., None] for v in (ca, sa, cb, sb))
+    col_x = ca * x - sa * z
+    col_y = sa * sb * x + cb * y + ca * sb * z
+    col_z = sa * cb * x - sb * y + ca * cb * z
+    return np.stack([col_x, col_y, col_z], -1)
 
 
 def project(points, position, world_from_camera, focal_mm):
@@ -86,6 +113,21 @@ def project(points, position, world_from_camera, focal_mm):
     ndc = np.stack([cam[..., 0] / safe * (f / (SENSOR[0] / 2)),
                     cam[..., 1] / safe * (f / (SENSOR[1] / 2))], -1)
     return ndc, depth
+
+
+def yaw_apply(cos_yaw, sin_yaw, v):
+    """``world_from_subject`` applied to subject-frame vectors (..., 3) (a rotation about +Y
+    by the yaw whose cosine and sine are (...,)): cheaper than 3x3 products."""
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    xw, zw = cos_yaw * x + sin_yaw * z, cos_yaw * z - sin_yaw * x
+    return np.stack([xw, np.broadcast_to(y, xw.shape), zw], -1)
+
+
+def yaw_unapply(cos_yaw, sin_yaw, v):
+    """``subject_from_world`` of world vectors (..., 3)."""
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    xs, zs = cos_yaw * x - sin_yaw * z, sin_yaw * x + cos_yaw * z
+    return np.stack([xs, np.broadcast_to(y, xs.shape), zs], -1)
 
 
 def box_corners_yaw(center, size, yaw_rot):
@@ -117,22 +159,32 @@ def spherical(elevation, azimuth):
 
 
 def occupancy_and_half(ndc):
-    ext = ndc.max(axis=-2) - ndc.min(axis=-2)
-    return ext.max(axis=-1) / 2.0, ext / 2.0
+    """Occupancy (...,) and projected half extents (..., 2) of points ``ndc`` (..., N, 2)."""
+    cols = np.moveaxis(ndc, -2, 0)  # reduce over N as a sequence of (..., 2) slices: faster
+    ext = np.maximum.reduce(cols) - np.minimum.reduce(cols)
+    return np.maximum(ext[..., 0], ext[..., 1]) / 2.0, ext / 2.0
+
+
+def _yaw_cs(box_rot):
+    """(cos, sin) of a subject rotation given as matrices (..., 3, 3) or as a (cos, sin) pair."""
+    if isinstance(box_rot, tuple):
+        return box_rot
+    return box_rot[..., 0, 0], box_rot[..., 0, 2]
 
 
 def inside_box(points, box_center, box_half, box_rot):
     """(...,) True where ``points`` (..., 3) lie inside boxes (centre (..., 3), half sizes
-    (..., 3), rotation (..., 3, 3) world_from_subject)."""
-    local = np.einsum("...ji,...j->...i", box_rot, points - box_center)
+    (..., 3), rotation world_from_subject as matrices (..., 3, 3) or (cos, sin) of the yaw)."""
+    local = yaw_unapply(*_yaw_cs(box_rot), points - box_center)
     return np.all(np.abs(local) < box_half, axis=-1)
 
 
 def ray_exit(origin, direction, box_center, box_half, box_rot):
     """Distance (...,) along unit ``direction`` from ``origin`` (inside the box) to where the
     ray leaves the box (the largest root of the slab test)."""
-    o = np.einsum("...ji,...j->...i", box_rot, origin - box_center)
-    d = np.einsum("...ji,...j->...i", box_rot, direction)
+    cs = _yaw_cs(box_rot)
+    o = yaw_unapply(*cs, origin - box_center)
+    d = yaw_unapply(*cs, direction)
     with np.errstate(divide="ignore", invalid="ignore"):
         t = np.where(np.abs(d) > 1e-12, (np.sign(d) * box_half - o) / d, np.inf)
     return np.min(t, axis=-1)
@@ -141,21 +193,53 @@ def ray_exit(origin, direction, box_center, box_half, box_rot):
 def push_out(points, box_center, box_half, box_rot):
     """Points (..., 3) moved out of the box through its nearest face other than the bottom
     (the ground); points outside are returned unchanged."""
-    local = np.einsum("...ji,...j->...i", box_rot, points - box_center)
+    cs = _yaw_cs(box_rot)
+    local = yaw_unapply(*cs, points - box_center)
     inside = np.all(np.abs(local) < box_half, axis=-1)
+    if not np.any(inside):
+        return points
     gap = box_half - np.abs(local)  # distance to each pair of faces
     gap_y_top = box_half[..., 1] - local[..., 1]
-    cand = np.stack([gap[..., 0], gap_y_top, gap[..., 2]], -1)
-    axis = np.argmin(cand, -1)
+    axis = np.argmin(np.stack([gap[..., 0], gap_y_top, gap[..., 2]], -1), -1)
     moved = local.copy()
     for a in (0, 2):
-        sel = inside & (axis == (0 if a == 0 else 2))
+        sel = inside & (axis == a)
         sgn = np.where(local[..., a] >= 0, 1.0, -1.0)
         moved[..., a] = np.where(sel, sgn * box_half[..., a], moved[..., a])
     sel = inside & (axis == 1)
     moved[..., 1] = np.where(sel, box_half[..., 1], moved[..., 1])
-    world = box_center + np.einsum("...ij,...j->...i", box_rot, moved)
+    world = box_center + yaw_apply(*cs, moved)
     return np.where(inside[..., None], world, points)
+
+
+def matrix_to_quat_fast(m):
+    """(..., 3, 3) rotation matrices -> (..., 4) quaternions [x, y, z, w] with w >= 0
+    (Shepperd's method, branch per element on the largest diagonal term)."""
+    m00, m11, m22 = m[..., 0, 0], m[..., 1, 1], m[..., 2, 2]
+    tr = m00 + m11 + m22
+    # w-branch wherever it is well conditioned (trace > -0.5, i.e. w > 0.35): most rows
+    s = np.sqrt(np.maximum(1.0 + tr, 0.25)) * 2
+    q = np.stack([(m[..., 2, 1] - m[..., 1, 2]) / s, (m[..., 0, 2] - m[..., 2, 0]) / s,
+                  (m[..., 1, 0] - m[..., 0, 1]) / s, 0.25 * s], -1)
+    bad = tr <= -0.5
+    if np.any(bad):
+        r = m[bad]
+        d = np.stack([r[:, 0, 0], r[:, 1, 1], r[:, 2, 2]], -1)
+        k = np.argmax(d, -1)
+        out = np.empty((len(r), 4))
+        for axis, (i, j2, l) in enumerate(((0, 1, 2), (1, 2, 0), (2, 0, 1))):
+            sel = k == axis
+            rr = r[sel]
+            sq = np.sqrt(np.maximum(1.0 + rr[:, i, i] - rr[:, j2, j2] - rr[:, l, l], 1e-300)) * 2
+            o = np.empty((len(rr), 4))
+            o[:, i] = 0.25 * sq
+            o[:, j2] = (rr[:, i, j2] + rr[:, j2, i]) / sq
+            o[:, l] = (rr[:, i, l] + rr[:, l, i]) / sq
+            o[:, 3] = (rr[:, l, j2] - rr[:, j2, l]) / sq
+            out[sel] = o
+        q[bad] = out
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return np.where(q[..., 3:4] < 0, -q, q)
 
 
 def solve_setup(roi_center, roi_size, subject_rot, elevation, azimuth, occ_target, framing,
@@ -179,6 +263,8 @@ def solve_setup(roi_center, roi_size, subject_rot, elevation, azimuth, occ_targe
     d = delta + np.maximum(roi_size[:, 1] / (2 * tan_v), np.maximum(roi_size[:, 0], roi_size[:, 2]) / (2 * tan_h)) / occ_target
     half = np.zeros((b, 2))
     ndc_t = target_ndc(framing, half)
+    outer = (np.abs(FR_COL[framing]) == 2) | (np.abs(FR_ROW[framing]) == 2)
+    damp = np.where(outer, 0.8, 1.0)  # outer framings feed the ROI's extent back: damp them
 
     def place(dist):
         lift = np.arcsin(np.clip((clearance - roi_center[:, 1]) / dist, -1.0, 1.0))
@@ -193,7 +279,7 @@ def solve_setup(roi_center, roi_size, subject_rot, elevation, azimuth, occ_targe
         occ, new_half = occupancy_and_half(ndc)
         # damped: outer framings feed the ROI's extent back into its position
         half = np.where(np.isfinite(new_half), 0.5 * (half + new_half), half) if step else new_half
-        d = delta + (d - delta) * (occ / occ_target) ** 0.8
+        d = delta + (d - delta) * (occ / occ_target) ** damp
         d = np.maximum(d, 1.05 * delta + 1e-9)
     pos, el = place(d)
     # micro: keep out of the subject's box by a small change of position, then focal length

@@ -27,7 +27,7 @@ import numpy as np
 
 from lenscraft.errors import InputError
 from lenscraft.geometry.easing import ease
-from lenscraft.geometry.rotations import matrix_to_quat, yaw_matrix
+from lenscraft.geometry.rotations import yaw_matrix
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 from lenscraft.language.instruction import Instruction
@@ -42,6 +42,7 @@ from lenscraft.simulate.framing import (
     box_corners_yaw,
     compose,
     inside_box,
+    matrix_to_quat_fast,
     occupancy_and_half,
     project,
     push_out,
@@ -49,6 +50,8 @@ from lenscraft.simulate.framing import (
     solve_setup,
     spherical,
     target_ndc,
+    yaw_apply,
+    yaw_unapply,
 )
 from lenscraft.simulate.instruction_batch import InstructionBatch
 from lenscraft.subject.batch import SubjectBatch
@@ -156,7 +159,8 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     yaw = subjects.yaw  # (B, T)
     size = subjects.size  # (B, 3)
     half = size / 2.0
-    srot = yaw_matrix(yaw)  # (B, T, 3, 3) world_from_subject
+    cy, sy = np.cos(yaw), np.sin(yaw)  # (B, T): world_from_subject is a turn about +Y
+    srot = {0: yaw_matrix(yaw[:, 0]), -1: yaw_matrix(yaw[:, -1])}  # (B, 3, 3) at both ends
     clear = M.ground_clearance(size[:, 1])  # (B,)
     margin = BOX_MARGIN * size.max(-1)
     box_half = half + margin[:, None]
@@ -166,11 +170,11 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         fac = SHOT_FACTOR[shot][:, None]
         off = (1.0 - fac) * subjects.abox_offset  # subject frame
         sz = (1.0 - fac) * subjects.abox_size + fac * size
-        return c[:, k] + np.einsum("bij,bj->bi", srot[:, k], off), sz, off
+        return c[:, k] + np.einsum("bij,bj->bi", srot[k], off), sz, off
 
     roi0_c, roi0_s, off0 = roi(ishot, 0)
     roi1_c, roi1_s, off1 = roi(fshot, -1)
-    s0 = solve_setup(roi0_c, roi0_s, srot[:, 0], ELEVATION_RAD[ia], yaw[:, 0] + VIEW_AZ[iview],
+    s0 = solve_setup(roi0_c, roi0_s, srot[0], ELEVATION_RAD[ia], yaw[:, 0] + VIEW_AZ[iview],
                      SHOT_OCCUPANCY[ishot], ifr, clear, c[:, 0], half)
     p0, r0, f0 = s0["position"], s0["rotation"], s0["focal"]
     ndc0 = s0["ndc"]
@@ -178,8 +182,8 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     # --- the end of each movement ---------------------------------------------------
     def carry(point0):
         """A point (B, 3) placed at frame 0 carried to the last frame with the subject's pose."""
-        local = np.einsum("bji,bj->bi", srot[:, 0], point0 - c[:, 0])
-        return c[:, -1] + np.einsum("bij,bj->bi", srot[:, -1], local)
+        local = np.einsum("bji,bj->bi", srot[0], point0 - c[:, 0])
+        return c[:, -1] + np.einsum("bij,bj->bi", srot[-1], local)
 
     solve_end = _group(mt, ("dollyIn", "dollyOut", "arcLeft", "arcRight", "craneUp", "craneDown"))
     p1 = p0.copy()
@@ -187,7 +191,7 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     ndc1 = target_ndc(ffr, s0["half"])
     roll1 = np.radians(ins.dutch_angle_deg) * _group(mt, ("dutchLeft", "dutchRight"))
     if np.any(solve_end):
-        s1 = solve_setup(roi1_c, roi1_s, srot[:, -1], ELEVATION_RAD[fa], yaw[:, -1] + VIEW_AZ[fview],
+        s1 = solve_setup(roi1_c, roi1_s, srot[-1], ELEVATION_RAD[fa], yaw[:, -1] + VIEW_AZ[fview],
                          SHOT_OCCUPANCY[fshot], ffr, clear, c[:, -1], half)
         p1 = np.where(solve_end[:, None], s1["position"], p1)
         f1 = np.where(solve_end, s1["focal"], f1)
@@ -200,8 +204,8 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         into = mt == _MT["dollyIn"]
         d1 = np.where(into, np.minimum(rho1, DOLLY_MIN_CHANGE * rho0), np.maximum(rho1, rho0 / DOLLY_MIN_CHANGE))
         u = (p0 - roi0_c) / rho0[:, None]
-        centre_in = inside_box(roi0_c, c[:, 0], box_half, srot[:, 0])
-        t_exit = np.where(centre_in, ray_exit(roi0_c, u, c[:, 0], box_half * 1.001, srot[:, 0]), 0.0)
+        centre_in = inside_box(roi0_c, c[:, 0], box_half, srot[0])
+        t_exit = np.where(centre_in, ray_exit(roi0_c, u, c[:, 0], box_half * 1.001, srot[0]), 0.0)
         d1 = np.where(into, np.maximum(d1, np.minimum(1.001 * t_exit, rho0)), d1)
         p1 = np.where(dolly[:, None], carry(roi0_c + d1[:, None] * u), p1)
         f1 = np.where(dolly, f0, f1)
@@ -221,12 +225,12 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         occ_c = []
         for rc, rs, k in ((roi0_c, roi0_s, 0), (roi1_c, roi1_s, -1)):
             rz = compose(p0, rc, centred, f0)
-            occ_c.append(occupancy_and_half(project(box_corners_yaw(rc, rs, srot[:, k]), p0, rz, f0)[0])[0])
+            occ_c.append(occupancy_and_half(project(box_corners_yaw(rc, rs, srot[k]), p0, rz, f0)[0])[0])
         fz = f0 * (SHOT_OCCUPANCY[fshot] / SHOT_OCCUPANCY[ishot]) * occ_c[0] / occ_c[1]
         fz = np.where(mt == _MT["zoomIn"], np.maximum(fz, f0 / DOLLY_MIN_CHANGE), np.minimum(fz, f0 * DOLLY_MIN_CHANGE))
         f1 = np.where(zoom, np.clip(fz, *FOCAL_RANGE_MM), f1)
         rz = compose(p0, roi1_c, ndc1, f1)
-        hz = occupancy_and_half(project(box_corners_yaw(roi1_c, roi1_s, srot[:, -1]), p0, rz, f1)[0])[1]
+        hz = occupancy_and_half(project(box_corners_yaw(roi1_c, roi1_s, srot[-1]), p0, rz, f1)[0])[1]
         ndc1 = np.where(zoom[:, None], target_ndc(ffr, hz), ndc1)
     dz = _group(mt, ("dollyOutZoomIn", "dollyInZoomOut"))
     if np.any(dz):
@@ -234,8 +238,8 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         d0 = np.linalg.norm(u, axis=-1)
         u = u / d0[:, None]
         d1 = d0 * ins.dolly_zoom_ratio
-        centre_in = inside_box(roi0_c, c[:, 0], box_half, srot[:, 0])
-        t_exit = np.where(centre_in, ray_exit(roi0_c, u, c[:, 0], box_half * 1.001, srot[:, 0]), 0.0)
+        centre_in = inside_box(roi0_c, c[:, 0], box_half, srot[0])
+        t_exit = np.where(centre_in, ray_exit(roi0_c, u, c[:, 0], box_half * 1.001, srot[0]), 0.0)
         d1 = np.maximum(d1, 1.001 * t_exit)
         # perspective: closer than ~2 ROI radii no focal length keeps a deep box's size
         radius = 0.5 * np.linalg.norm(roi0_s, axis=-1)
@@ -263,59 +267,68 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     aware = ins.interpolation == V.INTERPOLATIONS.index("subjectAware")
     ys = _smooth_yaw(yaw, max(2, int(round(HEADING_SMOOTHING * t_n)))) if np.any(follow) else None
     # ends in the subject's own frame, relative to its centre and to the ROI centres
-    to_local = lambda k, v: np.einsum("bji,bj->bi", srot[:, k], v)
+    to_local = lambda k, v: np.einsum("bji,bj->bi", srot[k], v)
     l0, l1 = to_local(0, p0 - c[:, 0]), to_local(-1, p1 - c[:, -1])
     rel0, rel1 = to_local(0, p0 - roi0_c), to_local(-1, p1 - roi1_c)
     loc_roi0, loc_roi1 = to_local(0, roi0_c - c[:, 0]), to_local(-1, roi1_c - c[:, -1])
 
+    i_line, i_arc, i_ride = np.flatnonzero(carried), np.flatnonzero(arc), np.flatnonzero(follow)
+    if len(i_arc):
+        rho0, rho1 = np.linalg.norm(rel0[i_arc], axis=-1), np.linalg.norm(rel1[i_arc], axis=-1)
+        el0 = np.arcsin(np.clip(rel0[i_arc, 1] / rho0, -1, 1))
+        el1 = np.arcsin(np.clip(rel1[i_arc, 1] / rho1, -1, 1))
+        az0 = np.arctan2(rel0[i_arc, 0], rel0[i_arc, 2])
+        az1 = np.arctan2(rel1[i_arc, 0], rel1[i_arc, 2])
+        m_arc = mt[i_arc]
+        daz = np.angle(np.exp(1j * (az1 - az0)))  # cranes: the short way (~0)
+        daz = np.where(m_arc == _MT["arcLeft"], -np.mod(az0 - az1, 2 * np.pi), daz)
+        daz = np.where(m_arc == _MT["arcRight"], np.mod(az1 - az0, 2 * np.pi), daz)
+    if len(i_ride):
+        turn = ys[i_ride] - ys[i_ride, :1]
+        ride_cs = (np.cos(turn), np.sin(turn))
+
     def positions(p):
+        """Camera positions (B, T, 3) for progress ``p`` (B, T), each mode on its own rows."""
         pos = np.broadcast_to(p0[:, None], (b, t_n, 3)).copy()  # fixed point
-        line = _lerp(l0, l1, p)
-        bulge_dir = (loc_roi0 - l0) + (loc_roi1 - l1)  # d0 + d1 (see docs/simulator.md)
-        line = line - (ins.alpha * aware)[:, None, None] * (p * (1 - p))[..., None] * bulge_dir[:, None]
-        line = c + np.einsum("btij,btj->bti", srot, line)
-        pos = np.where(carried[:, None, None], line, pos)
-        if np.any(arc):
-            rho0, rho1 = np.linalg.norm(rel0, axis=-1), np.linalg.norm(rel1, axis=-1)
-            el0, el1 = np.arcsin(np.clip(rel0[:, 1] / rho0, -1, 1)), np.arcsin(np.clip(rel1[:, 1] / rho1, -1, 1))
-            az0, az1 = np.arctan2(rel0[:, 0], rel0[:, 2]), np.arctan2(rel1[:, 0], rel1[:, 2])
-            left = mt == _MT["arcLeft"]
-            right = mt == _MT["arcRight"]
-            daz = np.angle(np.exp(1j * (az1 - az0)))
-            daz = np.where(left, -np.mod(az0 - az1, 2 * np.pi), daz)
-            daz = np.where(right, np.mod(az1 - az0, 2 * np.pi), daz)
-            rho = rho0[:, None] * (rho1 / rho0)[:, None] ** p  # equal ends: static distance
-            el = el0[:, None] + p * (el1 - el0)[:, None]
-            az = az0[:, None] + p * daz[:, None]
-            orbit = roi_c(p) + np.einsum("btij,btj->bti", srot, rho[..., None] * spherical(el, az))
-            pos = np.where(arc[:, None, None], orbit, pos)
-        if ys is not None:
-            turn = yaw_matrix(ys - ys[:, :1])  # (B, T, 3, 3)
-            ride = c + np.einsum("btij,bj->bti", turn, p0 - c[:, 0])
-            pos = np.where(follow[:, None, None], ride, pos)
+        if len(i_line):
+            q = p[i_line]
+            line = _lerp(l0[i_line], l1[i_line], q)
+            bulge_dir = (loc_roi0 - l0 + loc_roi1 - l1)[i_line]  # d0 + d1 (docs/simulator.md)
+            w = (ins.alpha * aware)[i_line, None] * q * (1 - q)
+            line = line - w[..., None] * bulge_dir[:, None]
+            pos[i_line] = c[i_line] + yaw_apply(cy[i_line], sy[i_line], line)
+        if len(i_arc):
+            q = p[i_arc]
+            rho = rho0[:, None] * (rho1 / rho0)[:, None] ** q  # equal ends: static distance
+            el = el0[:, None] + q * (el1 - el0)[:, None]
+            az = az0[:, None] + q * daz[:, None]
+            local = rho[..., None] * spherical(el, az)
+            pos[i_arc] = roi_c(p, i_arc) + yaw_apply(cy[i_arc], sy[i_arc], local)
+        if len(i_ride):
+            pos[i_ride] = c[i_ride] + yaw_apply(*ride_cs, (p0 - c[:, 0])[i_ride, None])
         return pos
 
-    def roi_c(p):
-        off = _lerp(off0, off1, p)
-        return c + np.einsum("btij,btj->bti", srot, off)
+    def roi_c(p, rows=slice(None)):
+        off = _lerp(off0[rows], off1[rows], p[rows])
+        return c[rows] + yaw_apply(cy[rows], sy[rows], off)
 
     p = _eased(ins.easing, tt)
     pos = positions(p)
     # maximum acceleration: blend the progress towards linear until the path's peak
     # acceleration (relative to the subject's own translation) fits the limit
-    limited = np.isfinite(ins.max_acceleration)
-    if np.any(limited) and t_n >= 3:
+    limited = np.flatnonzero(np.isfinite(ins.max_acceleration) & ~(mt == _MT["static"]))
+    if len(limited) and t_n >= 3:
+        cap = ins.max_acceleration[limited] * size[limited, 1]
         for _ in range(2):
-            rel = np.einsum("btji,btj->bti", srot, pos - c)
+            rel = yaw_unapply(cy[limited], sy[limited], pos[limited] - c[limited])
             acc = np.linalg.norm(rel[:, 2:] - 2 * rel[:, 1:-1] + rel[:, :-2], axis=-1) * fps**2
             peak = acc.max(axis=1)
-            cap = ins.max_acceleration * size[:, 1]
-            lam = np.where(limited & (peak > cap), 1.0 - cap / np.maximum(peak, 1e-12), 0.0)
-            p = (1 - lam[:, None]) * p + lam[:, None] * tt[None, :]
+            lam = np.where(peak > cap, 1.0 - cap / np.maximum(peak, 1e-12), 0.0)
+            p[limited] = (1 - lam[:, None]) * p[limited] + lam[:, None] * tt[None, :]
             pos = positions(p)
     # ground clearance and the subject's box, every frame
     pos[..., 1] = np.maximum(pos[..., 1], clear[:, None])
-    pos = push_out(pos, c, np.broadcast_to(box_half[:, None], (b, t_n, 3)) * 1.0001, srot)
+    pos = push_out(pos, c, np.broadcast_to(box_half[:, None], (b, t_n, 3)) * 1.0001, (cy, sy))
 
     # --- orientation and focal length -------------------------------------------------
     target = roi_c(p)
@@ -326,7 +339,9 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     if np.any(dz):
         roi_s = _lerp(roi0_s, roi0_s, p)
         sub = np.flatnonzero(dz)
-        corners = box_corners_yaw(target[sub], roi_s[sub], srot[sub])
+        signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+        local = 0.5 * roi_s[sub][..., None, :] * signs  # (b, T, 8, 3)
+        corners = target[sub][..., None, :] + yaw_apply(cy[sub][..., None], sy[sub][..., None], local)
         fz = focal[sub]
         want = SHOT_OCCUPANCY[ishot[sub]][:, None]
         args = (pos[sub], target[sub], ndc[sub])
@@ -354,7 +369,9 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         rot[sub] = compose(pos[sub], target[sub], ndc[sub], fz, roll[sub])
     fixed = _group(mt, ("static", "truckLeft", "truckRight", "pedestalUp", "pedestalDown"))
     # a truck or pedestal keeps its orientation relative to the subject (fixed for a static one)
-    held = np.einsum("btij,bkj,bkl->btil", srot, srot[:, 0], r0)
+    d_yaw = yaw - yaw[:, :1]
+    cols = np.swapaxes(r0, -1, -2)[:, None]  # (B, 1, 3 columns, 3)
+    held = np.swapaxes(yaw_apply(np.cos(d_yaw)[..., None], np.sin(d_yaw)[..., None], cols), -1, -2)
     rot = np.where(fixed[:, None, None, None], np.where((mt == _MT["static"])[:, None, None, None], r0[:, None], held), rot)
     focal = np.where(fixed[:, None], f0[:, None], focal)
     keep = fixed & ins.all_frames_visibility
@@ -380,5 +397,5 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         rot[sub] = rot[sub] @ jit
         pos[sub] = pos[sub] + HANDHELD_POS * dist[..., None] * waves[..., 2:5]
         pos[sub, :, 1] = np.maximum(pos[sub, :, 1], clear[sub, None])
-    quat = matrix_to_quat(rot)
+    quat = matrix_to_quat_fast(rot)
     return CameraBatch(pos, quat, focal, SENSOR.copy())
