@@ -334,16 +334,26 @@ def _single_threaded_children():
                 os.environ[k] = v
 
 
+def _mp_context():
+    """``fork`` on Linux (workers inherit the imported simulator: no second start-up of
+    about a second each) unless torch is loaded (its thread pools do not survive a fork);
+    ``spawn`` otherwise. The bytes are the same either way."""
+    import multiprocessing as mp
+    import sys
+
+    if sys.platform == "linux" and "torch" not in sys.modules:
+        return mp.get_context("fork")
+    return mp.get_context("spawn")
+
+
 def _run_local(settings: GenerateSettings, todo: list[int], out: Path, workers: int, done) -> None:
     sd = settings.to_dict()
     if workers == 1 or len(todo) == 1:
         for i in todo:
             done(_write_shard(sd, i, str(out)))
         return
-    import multiprocessing as mp
-
     with _single_threaded_children(), ProcessPoolExecutor(
-        max_workers=min(workers, len(todo)), mp_context=mp.get_context("spawn")
+        max_workers=min(workers, len(todo)), mp_context=_mp_context()
     ) as pool:
         pending = {pool.submit(_write_shard, sd, i, str(out)) for i in todo}
         try:
