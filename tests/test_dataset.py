@@ -385,18 +385,18 @@ def test_inspector_round_trip_on_every_row(data2k):
         abox_size=rows["subject.abox_size"].astype(float), class_index=rows["subject.class"],
         motion_index=rows["subject.motion"],
     )
-    # like the inspector's own tests: where several sizes fit a frame equally well (a
-    # book's ABox is its VBox) the reading may prefer the size the shot was made as
+    # as in the core issue's round trip (tests/test_roundtrip.py): where several sizes fit a
+    # frame equally well (a book's ABox is its VBox) the reading may prefer the shot's own
+    prefer = np.full(rows["camera.position"].shape[:2], -1)
+    prefer[:, 0] = rows["resolved.initial.shot_size"]
+    prefer[:, -1] = rows["resolved.final.shot_size"]
     reading = inspect.inspect_batch(
         rows["camera.position"].astype(float), rows["camera.rotation"].astype(float),
         rows["camera.focal_length_mm"].astype(float), np.asarray(m["sensor_mm"]), m["fps"], subjects,
-        prefer_shot_size=rows["resolved.initial.shot_size"],
+        prefer_shot_size=prefer,
     )
-    hits, total = 0, 0
-    for field in ("camera_angle", "shot_size", "subject_view", "subject_framing"):
-        measured = np.asarray(reading[field])[:, 0]
-        hits += int((measured == rows[f"resolved.initial.{field}"]).sum())
-        total += len(measured)
-    movement = np.asarray(reading["movement_type"])
-    movement_rate = (movement == rows["resolved.movement.type"]).mean()
-    assert hits / total >= 0.98 and movement_rate >= 0.95, (hits / total, movement_rate)
+    rates = {f: float(np.mean(np.asarray(reading[f])[:, 0] == rows[f"resolved.initial.{f}"]))
+             for f in ("camera_angle", "shot_size", "subject_view", "subject_framing")}
+    rates["movement.type"] = float(np.mean(reading["movement_type"] == rows["resolved.movement.type"]))
+    low = {k: v for k, v in rates.items() if v < (0.95 if k == "movement.type" else 0.98)}
+    assert not low, f"read back below the core issue's rates: {low} (all: {rates})"
