@@ -29,7 +29,7 @@ def box_corners(center, size, yaw) -> np.ndarray:
     signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
     local = 0.5 * np.asarray(size, float)[..., None, :] * signs  # (..., 8, 3)
     rot = yaw_matrix(yaw)  # (..., 3, 3)
-    return np.asarray(center, float)[..., None, :] + np.einsum("...ij,...nj->...ni", rot, local)
+    return np.asarray(center, float)[..., None, :] + np.einsum("...ij,...nj->...ni", rot, local, optimize=True)
 
 
 def project(points, position, rotation, focal_mm, sensor_mm=DEFAULT_SENSOR_MM):
@@ -41,7 +41,7 @@ def project(points, position, rotation, focal_mm, sensor_mm=DEFAULT_SENSOR_MM):
     meaningless ndc."""
     r = quat_to_matrix(rotation)  # world_from_camera
     rel = np.asarray(points, float) - np.asarray(position, float)[..., None, :]
-    cam = np.einsum("...ji,...nj->...ni", r, rel)  # camera_from_world = R^T
+    cam = np.einsum("...ji,...nj->...ni", r, rel, optimize=True)  # camera_from_world = R^T
     depth = -cam[..., 2]
     f = np.asarray(focal_mm, float)[..., None]
     sensor = np.asarray(sensor_mm, float)
