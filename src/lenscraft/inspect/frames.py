@@ -107,7 +107,7 @@ class SubjectArrays:
         extra = offset_local.ndim - 3
         rot = rot.reshape(rot.shape[:2] + (1,) * extra + (3, 3))
         centre = self.center.reshape(self.center.shape[:2] + (1,) * extra + (3,))
-        return centre + np.einsum("...ij,...j->...i", rot, offset_local)
+        return centre + np.einsum("...ij,...j->...i", rot, offset_local, optimize=True)
 
 
 def _shot_size(position, rotation, focal_mm, sensor_mm, subject: SubjectArrays, prefer=None):

@@ -62,8 +62,8 @@ MT = {name: i for i, name in enumerate(V.MOVEMENT_TYPES)}
 SPEED = {name: i for i, name in enumerate(V.MOVEMENT_SPEEDS)}
 
 #: channel series a speed class can be read from (``speed_channel`` indexes this)
-CHANNELS = ("none", "zoom", "pan", "tilt", "roll", "distance", "orbit", "lateral",
-            "vertical", "elevation", "forward", "path")
+CHANNELS = ("none", "zoom", "pan", "tilt", "roll", "travel", "orbit", "elevation", "path",
+            "pan_view", "tilt_view")
 _CH = {c: i for i, c in enumerate(CHANNELS)}
 #: a shot whose view comes within 15 degrees of straight up or down has no horizon: its
 #: roll is read as the turn about the view axis
@@ -183,7 +183,7 @@ def read_movement(position, rotation, focal_mm, subject: SubjectArrays | None,
     if subject is not None:
         offset = np.zeros((len(position), 3)) if roi_offset is None else np.asarray(roi_offset, float)
         anchor = subject.to_world(np.broadcast_to(offset[:, None], position.shape))  # (B, T, 3)
-    still_type, still_channel = _standing_still(position, world_from_cam, anchor, out, th)
+    still_type, still_channel = _standing_still(position, world_from_cam, anchor, series, out, th)
     if subject is None:
         moving = _travel_without_subject(position, axes0, series, out, th)
     else:
@@ -200,9 +200,11 @@ def read_movement(position, rotation, focal_mm, subject: SubjectArrays | None,
     return {"movement_type": mtype, "movement_speed": speed, "speed_channel": channel, **out}
 
 
-def _standing_still(position, world_from_cam, anchor, out, th: Thresholds):
+def _standing_still(position, world_from_cam, anchor, series, out, th: Thresholds):
     """Type and channel (B,) for a camera that does not travel: zoom, pan, tilt, roll."""
     pan, tilt = out["pan"], out["tilt"]
+    series["pan_view"], series["tilt_view"] = series["pan"], series["tilt"]
+    turns = np.zeros(len(pan), bool)
     if anchor is not None:
         # where the subject point P is seen in the current view: a turn that keeps it in
         # place follows the subject; what a turning camera does besides moves P across the
@@ -216,6 +218,7 @@ def _standing_still(position, world_from_cam, anchor, out, th: Thresholds):
         turns = np.hypot(pan, tilt) >= th.still_rotation
         pan = np.where(turns, pan_rel, pan)
         tilt = np.where(turns, tilt_rel, tilt)
+        series["pan_view"], series["tilt_view"] = across, -rise
     values = np.abs(np.stack([out["zoom"], pan, tilt, out["roll"]], -1))
     types = np.stack([
         _pick(out["zoom"] > 0, "zoomIn", "zoomOut"),
@@ -226,6 +229,9 @@ def _standing_still(position, world_from_cam, anchor, out, th: Thresholds):
     channels = np.broadcast_to(np.array([_CH["zoom"], _CH["pan"], _CH["tilt"], _CH["roll"]]),
                                types.shape)
     mtype, channel, _ = _argmax_pick(values, types, channels)
+    view = {_CH["pan"]: _CH["pan_view"], _CH["tilt"]: _CH["tilt_view"]}
+    for absolute, relative in view.items():
+        channel = np.where(turns & (channel == absolute), relative, channel)
     # nothing beyond following the subject: a pan or tilt that follows it, or static
     follow_pan = np.abs(out["pan"]) >= np.abs(out["tilt"])
     follow_type = np.where(follow_pan, _pick(out["pan"] > 0, "panLeft", "panRight"),
@@ -262,8 +268,8 @@ def _travel_without_subject(position, axes0, series, out, th: Thresholds):
     series["lateral"] = np.einsum("btj,bj->bt", rel, right0)
     series["vertical"] = rel[..., 1]
     series["forward"] = np.einsum("btj,bj->bt", rel, fwd0)
-    series["distance"], series["orbit"], series["elevation"] = (
-        -series["forward"], series["lateral"], series["vertical"])
+    series["travel"], series["orbit"], series["elevation"] = (
+        series["path"], series["lateral"], series["vertical"])
     d_lat, d_vert, d_fwd = (_ends(series[k]) for k in ("lateral", "vertical", "forward"))
     values = np.abs(np.stack([d_fwd, d_lat, d_vert], -1))
     types = np.stack([
@@ -271,8 +277,7 @@ def _travel_without_subject(position, axes0, series, out, th: Thresholds):
         _pick(d_lat < 0, "truckLeft", "truckRight"),
         _pick(d_vert > 0, "pedestalUp", "pedestalDown"),
     ], -1)
-    channels = np.broadcast_to(np.array([_CH["forward"], _CH["lateral"], _CH["vertical"]]),
-                               types.shape)
+    channels = np.full(types.shape, _CH["travel"])
     mtype, channel, best = _argmax_pick(values, types, channels)
     # distance to the scene grows when moving back: log distance ~ -forward travel
     mtype = _dolly_zoom(mtype, best == 0, -d_fwd, out, th)
@@ -336,6 +341,7 @@ def _relative_travel(position, world_from_cam, axes0, anchor, rot, ride, th: Thr
     series["lateral"] = np.einsum("btj,bj->bt", step, right0)
     series["forward"] = np.einsum("btj,bj->bt", step, -rel[:, 0] / d0[:, None])  # towards P
     series["vertical"] = step[..., 1]
+    series["travel"] = _path_length(rel)  # the camera's path relative to P, in that frame
     d_dist, d_orbit, d_elev = (_ends(series[k]) for k in ("distance", "orbit", "elevation"))
     d_lat, d_tow, d_vert = (_ends(series[k]) for k in ("lateral", "forward", "vertical"))
 
@@ -354,7 +360,7 @@ def _relative_travel(position, world_from_cam, axes0, anchor, rot, ride, th: Thr
         _pick(d_lat < 0, "truckLeft", "truckRight"),
         _pick(d_vert > 0, "pedestalUp", "pedestalDown"),
     ], -1)
-    axes_c = np.broadcast_to(np.array([_CH["forward"], _CH["lateral"], _CH["vertical"]]), axes_t.shape)
+    axes_c = np.full(axes_t.shape, _CH["travel"])
     chord = np.linalg.norm(step[:, -1], axis=-1)
     in_cone = np.abs(d_tow) >= np.cos(th.dolly_cone) * chord
     s_type, s_channel, s_best = _argmax_pick(
@@ -370,7 +376,7 @@ def _relative_travel(position, world_from_cam, axes0, anchor, rot, ride, th: Thr
         _pick(d_orbit < 0, "arcLeft", "arcRight"),
         _pick(d_elev > 0, "craneUp", "craneDown"),
     ], -1)
-    sph_c = np.broadcast_to(np.array([_CH["distance"], _CH["orbit"], _CH["elevation"]]), sph_t.shape)
+    sph_c = np.broadcast_to(np.array([_CH["travel"], _CH["orbit"], _CH["elevation"]]), sph_t.shape)
     r_type, r_channel, r_best = _argmax_pick(sph_v, sph_t, sph_c)
 
     mtype = np.where(straight, s_type, r_type)

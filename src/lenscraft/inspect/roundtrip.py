@@ -60,6 +60,7 @@ class RoundTrip:
     reading: dict[str, np.ndarray]  # inspect_batch output, ties resolved toward the asked size
     blind: dict[str, np.ndarray]  # inspect_batch output with no preference
     rejected: dict[str, int] = field(default_factory=dict)  # compiler reject reasons
+    instruction: object = None  # InstructionBatch (low-level: easing, scale, ...)
 
     def measured(self, key: str, blind: bool = False) -> np.ndarray:
         """Measured code (B,) of a dotted field."""
@@ -69,9 +70,26 @@ class RoundTrip:
             return r["movement_type" if f == "type" else "movement_speed"]
         return r[f][:, 0 if section == "initial" else -1]
 
+    def scored(self, key: str, blind: bool = False) -> np.ndarray:
+        """(B,) bool: the shots a field is scored on. The speed class is the profile of a
+        movement, so it is scored on moving shots whose movement type was read back."""
+        if key != "movement.speed":
+            return np.ones(len(self.moving), bool)
+        mt = self.asked["movement.type"]
+        return (mt != V.MOVEMENT_TYPES.index("static")) & (self.measured("movement.type", blind) == mt)
+
     def rates(self, blind: bool = False) -> dict[str, float]:
-        return {k: float(np.mean(self.measured(k, blind) == self.asked[k]))
-                for k in (V.field_key(s, f) for s, f in COMPARED)}
+        out = {}
+        for key in (V.field_key(s, f) for s, f in COMPARED):
+            keep = self.scored(key, blind)
+            out[key] = float(np.mean((self.measured(key, blind) == self.asked[key])[keep]))
+        return out
+
+    def speed_rate_unlimited(self) -> float:
+        """Speed class read back on the scored shots without an acceleration limit (the
+        limit blends the easing towards linear, so it changes the profile itself)."""
+        keep = self.scored("movement.speed") & ~np.isfinite(self.instruction.max_acceleration)
+        return float(np.mean((self.measured("movement.speed") == self.asked["movement.speed"])[keep]))
 
 
 def run(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float = 30.0) -> RoundTrip:
@@ -112,7 +130,7 @@ def run(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float = 30.0) -
     args = (camera.position, camera.rotation, camera.focal_length_mm, camera.sensor_mm, fps, subjects)
     reading = inspect_batch(*args, prefer_shot_size=prefer)
     blind = inspect_batch(*args)
-    return RoundTrip(asked, moving, subjects, camera, reading, blind, dict(rejected))
+    return RoundTrip(asked, moving, subjects, camera, reading, blind, dict(rejected), instruction)
 
 
 def _concat_instructions(parts):
@@ -174,7 +192,7 @@ def misses(rt: RoundTrip) -> dict[str, dict[tuple[str, str], list[tuple[int, str
         values = V.field_values(section, f)
         got = rt.measured(key)
         groups = defaultdict(list)
-        for i in np.flatnonzero(got != rt.asked[key]):
+        for i in np.flatnonzero((got != rt.asked[key]) & rt.scored(key)):
             read = values[got[i]] if got[i] >= 0 else "(unreadable)"
             groups[(values[rt.asked[key][i]], read)].append((int(i), _cause(rt, key, i)))
         out[key] = dict(sorted(groups.items(), key=lambda kv: -len(kv[1])))
@@ -189,13 +207,15 @@ def report(rt: RoundTrip, markdown: bool = False, examples: int = 3) -> str:
     n = len(rt.moving)
     lines = [f"{n} shots ({int(rt.moving.sum())} with a moving subject); rejected by the "
              f"compiler while sampling: {rt.rejected or 'none'}", ""]
-    lines += ["| field | read back | blind | misses |", "|---|---|---|---|"]
+    lines += ["| field | read back | blind | scored | misses |", "|---|---|---|---|---|"]
     for key, rate in rates.items():
-        lines.append(f"| {key} | {100 * rate:.2f}% | {100 * blind[key]:.2f}% | "
-                     f"{int(round((1 - rate) * n))} |")
+        scored = int(rt.scored(key).sum())
+        lines.append(f"| {key} | {100 * rate:.2f}% | {100 * blind[key]:.2f}% | {scored} | "
+                     f"{int(round((1 - rate) * scored))} |")
     setup4 = [V.field_key("initial", f) for f in SETUP]
     lines += ["", f"initial setup, all four fields pooled: "
-                  f"{100 * np.mean([rates[k] for k in setup4]):.2f}%"]
+                  f"{100 * np.mean([rates[k] for k in setup4]):.2f}%; movement speed on shots "
+                  f"without an acceleration limit: {100 * rt.speed_rate_unlimited():.2f}%"]
     for key, groups in misses(rt).items():
         if not groups:
             continue
