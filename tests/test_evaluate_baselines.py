@@ -119,3 +119,20 @@ def test_missing_weights_message(tmp_path, monkeypatch):
     track = SubjectTrack(center=np.zeros((5, 3)), size=[0.5, 1.7, 0.3], yaw=np.zeros(5))
     with pytest.raises(InputError, match="evaluate baseline train"):
         generate_ccd(None, track, 5, 30.0)
+
+
+def test_speed_table_counts_every_network_call():
+    from lenscraft.evaluate.speed import speed_markdown, speed_table
+
+    torch.set_num_threads(1)
+    rows = speed_table(batch=4, frames=8, repeats=1, lenscraft_config="tiny", baseline_config="tiny",
+                       ccd_steps=5, flop_batch=2)
+    by = {r.engine: r for r in rows}
+    assert by["et"].network_calls == 19 and by["ccd"].network_calls == 50 and by["lenscraft"].network_calls == 1
+    assert "extrapolated" in by["ccd"].note
+    assert all(r.gflops_per_sample > 0 and r.seconds_mean > 0 for r in rows)
+    # FLOPs are per sample: counting on another batch size gives the same number
+    again = speed_table(batch=4, frames=8, repeats=1, lenscraft_config="tiny", baseline_config="tiny",
+                        ccd_steps=5, flop_batch=4, engines=("et",))
+    assert again[0].gflops_per_sample == pytest.approx(by["et"].gflops_per_sample, rel=1e-6)
+    assert "faster than the ET-style" in speed_markdown(rows, "test machine")

@@ -62,16 +62,6 @@ def _count_flops(fn) -> float:
     return float(counter.get_total_flops())
 
 
-def _time(fn, repeats: int) -> tuple[float, float]:
-    fn()  # warm-up (allocations, kernels)
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.mean(times)), float(np.std(times))
-
-
 def _lenscraft_case(config: str, batch: int, frames: int):
     import torch
 
@@ -130,31 +120,40 @@ def _ccd_case(config: str, batch: int, frames: int, steps: Optional[int]):
     return run, sum(p.numel() for p in model.net.parameters()), n, note, model.cfg.steps / n
 
 
+def _case(name: str, config: str, batch: int, frames: int, ccd_steps: Optional[int]):
+    """(run, parameters, network calls, note, cost scale) of one engine at one batch size."""
+    if name == "lenscraft":
+        return (*_lenscraft_case(config, batch, frames), 1.0)
+    if name == "et":
+        return (*_et_case(config, batch, frames), 1.0)
+    if name == "ccd":
+        return _ccd_case(config, batch, frames, ccd_steps)
+    raise ValueError(f"unknown engine {name!r}")
+
+
 def speed_table(batch: int = 128, frames: int = 30, repeats: int = 3, lenscraft_config: str = "paper",
                 baseline_config: str = "paper", ccd_steps: Optional[int] = None,
-                engines=("lenscraft", "et", "ccd"),
+                engines=("lenscraft", "et", "ccd"), flop_batch: int = 8,
                 progress: Callable[[str], None] | None = None) -> list[SpeedRow]:
-    """Seconds per batch (mean and std over ``repeats``) and GFLOPs per sample of each engine."""
+    """Seconds per batch of ``batch`` (mean and std over ``repeats``, after a warm-up call at
+    a small batch) and GFLOPs per sample of each engine. FLOPs are counted on a batch of
+    ``flop_batch`` (they are linear in the batch: every sample is the same computation)."""
     rows = []
     for name in engines:
         if progress is not None:
             progress(name)
-        scale = 1.0
-        if name == "lenscraft":
-            run, params, calls, note = _lenscraft_case(lenscraft_config, batch, frames)
-            cfg = lenscraft_config
-        elif name == "et":
-            run, params, calls, note = _et_case(baseline_config, batch, frames)
-            cfg = baseline_config
-        elif name == "ccd":
-            run, params, calls, note, scale = _ccd_case(baseline_config, batch, frames, ccd_steps)
-            cfg = baseline_config
-        else:
-            raise ValueError(name)
-        flops = _count_flops(run) * scale
-        mean, std = _time(run, repeats)
-        rows.append(SpeedRow(name, cfg, int(params), batch, frames, mean * scale, std * scale,
-                             flops / batch / 1e9, int(round(calls * scale)), note))
+        cfg = lenscraft_config if name == "lenscraft" else baseline_config
+        small, params, calls, note, scale = _case(name, cfg, min(flop_batch, batch), frames, ccd_steps)
+        flops_per_sample = _count_flops(small) * scale / min(flop_batch, batch)
+        small()  # warm-up
+        run = _case(name, cfg, batch, frames, ccd_steps)[0]
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            run()
+            times.append(time.perf_counter() - t0)
+        rows.append(SpeedRow(name, cfg, int(params), batch, frames, float(np.mean(times)) * scale,
+                             float(np.std(times)) * scale, flops_per_sample / 1e9, int(round(calls * scale)), note))
     return rows
 
 
