@@ -395,7 +395,9 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
 
         jit = rot_y(HANDHELD_ROT_RAD * waves[..., 0]) @ rot_x(HANDHELD_ROT_RAD * waves[..., 1])
         rot[sub] = rot[sub] @ jit
-        pos[sub] = pos[sub] + HANDHELD_POS * dist[..., None] * waves[..., 2:5]
+        # a hand-held camera with a static location only shakes in its orientation
+        free = ~ins.static_location[sub]
+        pos[sub] = pos[sub] + (HANDHELD_POS * free[:, None] * dist)[..., None] * waves[..., 2:5]
         pos[sub, :, 1] = np.maximum(pos[sub, :, 1], clear[sub, None])
     quat = matrix_to_quat_fast(rot)
     return CameraBatch(pos, quat, focal, SENSOR.copy())
