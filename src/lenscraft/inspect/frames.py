@@ -148,7 +148,8 @@ def measure_frames(position, rotation, focal_mm, sensor_mm, subject: SubjectArra
     Returns a dict of (B, T) arrays: ``shot_size``, ``camera_angle``, ``subject_view``,
     ``subject_framing`` (int codes into the vocabulary tuples, -1 unreadable),
     ``visible_fraction``, ``elevation_deg``, ``azimuth_deg`` (camera azimuth in the subject
-    frame), ``camera_height`` (metres above y = 0); ``framing_ndc`` (B, T, 2) the projected
+    frame), ``camera_height`` (metres above y = 0), ``box_clearance`` (metres from the camera
+    to the VBox, negative inside it); ``framing_ndc`` (B, T, 2) the projected
     ROI centre; ``occupancy_ratio`` (B, T, K) ROI occupancy x scale of every shot size
     (1 = that size exactly); ``shot_size_match`` (B, T, K) the sizes that fit as well as the
     measured one (within ``TIE_LOG_RATIO``: their ROIs look alike from there, e.g. a book
@@ -176,6 +177,12 @@ def measure_frames(position, rotation, focal_mm, sensor_mm, subject: SubjectArra
     framing = np.where(depth > 0, M.framing_from_ndc(ndc), -1)
     ndc = np.where(depth[..., None] > 0, ndc, np.nan)
 
+    # the camera's clearance from the subject's box (negative inside it)
+    q = np.abs(rel_subject + np.einsum("...ji,...j->...i", subject.world_from_subject(),
+                                        roi_centre - subject.center)) - subject.size / 2
+    outside = np.linalg.norm(np.maximum(q, 0.0), axis=-1)
+    clearance = np.where(np.all(q < 0, axis=-1), q.max(-1), outside)
+
     return {
         "shot_size": shot,
         "camera_angle": angle,
@@ -185,6 +192,7 @@ def measure_frames(position, rotation, focal_mm, sensor_mm, subject: SubjectArra
         "elevation_deg": elevation,
         "azimuth_deg": np.degrees(azimuth),
         "camera_height": position[..., 1].copy(),
+        "box_clearance": clearance,
         "framing_ndc": ndc,
         "occupancy_ratio": ratio,
         "shot_size_match": match,

@@ -79,7 +79,8 @@ class Thresholds:
     subject_moves: subject excursion / distance above which the subject travels.
     moves_with: the camera travels with the subject when its excursion relative to the
         subject is below this fraction of the subject's excursion ...
-    relative_move: ... and no relative channel (distance, orbit, elevation) exceeds this.
+    relative_move: ... and neither that excursion (over the distance) nor any relative
+        channel (distance, orbit, elevation) exceeds this.
     turn_with: a travelling camera turns (moves round the subject rather than trucking,
         pedestalling or dollying straight) when it turns by more than this fraction of the
         angle it travels round the subject, and by more than ``still_rotation``.
@@ -391,7 +392,7 @@ def _relative_travel(position, world_from_cam, axes0, anchor, rot, ride, th: Thr
     ride_orbit = np.abs(_ends(np.unwrap(np.arctan2(riding[..., 0], riding[..., 2]), axis=1)))
     relative = np.minimum(sph_v.max(-1), np.maximum(ride_orbit, sph_v[:, [0, 2]].max(-1)))
     moves_with = ((subject_exc > th.subject_moves) & (ride_exc < th.moves_with * subject_exc)
-                  & (relative < th.relative_move))
+                  & (relative < th.relative_move) & (ride_exc < th.relative_move))
     velocity = np.gradient(anchor, axis=1)[..., [0, 2]]
     offset_h = rel_world[..., [0, 2]]
     cos_behind = np.sum(velocity * offset_h, -1) / np.maximum(

@@ -175,13 +175,57 @@ def _cause(rt: RoundTrip, key: str, i: int) -> str:
         x, y = r["framing_ndc"][i, frame]
         return f"ROI centre at NDC ({x:+.2f}, {y:+.2f})"
     if key == "movement.type":
-        ch = {c: r[c][i] for c in ("camera_excursion", "distance", "orbit", "orbit_turned", "elevation", "zoom", "pan_effective", "tilt_effective",
-                                   "pan", "tilt", "roll", "travel_angle", "towards", "lateral", "vertical",
-                                   "subject_travel", "frame", "turn") if c in r}
-        return ", ".join(f"{k} {v:+.2f}" for k, v in ch.items())
+        return f"[{movement_cause(rt, i)}] " + _channels(rt, i)
     if key == "movement.speed":
         return f"speed channel {r['speed_channel'][i]}"
     return ""
+
+
+#: movement-miss causes, measured on the trajectory (see docs/inspector.md)
+CAUSES = {
+    "box": "camera brushed the subject's box (pushed off its path)",
+    "spin": "camera spins about its view axis looking steeply down",
+    "weak": "the move is under 0.1 rad (6 deg) in every channel",
+    "other": "other",
+}
+
+
+def movement_cause(rt: RoundTrip, i: int) -> str:
+    """The measured cause of a movement-type miss of shot ``i`` (a key of ``CAUSES``)."""
+    r = rt.reading
+    size = rt.subjects.size[i].max()
+    if np.min(r["box_clearance"][i]) < 0.05 * size:
+        return "box"
+    if abs(r["roll"][i]) > 0.5 and np.max(np.abs(r["pitch_deg"][i])) > 50.0:
+        return "spin"
+    channels = [r[c][i] for c in ("zoom", "pan_effective", "tilt_effective", "roll")]
+    if "distance" in r:
+        channels += [r[c][i] for c in ("distance", "orbit_turned", "elevation", "towards",
+                                       "lateral", "vertical")]
+    if np.max(np.abs(channels)) < 0.1:
+        return "weak"
+    return "other"
+
+
+#: the movement channels a miss lists (movement.read_movement's outputs)
+LISTED = ("camera_excursion", "subject_travel", "distance", "orbit", "orbit_turned", "elevation",
+          "towards", "lateral", "vertical", "turn", "zoom", "pan_effective", "tilt_effective",
+          "pan", "tilt", "roll")
+
+
+def _channels(rt: RoundTrip, i: int) -> str:
+    """The movement channels of shot ``i`` in one line."""
+    from lenscraft.inspect.movement import Thresholds
+
+    r = rt.reading
+    still = r["camera_excursion"][i] < Thresholds().fixed_position
+    keys = ("camera_excursion", "subject_travel", "zoom", "pan_effective", "tilt_effective",
+            "pan", "tilt", "roll") if still else LISTED
+    ch = {c: r[c][i] for c in keys if c in r}
+    ch["clearance"] = np.min(r["box_clearance"][i]) / rt.subjects.size[i].max()
+    where = "camera stands still" if still else (
+        f"read in the {'world' if r['frame'][i] else 'subject'} frame")
+    return f"{where}; " + ", ".join(f"{k} {v:+.2f}" for k, v in ch.items())
 
 
 def misses(rt: RoundTrip) -> dict[str, dict[tuple[str, str], list[tuple[int, str]]]]:
@@ -216,6 +260,10 @@ def report(rt: RoundTrip, markdown: bool = False, examples: int = 3) -> str:
     lines += ["", f"initial setup, all four fields pooled: "
                   f"{100 * np.mean([rates[k] for k in setup4]):.2f}%; movement speed on shots "
                   f"without an acceleration limit: {100 * rt.speed_rate_unlimited():.2f}%"]
+    mt_miss = np.flatnonzero(rt.measured("movement.type") != rt.asked["movement.type"])
+    causes = Counter(movement_cause(rt, i) for i in mt_miss)
+    lines += ["", "movement-type misses by measured cause: " + ", ".join(
+        f"{CAUSES[c]}: {causes[c]}" for c in CAUSES if causes[c])]
     for key, groups in misses(rt).items():
         if not groups:
             continue
