@@ -372,31 +372,13 @@ def test_ray_missing_gives_install_hint(tmp_path, monkeypatch):
 
 
 def test_inspector_round_trip_on_every_row(data2k):
-    """Every row of a 2,000-row dataset, read back from the shards and inspected: the
-    initial fields at >= 98%, the movement type at >= 95% (the core issue's rates)."""
-    inspect = pytest.importorskip("lenscraft.inspect", reason="the inspector (interface I) is not in the tree yet")
-    from lenscraft.subject import SubjectBatch
+    """Every row of a 2,000-row dataset, read back from the shards and inspected: each
+    initial field at >= 98%, the movement type at >= 95% (the core issue's rates)."""
+    pytest.importorskip("lenscraft.inspect", reason="the inspector (interface I) is not in the tree yet")
+    from lenscraft.dataset.check import round_trip
 
-    m = load_manifest(data2k)
-    rows = read_rows(data2k, split=None)
-    subjects = SubjectBatch(
-        center=rows["subject.center"].astype(float), size=rows["subject.size"].astype(float),
-        yaw=rows["subject.yaw"].astype(float), abox_offset=rows["subject.abox_offset"].astype(float),
-        abox_size=rows["subject.abox_size"].astype(float), class_index=rows["subject.class"],
-        motion_index=rows["subject.motion"],
-    )
-    # as in the core issue's round trip (tests/test_roundtrip.py): where several sizes fit a
-    # frame equally well (a book's ABox is its VBox) the reading may prefer the shot's own
-    prefer = np.full(rows["camera.position"].shape[:2], -1)
-    prefer[:, 0] = rows["resolved.initial.shot_size"]
-    prefer[:, -1] = rows["resolved.final.shot_size"]
-    reading = inspect.inspect_batch(
-        rows["camera.position"].astype(float), rows["camera.rotation"].astype(float),
-        rows["camera.focal_length_mm"].astype(float), np.asarray(m["sensor_mm"]), m["fps"], subjects,
-        prefer_shot_size=prefer,
-    )
-    rates = {f: float(np.mean(np.asarray(reading[f])[:, 0] == rows[f"resolved.initial.{f}"]))
-             for f in ("camera_angle", "shot_size", "subject_view", "subject_framing")}
-    rates["movement.type"] = float(np.mean(reading["movement_type"] == rows["resolved.movement.type"]))
+    out = round_trip(data2k)
+    assert out["rows"] == 2000
+    rates = out["rates"]
     low = {k: v for k, v in rates.items() if v < (0.95 if k == "movement.type" else 0.98)}
     assert not low, f"read back below the core issue's rates: {low} (all: {rates})"
