@@ -25,6 +25,7 @@ from lenscraft.dataset import (
     generate,
     load_manifest,
     read_rows,
+    row_trajectory,
     to_canonical,
 )
 from lenscraft.dataset import shard as S
@@ -223,6 +224,16 @@ def test_torch_dataset(data2k):
     assert batch["camera_rotation"].shape == (16, 30, 4) and len(batch["caption"]) == 16
 
 
+def test_other_frame_counts_and_rates(tmp_path):
+    root = tmp_path / "d"
+    generate(root, 60, seed=2, frames=12, fps=24.0, shard_size=25)
+    rows = read_rows(root, split=None)
+    assert rows["camera.position"].shape == (60, 12, 3) and rows["subject.yaw"].shape == (60, 12)
+    traj = row_trajectory(root, 59)
+    assert traj.fps == 24.0 and traj.n_frames == 12
+    assert len(TrajectoryDataset(root, split=None, max_cached_shards=1)) == 60
+
+
 def test_show_writes_a_trajectory_file(data2k, tmp_path, capsys):
     out = tmp_path / "row.json"
     assert main(["dataset", "show", str(data2k), "--index", "17", "--out", str(out)]) == 0
@@ -296,6 +307,7 @@ def test_normalization_file_matches_the_data(data2k):
     (["--samples", "0"], "--samples"),
     (["--samples", "-5"], "--samples"),
     (["--samples", "10", "--frames", "1"], "--frames"),
+    (["--samples", "10", "--fps", "0"], "--fps"),
     (["--samples", "10", "--shard-size", "0"], "--shard-size"),
     (["--samples", "10", "--engine", "spark"], "--engine"),
     (["--samples", "10", "--workers", "0"], "--workers"),

@@ -45,11 +45,13 @@ class TrajectoryDataset(torch.utils.data.Dataset):
     ``subject_class``, ``subject_motion``, ``sample_id`` int64 and ``moving`` bool scalars;
     ``caption`` and ``caption_low`` str. With ``canonical=True`` also the features of
     ``normalization.to_canonical`` under ``canonical_<feature>``, z-scored with
-    ``DIR/normalization.json`` (rotations stay unit quaternions).
+    ``DIR/normalization.json`` (rotations stay unit quaternions). ``max_cached_shards``
+    bounds how many decoded shards a process keeps (default: all; about 4 MB each at 2,000
+    rows of 30 frames).
     """
 
     def __init__(self, root: str | Path, split: str | None = "train", *, captions: bool = True,
-                 canonical: bool = False):
+                 canonical: bool = False, max_cached_shards: int | None = None):
         self.info = open_dataset(root)
         self.split = split
         self.captions = captions
@@ -73,6 +75,7 @@ class TrajectoryDataset(torch.utils.data.Dataset):
                          *self.low_level_names, *self.low_level_value_names]
         if captions:
             self._columns += ["caption", "caption_low"]
+        self.max_cached_shards = max_cached_shards
         self._cache: dict[int, dict[str, np.ndarray]] = {}
 
     def __len__(self) -> int:
@@ -94,6 +97,8 @@ class TrajectoryDataset(torch.utils.data.Dataset):
                             if self.low_level_names else np.zeros((table.num_rows, 0), np.int64))
             cols["_lowf"] = (np.stack([np.asarray(cols[k], np.float32) for k in self.low_level_value_names], axis=1)
                              if self.low_level_value_names else np.zeros((table.num_rows, 0), np.float32))
+            if self.max_cached_shards is not None and len(self._cache) >= self.max_cached_shards:
+                self._cache.pop(next(iter(self._cache)))  # drop the oldest decoded shard
             self._cache[s] = cols
         return cols
 
