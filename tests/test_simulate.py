@@ -122,10 +122,15 @@ def test_pan_left_keeps_its_place_and_turns_left(shots):
     ins, subj, cam, rows = _static_rows(shots, "panLeft")
     assert rows.sum() > 20
     np.testing.assert_allclose(cam.position[rows], np.broadcast_to(cam.position[rows, :1], cam.position[rows].shape))
-    yaw = np.unwrap(yaw_pitch_roll(cam.rotation[rows])[0], axis=1)
-    level = ins.codes["initial.camera_angle"][rows] != V.CAMERA_ANGLES.index("birdsEye")  # yaw is moot looking down
-    assert np.all(yaw[level, -1] - yaw[level, 0] > 0.05)
+    yaw, pitch, roll = yaw_pitch_roll(cam.rotation[rows])
+    yaw = np.unwrap(yaw, axis=1)
+    # yaw (and a level horizon) is moot looking straight down
+    level = np.all(np.abs(pitch) < np.radians(80), axis=1) & (
+        ins.codes["initial.camera_angle"][rows] != V.CAMERA_ANGLES.index("birdsEye"))
+    assert level.mean() > 0.7
     steady = level & (ins.easing[rows] != V.EASINGS.index("handHeld"))  # hand-held shakes
+    assert np.abs(roll[steady]).max() < 1e-6  # a pan-tilt head: the horizon stays level
+    assert np.all(yaw[level, -1] - yaw[level, 0] > 0.05)
     assert np.all(np.diff(yaw[steady], axis=1) > -1e-4)
 
 

@@ -36,6 +36,8 @@ BOX_MARGIN = 0.02
 #: focal lengths the micro alignment may use (mm)
 FOCAL_RANGE_MM = (6.0, 1200.0)
 SOLVE_STEPS = 10
+#: the horizon levelling fades out over this margin of its solvability (see ``compose``)
+LEVEL_FADE = 0.2
 
 
 def rot_x(a):
@@ -71,9 +73,11 @@ def compose(position, target, ndc, focal_mm, roll=None):
     ``target`` (..., 3) at ``ndc`` (..., 2) with ``focal_mm`` (...,), rolled by ``roll``
     (...,) radians about the line of sight (+ = up leans to the camera's left).
 
-    R = look_at(position, target) . Rz(roll) . Ry(a) . Rx(b), with (a, b) the turn about the
-    camera's own Y then X axes that moves the target from the centre to ``ndc``; written
-    out column by column (the batched 3x3 products are the simulator's hot path).
+    R = look_at(position, target) . Ry(a) . Rx(b) . Rot(v, level - roll): (a, b) turn the
+    camera about its own Y then X axes so the target moves from the centre to ``ndc``
+    (written out column by column: the batched 3x3 products are the simulator's hot path);
+    then a turn about the line of sight ``v`` to the target keeps it there, levels the
+    horizon (camera X horizontal, as on a pan-tilt head) and applies the dutch roll.
     Looking straight down or up, the look-at's up is world -Z / +Z as in
     ``geometry.rotations.look_at_matrix``."""
     f = np.asarray(focal_mm, float)
@@ -92,15 +96,51 @@ def compose(position, target, ndc, focal_mm, roll=None):
     x_alt = np.stack([-alt[..., 0] * z[..., 1], alt[..., 0] * z[..., 0], np.zeros_like(z[..., 0])], -1)
     x = np.where(n < 1e-9, _unit(x_alt), x / np.maximum(n, 1e-300))
     y = _cross(z, x)
-    if roll is not None:
-        g = np.broadcast_to(np.asarray(roll, float), f.shape)
-        cg, sg = np.cos(g)[..., None], np.sin(g)[..., None]
-        x, y = cg * x + sg * y, cg * y - sg * x
     ca, sa, cb, sb = (v[..., None] for v in (ca, sa, cb, sb))
     col_x = ca * x - sa * z
     col_y = sa * sb * x + cb * y + ca * sb * z
     col_z = sa * cb * x - sb * y + ca * cb * z
-    return np.stack([col_x, col_y, col_z], -1)
+    r = np.stack([col_x, col_y, col_z], -1)
+    # Level the horizon: turn about the line of sight to the target (which keeps the target's
+    # NDC) until the camera's X axis is horizontal, as a pan-tilt head would hold it. Looking
+    # nearly straight down with the target off-centre no turn levels it.
+    v = np.stack([vx, vy, -np.ones_like(vx)], -1)
+    v = v / np.sqrt(np.sum(v * v, -1, keepdims=True))  # target direction, camera coords
+    up = r[..., 1, :]  # world +Y in camera coords (row 1 of R)
+    a_ = up[..., 0]
+    c_ = v[..., 0] * np.sum(v * up, -1)
+    b_ = v[..., 2] * up[..., 1] - v[..., 1] * up[..., 2]  # (v x e_x) . up
+    k = np.sqrt((a_ - c_) ** 2 + b_**2)
+    phi = np.arctan2(b_, a_ - c_)
+    ratio = -c_ / np.maximum(k, 1e-300)
+    acos = np.arccos(np.clip(ratio, -1.0, 1.0))
+    g1, g2 = _wrap(phi + acos), _wrap(phi - acos)
+    level = np.where(np.abs(g1) <= np.abs(g2), g1, g2)
+    # fade the levelling out where it stops being possible (looking nearly straight down at
+    # an off-centre target), so that the camera never jumps between the two ways
+    margin = np.clip((1.0 - np.abs(ratio)) / LEVEL_FADE, 0.0, 1.0)
+    level = level * margin * margin * (3.0 - 2.0 * margin)
+    # dutch roll: about the same line (axis -v, close to the camera's +Z: + = up leans left)
+    turn = level
+    if roll is not None:
+        turn = level - np.broadcast_to(np.asarray(roll, float), f.shape)
+    return r @ _axis_angle(v, turn)
+
+
+def _wrap(a):
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def _axis_angle(axis, angle):
+    """Rotation matrices (..., 3, 3) about unit ``axis`` (..., 3) by ``angle`` (...,) (Rodrigues)."""
+    x, y, z = axis[..., 0], axis[..., 1], axis[..., 2]
+    c, s = np.cos(angle), np.sin(angle)
+    t = 1.0 - c
+    return np.stack([
+        np.stack([c + x * x * t, x * y * t - z * s, x * z * t + y * s], -1),
+        np.stack([y * x * t + z * s, c + y * y * t, y * z * t - x * s], -1),
+        np.stack([z * x * t - y * s, z * y * t + x * s, c + z * z * t], -1),
+    ], -2)
 
 
 def project(points, position, world_from_camera, focal_mm):
