@@ -246,6 +246,12 @@ def test_visible_fraction_is_volume_in_frustum():
     assert vis[0] == 1.0 and vis[1] == 0.0
     assert 0.3 < vis[2] < 0.7
     assert out["subject_framing"][1, 0] == -1  # behind the camera: no framing
+    # clearance: the camera's distance to the box, negative inside it
+    d = np.linalg.norm(p - subj["center"])
+    assert np.all(out["box_clearance"] > 0) and np.all(out["box_clearance"] < d)
+    inside = inspect_batch(np.broadcast_to(subj["center"], (1, 2, 3)), rot[:1], np.full((1, 2), 37.52),
+                           SENSOR, 30.0, {k: v[:1] for k, v in s.items()})
+    assert np.allclose(inside["box_clearance"], -subj["size"].min() / 2)
 
 
 # --- movements -------------------------------------------------------------------------

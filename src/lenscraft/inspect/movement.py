@@ -11,8 +11,8 @@ without a subject).
 1. **Standing still** (the camera's excursion is below ``fixed_position``): the largest of
    zoom (log focal length), pan, tilt and roll — rotations about the camera's own frame-0
    Y and X axes (accumulated frame to frame, so well defined looking straight down) and
-   roll, the turn about its view axis as far as the horizon tilts with it (views within 15
-   degrees of vertical have no horizon: the turn about the view axis), positive = left,
+   roll, the turn about its view axis as far as the horizon tilts with it (views within 1
+   degree of vertical have no horizon: the turn about the view axis), positive = left,
    up, up-vector leaning left. With a subject, a turning camera's pan and tilt are read
    from how the subject point moves across its view (so a turn that merely follows a
    moving subject is not a pan and does not hide a zoom); for a static subject that is the
@@ -65,9 +65,9 @@ SPEED = {name: i for i, name in enumerate(V.MOVEMENT_SPEEDS)}
 CHANNELS = ("none", "zoom", "pan", "tilt", "roll", "travel", "orbit", "elevation", "path",
             "pan_view", "tilt_view")
 _CH = {c: i for i, c in enumerate(CHANNELS)}
-#: a shot whose view comes within 15 degrees of straight up or down has no horizon: its
+#: a shot whose view comes within 1 degree of straight up or down has no horizon: its
 #: roll is read as the turn about the view axis
-VERTICAL_VIEW = np.radians(75.0)
+VERTICAL_VIEW = np.radians(89.0)
 
 
 @dataclass(frozen=True)
