@@ -64,13 +64,13 @@ def test_balance_at_20000_samples():
     assert set(np.unique(draw.class_index)) == set(range(len(SUBJECT_CLASSES)))
     for key in FIELD_KEYS:
         unspecified = (draw.codes[key] < 0).mean()
+        specified = draw.codes[key] >= 0  # what the caption says is what the shot is
+        assert np.array_equal(draw.codes[key][specified],
+                              np.asarray(draw.compiled.resolved_codes[key])[specified]), key
         if key.startswith("final."):  # rejected finals are redrawn: a few more end unspecified
             assert UNSPECIFIED_RATE[key] - 0.03 < unspecified < UNSPECIFIED_RATE[key] + 0.15, key
         else:
             assert abs(unspecified - UNSPECIFIED_RATE[key]) < 0.03, key
-            specified = draw.codes[key] >= 0
-            assert np.array_equal(draw.codes[key][specified],
-                                  np.asarray(draw.compiled.resolved_codes[key])[specified])
             counts = np.bincount(np.asarray(draw.compiled.resolved_codes[key]))
             assert counts.min() > 0.7 * counts.mean(), (key, counts)
     assert all(isinstance(k, str) and v > 0 for k, v in draw.rejections.items())

@@ -72,6 +72,8 @@ MOVING_SHARE = 0.5
 #: Rounds of redrawing a rejected row; after them its fields other than the movement are
 #: left unspecified (counted as ``gave_up_fields``), which the compiler can always film.
 MAX_REDRAWS = 16
+#: candidates drawn per rejected row in one redraw round
+REDRAW_CANDIDATES = 4
 
 CLASS_NAMES: tuple[str, ...] = tuple(SUBJECT_CLASSES)
 DYNAMIC_CLASSES: np.ndarray = np.array(
@@ -203,6 +205,12 @@ def _draw_description(movement, moving, rng, compile_codes) -> tuple[dict, dict]
 def sample_shots(n: int, rng: np.random.Generator, compile_codes=None, reasons=None) -> Draw:
     """Draw ``n`` balanced, filmable shots and compile them.
 
+    A rejected row is redrawn (everything but its movement and subject flag); each redraw
+    round draws ``REDRAW_CANDIDATES`` candidates per row at once and keeps the first valid
+    one, which is the same as redrawing one at a time (only the candidates before it count
+    as rejections) in far fewer compiler calls. After ``MAX_REDRAWS`` redraws the row's
+    other fields are left to the compiler.
+
     ``compile_codes`` / ``reasons`` default to ``lenscraft.simulate.compile_codes`` and
     ``REJECT_REASONS``. Returns a :class:`Draw` whose ``compiled`` rows all have
     ``valid == True``.
@@ -218,33 +226,41 @@ def sample_shots(n: int, rng: np.random.Generator, compile_codes=None, reasons=N
     codes, given = _draw_description(movement, moving, rng, compile_codes)
     rejections: dict[str, int] = {}
     parts: list[tuple[np.ndarray, Any]] = []
-    todo = np.arange(n)
-    for round_ in range(MAX_REDRAWS + 2):  # the last round only checks the last resort
-        sub = {k: v[todo] for k, v in given.items()}
-        compiled = compile_codes(sub, moving[todo], rng)
-        valid = np.asarray(compiled.valid, bool)
-        if valid.any():
-            parts.append((todo[valid], take(compiled, np.flatnonzero(valid), len(todo))))
-        bad = todo[~valid]
-        if len(bad) == 0:
-            break
-        why = np.asarray(compiled.reason)[~valid]
+    todo, tried = np.arange(n), 0  # rows still to make filmable, redraws each has had
+    while len(todo):
+        last = tried >= MAX_REDRAWS
+        k = 1 if tried == 0 or last else REDRAW_CANDIDATES  # candidates per row
+        rows = np.repeat(todo, k)  # candidate c of row todo[i] is at i * k + c
+        if tried == 0:
+            asked = {key: v[todo] for key, v in codes.items()}
+            cand = {key: v[todo] for key, v in given.items()}
+        else:
+            asked, cand = _draw_description(movement[rows], moving[rows], rng, compile_codes)
+        if last:  # last resort: every other field left to the compiler, which
+            for key in FIELD_KEYS:  # moving_probability checked can film it
+                if key != MOVEMENT_KEY:
+                    asked[key][:] = -1
+                    cand[key][:] = -1
+            rejections["gave_up_fields"] = rejections.get("gave_up_fields", 0) + len(todo)
+        compiled = compile_codes(cand, moving[rows], rng)
+        valid = np.asarray(compiled.valid, bool).reshape(len(todo), k)
+        found = valid.any(axis=1)
+        first = np.argmax(valid, axis=1)
+        # rejections: the candidates before the first valid one (all of them if none is)
+        counted = np.arange(k)[None, :] < np.where(found, first, k)[:, None]
+        why = np.asarray(compiled.reason).reshape(len(todo), k)[counted]
         for r, c in zip(*np.unique(why, return_counts=True)):
             name = reasons[int(r)] if 0 <= int(r) < len(reasons) else f"reason{int(r)}"
             rejections[name] = rejections.get(name, 0) + int(c)
-        if round_ > MAX_REDRAWS:
-            raise LensCraftError(f"{len(bad)} shots could not be made filmable after {round_} redraws")
-        asked, redrawn = _draw_description(codes[MOVEMENT_KEY][bad], moving[bad], rng, compile_codes)
-        if round_ == MAX_REDRAWS:  # last resort: leave every other field to the compiler,
-            for k in FIELD_KEYS:  # which moving_probability checked can be filmed
-                if k != MOVEMENT_KEY:
-                    asked[k][:] = -1
-                    redrawn[k][:] = -1
-            rejections["gave_up_fields"] = rejections.get("gave_up_fields", 0) + len(bad)
-        for k in FIELD_KEYS:
-            codes[k][bad] = asked[k]
-            given[k][bad] = redrawn[k]
-        todo = bad
+        pick = np.flatnonzero(found) * k + first[found]  # the kept candidate of each found row
+        if len(pick):
+            parts.append((todo[found], take(compiled, pick, len(rows))))
+            for key in FIELD_KEYS:
+                codes[key][todo[found]] = asked[key][pick]
+        if last and not found.all():
+            raise LensCraftError(f"{int((~found).sum())} shots could not be made filmable")
+        todo = todo[~found]
+        tried += 1 if tried == 0 else k
     order = np.concatenate([idx for idx, _ in parts])
     merged = concat([c for _, c in parts], [len(idx) for idx, _ in parts])
     compiled = take(merged, np.argsort(order, kind="stable"), n)
