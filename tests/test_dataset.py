@@ -172,7 +172,7 @@ def test_ray_engine_gives_the_same_bytes(tmp_path):
     pytest.importorskip("ray", reason="Ray is not installed (pip install 'lenscraft[ray]')")
     local, ray_dir = tmp_path / "local", tmp_path / "ray"
     generate(local, 400, seed=11, shard_size=100, workers=1)
-    generate(ray_dir, 400, seed=11, shard_size=100, workers=2, engine="ray")
+    generate(ray_dir, 400, seed=11, shard_size=100, engine="ray")  # a local Ray, 2 CPUs
     assert shard_bytes(local) == shard_bytes(ray_dir)
 
 

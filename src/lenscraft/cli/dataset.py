@@ -21,7 +21,8 @@ def register(app: typer.Typer) -> None:
         seed: int = typer.Option(0, "--seed", help="Generator seed; same seed, same bytes."),
         frames: int = typer.Option(30, "--frames", help="Frames per shot."),
         fps: float = typer.Option(30.0, "--fps", help="Frame rate."),
-        workers: int = typer.Option(1, "--workers", help="Processes (local) or CPUs of a local Ray."),
+        workers: int | None = typer.Option(
+            None, "--workers", help="Processes (local, default 1) or CPUs of a local Ray (default 2)."),
         engine: str = typer.Option("local", "--engine", help="'local' (processes) or 'ray'."),
         ray_address: str | None = typer.Option(None, "--ray-address", help="Existing Ray cluster (engine ray)."),
         shard_size: int = typer.Option(2000, "--shard-size", help="Rows per Parquet shard."),

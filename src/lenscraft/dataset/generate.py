@@ -415,7 +415,7 @@ def _run_ray(settings: GenerateSettings, todo: list[int], out: Path, workers: in
 
 
 def generate(out_dir: str | Path, samples: int, seed: int = 0, frames: int = 30,
-             workers: int = 1, engine: str = "local", shard_size: int = 2000,
+             workers: int | None = None, engine: str = "local", shard_size: int = 2000,
              fps: float = 30.0, ray_address: str | None = None,
              progress: ProgressFn | None = None) -> dict[str, Any]:
     """Generate (or complete) a dataset of ``samples`` shots in ``out_dir``.
@@ -425,7 +425,8 @@ def generate(out_dir: str | Path, samples: int, seed: int = 0, frames: int = 30,
     out_dir : folder for ``shard-NNNNN.parquet``, ``manifest.json``, ``normalization.json``.
     samples : number of shots (> 0). seed : generator seed (>= 0).
     frames, fps : frames per shot (>= 2) and their rate.
-    workers : processes (local) or CPUs of a local Ray (ray); does not change the bytes.
+    workers : processes (local; default 1) or CPUs of the local Ray that ``ray`` starts
+        without ``ray_address`` (default 2); never changes the bytes.
     engine : ``"local"`` (processes on this machine) or ``"ray"``.
     shard_size : rows per shard. ray_address : an existing Ray cluster (``ray`` engine).
     progress : called as ``progress(rows_done, rows_total)`` after each shard.
@@ -436,7 +437,9 @@ def generate(out_dir: str | Path, samples: int, seed: int = 0, frames: int = 30,
     settings = GenerateSettings(samples, seed, frames, fps, shard_size).validate()
     if engine not in ENGINES:
         raise InputError(f"--engine: unknown engine {engine!r}; expected one of {', '.join(ENGINES)}")
-    if not isinstance(workers, (int, np.integer)) or workers < 1:
+    if workers is None:
+        workers = 2 if engine == "ray" else 1
+    if not isinstance(workers, (int, np.integer)) or isinstance(workers, bool) or workers < 1:
         raise InputError(f"--workers: must be a positive integer, got {workers!r}")
     if engine == "ray":
         _import_ray()  # fail before touching the folder
