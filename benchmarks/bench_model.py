@@ -73,21 +73,38 @@ def bench_generation(name, b, t, repeats):
     return out
 
 
-def bench_training(name, b, t, steps):
+def bench_training(name, b, t, steps, bf16=False):
     cfg = preset(name)
+    torch.manual_seed(0)
     net = LensCraftNet(cfg).train()
     x = _inputs(cfg, b, t)
     ph = _phrases()
     opt = torch.optim.AdamW(net.parameters(), 1e-4, betas=(0.9, 0.95), weight_decay=0.1)
 
     def step():
-        out = objective(net, ph, x, teacher=0.8, mask_ratio=0.4, noise=0.5)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+            out = objective(net, ph, x, teacher=0.8, mask_ratio=0.4, noise=0.5)
         opt.zero_grad()
         out["loss"].backward()
         opt.step()
 
     mean, _ = _time(step, steps)
-    return {"config": name, "batch": b, "seconds_per_step": round(mean, 3), "shots_per_second": round(b / mean, 1)}
+    return {"config": name, "bf16": bf16, "batch": b, "seconds_per_step": round(mean, 3),
+            "shots_per_second": round(b / mean, 1)}
+
+
+def bf16_accuracy(name, b, t):
+    """Relative difference of every loss under CPU bf16 autocast vs fp32, same batch and masks."""
+    cfg = preset(name)
+    torch.manual_seed(0)
+    net = LensCraftNet(cfg).eval()
+    x = _inputs(cfg, b, t)
+    ph = _phrases()
+    with torch.inference_mode():
+        ref = objective(net, ph, x, teacher=0.8, mask_ratio=0.4, noise=0.5, generator=torch.Generator().manual_seed(3))
+        with torch.autocast("cpu", dtype=torch.bfloat16):
+            low = objective(net, ph, x, teacher=0.8, mask_ratio=0.4, noise=0.5, generator=torch.Generator().manual_seed(3))
+    return {k: round(abs(float(low[k]) - float(ref[k])) / max(abs(float(ref[k])), 1e-9), 4) for k in ref}
 
 
 def main():
@@ -101,7 +118,9 @@ def main():
     res = {"threads": torch.get_num_threads(), "cpu_count": os.cpu_count(),
            "load_average": os.getloadavg(),
            "generation": bench_generation(a.config, a.batch, a.frames, a.repeats),
-           "training": [bench_training(n, a.batch, a.frames, a.train_steps) for n in ("small", a.config)]}
+           "training": [bench_training(n, a.batch, a.frames, a.train_steps) for n in ("small", a.config)]
+           + [bench_training("small", a.batch, a.frames, a.train_steps, bf16=True)],
+           "bf16_relative_loss_difference_small": bf16_accuracy("small", a.batch, a.frames)}
     print(json.dumps(res, indent=1))
 
 

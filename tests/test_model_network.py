@@ -104,7 +104,7 @@ def test_objective_decreases_on_a_fixed_batch():
         opt.step()
         losses.append(float(out["loss"].detach()))
     assert all(np.isfinite(losses)) and losses[-1] < 0.7 * losses[0]
-    assert set(out) == {"init", "rel", "speed", "clip", "cycle", "loss"}
+    assert set(out) == {"init", "rel", "speed", "clip", "cycle", "feat", "loss"}
 
 
 def test_missing_fields_are_left_out_of_clip_loss():

@@ -29,13 +29,16 @@ def register(app: typer.Typer) -> None:
                                            help="Steps over which teacher/mask/noise schedules run (default: max steps)."),
         val_every: int = typer.Option(200, "--val-every", help="Optimizer steps between validations."),
         seed: int = typer.Option(0, "--seed", help="Seed of the data draw and the initialization."),
+        feat_weight: float = typer.Option(0.0, "--feat-weight",
+                                          help="Extra MSE on camera features (not in the paper; 0 = off)."),
     ) -> None:
         """Train the network; writes OUT/model.safetensors (resumes from OUT/checkpoints/last.ckpt)."""
         from lenscraft.errors import InputError
         from lenscraft.train.run import run
 
         extra = {"precision": precision, "teacher_forcing": not no_teacher, "lr": lr,
-                 "schedule_steps": schedule_steps, "val_every": val_every, "seed": seed}
+                 "schedule_steps": schedule_steps, "val_every": val_every, "seed": seed,
+                 "w_feat": feat_weight}
         if weights:
             try:
                 w = [float(x) for x in weights.split(",")]

@@ -29,6 +29,7 @@ class LossWeights:
     speed: float = 20.0  # β
     clip: float = 50.0  # γ
     cycle: float = 5.0  # λ
+    feat: float = 0.0  # not in the paper: MSE of normalized camera features (docs/training.md)
 
 
 def _masked_mean(x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
@@ -75,11 +76,12 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
     cond = teacher * given + (1.0 - teacher) * high
     pred = net.decode(cond, batch["subject"], batch["vbox"], valid)
     init, rel, speed = pose_losses(pred, camera, valid, cfg.rotation)
-    out = {"init": init, "rel": rel, "speed": speed, "clip": clip}
+    out = {"init": init, "rel": rel, "speed": speed, "clip": clip,
+           "feat": _masked_mean(((pred.float() - camera.float()) ** 2).mean(-1), valid)}
     if weights.cycle > 0:
         re = net.encode(pred, batch["subject"], batch["vbox"], valid, valid)[:, : cfg.n_high]
         out["cycle"] = cosine_loss(re, high.detach())
     else:
         out["cycle"] = torch.zeros((), device=camera.device)
-    out["loss"] = sum(getattr(weights, k) * out[k] for k in ("init", "rel", "speed", "clip", "cycle"))
+    out["loss"] = sum(getattr(weights, k) * out[k] for k in ("init", "rel", "speed", "clip", "cycle", "feat"))
     return out

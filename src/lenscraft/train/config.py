@@ -27,6 +27,7 @@ class TrainConfig:
     beta: float = 20.0  # L_speed
     gamma: float = 50.0  # L_clip
     lam: float = 5.0  # L_cycle
+    w_feat: float = 0.0  # extra MSE on normalized camera features (0 = the paper's five losses)
     teacher_start: float = 0.7
     teacher_end: float = 1.0
     teacher_forcing: bool = True  # False: the decoder always gets the encoder's tokens (ablation)

@@ -36,7 +36,7 @@ class LensCraftModule(L.LightningModule):
         self.teacher = LinearSchedule(t.teacher_start, t.teacher_end, n)
         self.mask = LinearSchedule(t.mask_start, t.mask_end, n)
         self.noise = LinearSchedule(t.noise_start, t.noise_end, n)
-        self.weights = LossWeights(t.w_init, t.alpha, t.beta, t.gamma, t.lam)
+        self.weights = LossWeights(t.w_init, t.alpha, t.beta, t.gamma, t.lam, t.w_feat)
 
     def phrases(self) -> PhraseTable:
         h = self.hparams
