@@ -100,13 +100,12 @@ def compose(position, target, ndc, focal_mm, roll=None):
     col_x = ca * x - sa * z
     col_y = sa * sb * x + cb * y + ca * sb * z
     col_z = sa * cb * x - sb * y + ca * cb * z
-    r = np.stack([col_x, col_y, col_z], -1)
     # Level the horizon: turn about the line of sight to the target (which keeps the target's
     # NDC) until the camera's X axis is horizontal, as a pan-tilt head would hold it. Looking
     # nearly straight down with the target off-centre no turn levels it.
     v = np.stack([vx, vy, -np.ones_like(vx)], -1)
     v = v / np.sqrt(np.sum(v * v, -1, keepdims=True))  # target direction, camera coords
-    up = r[..., 1, :]  # world +Y in camera coords (row 1 of R)
+    up = np.stack([col_x[..., 1], col_y[..., 1], col_z[..., 1]], -1)  # world +Y in camera coords
     a_ = up[..., 0]
     c_ = v[..., 0] * np.sum(v * up, -1)
     b_ = v[..., 2] * up[..., 1] - v[..., 1] * up[..., 2]  # (v x e_x) . up
@@ -124,7 +123,13 @@ def compose(position, target, ndc, focal_mm, roll=None):
     turn = level
     if roll is not None:
         turn = level - np.broadcast_to(np.asarray(roll, float), f.shape)
-    return r @ _axis_angle(v, turn)
+    # R . Rot(v, turn) = Rot(w, turn) . R with w = R v: turn each column about w (Rodrigues)
+    w = col_x * v[..., :1] + col_y * v[..., 1:2] + col_z * v[..., 2:3]
+    cg, sg = np.cos(turn)[..., None], np.sin(turn)[..., None]
+    cols = []
+    for col in (col_x, col_y, col_z):
+        cols.append(col * cg + _cross(w, col) * sg + w * (np.sum(w * col, -1, keepdims=True) * (1.0 - cg)))
+    return np.stack(cols, -1)
 
 
 def _wrap(a):
@@ -306,21 +311,32 @@ def solve_setup(roi_center, roi_size, subject_rot, elevation, azimuth, occ_targe
     outer = (np.abs(FR_COL[framing]) == 2) | (np.abs(FR_ROW[framing]) == 2)
     damp = np.where(outer, 0.8, 1.0)  # outer framings feed the ROI's extent back: damp them
 
-    def place(dist):
-        lift = np.arcsin(np.clip((clearance - roi_center[:, 1]) / dist, -1.0, 1.0))
-        el = np.maximum(elevation, lift)
-        return roi_center + dist[:, None] * spherical(el, azimuth), el
+    def place(dist, rows=slice(None)):
+        lift = np.arcsin(np.clip((clearance[rows] - roi_center[rows, 1]) / dist, -1.0, 1.0))
+        el = np.maximum(elevation[rows], lift)
+        return roi_center[rows] + dist[:, None] * spherical(el, azimuth[rows]), el
 
+    # the fixed point, iterated only on the rows that have not converged yet
+    active = np.arange(b)
     for step in range(SOLVE_STEPS):
-        pos, _el = place(d)
-        ndc_t = target_ndc(framing, half)
-        rot = compose(pos, roi_center, ndc_t, f)
-        ndc, _ = project(corners, pos, rot, f)
+        r_ = active
+        pos, _el = place(d[r_], r_)
+        ndc_t = target_ndc(framing[r_], half[r_])
+        rot = compose(pos, roi_center[r_], ndc_t, f[r_])
+        ndc, _ = project(corners[r_], pos, rot, f[r_])
         occ, new_half = occupancy_and_half(ndc)
         # damped: outer framings feed the ROI's extent back into its position
-        half = np.where(np.isfinite(new_half), 0.5 * (half + new_half), half) if step else new_half
-        d = delta + (d - delta) * (occ / occ_target) ** damp
-        d = np.maximum(d, 1.05 * delta + 1e-9)
+        if step:
+            new_half = np.where(np.isfinite(new_half), 0.5 * (half[r_] + new_half), half[r_])
+        half[r_] = new_half
+        new_d = delta[r_] + (d[r_] - delta[r_]) * (occ / occ_target[r_]) ** damp[r_]
+        new_d = np.maximum(new_d, 1.05 * delta[r_] + 1e-9)
+        moved = np.abs(new_d - d[r_]) > 1e-7 * new_d
+        d[r_] = new_d
+        active = r_[moved | outer[r_]]
+        if not len(active):
+            break
+    ndc_t = target_ndc(framing, half)
     pos, el = place(d)
     # micro: keep out of the subject's box by a small change of position, then focal length
     margin = BOX_MARGIN * vbox_half.max(-1)[:, None] * 2.0

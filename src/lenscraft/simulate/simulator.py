@@ -335,7 +335,10 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     ndc = _lerp(ndc0, ndc1, p)
     focal = f0[:, None] * (f1 / f0)[:, None] ** p
     roll = roll1[:, None] * p
-    rot = compose(pos, target, ndc, focal, roll)
+    fixed = _group(mt, ("static", "truckLeft", "truckRight", "pedestalUp", "pedestalDown"))
+    rot = np.empty((b, t_n, 3, 3))
+    aim = np.flatnonzero(~fixed)
+    rot[aim] = compose(pos[aim], target[aim], ndc[aim], focal[aim], roll[aim])
     if np.any(dz):
         roi_s = _lerp(roi0_s, roi0_s, p)
         sub = np.flatnonzero(dz)
@@ -367,12 +370,11 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         fz = best
         focal[sub] = fz
         rot[sub] = compose(pos[sub], target[sub], ndc[sub], fz, roll[sub])
-    fixed = _group(mt, ("static", "truckLeft", "truckRight", "pedestalUp", "pedestalDown"))
     # a truck or pedestal keeps its orientation relative to the subject (fixed for a static one)
-    d_yaw = yaw - yaw[:, :1]
-    cols = np.swapaxes(r0, -1, -2)[:, None]  # (B, 1, 3 columns, 3)
-    held = np.swapaxes(yaw_apply(np.cos(d_yaw)[..., None], np.sin(d_yaw)[..., None], cols), -1, -2)
-    rot = np.where(fixed[:, None, None, None], np.where((mt == _MT["static"])[:, None, None, None], r0[:, None], held), rot)
+    hold = np.flatnonzero(fixed)
+    d_yaw = np.where((mt[hold] == _MT["static"])[:, None], 0.0, yaw[hold] - yaw[hold, :1])
+    cols = np.swapaxes(r0[hold], -1, -2)[:, None]  # (b, 1, 3 columns, 3)
+    rot[hold] = np.swapaxes(yaw_apply(np.cos(d_yaw)[..., None], np.sin(d_yaw)[..., None], cols), -1, -2)
     focal = np.where(fixed[:, None], f0[:, None], focal)
     keep = fixed & ins.all_frames_visibility
     if np.any(keep):
