@@ -85,6 +85,11 @@ class Thresholds:
         pedestalling or dollying straight) when it turns by more than this fraction of the
         angle it travels round the subject, and by more than ``still_rotation``.
     still_rotation: turns below this (radians, 1.7 deg) count as none (hand-held shake).
+    straight_path: a path bowing less than this fraction of its chord is straight (a 45 deg
+        arc bows 10%, a 20 deg one 4.4%) ...
+    turn_on_line: ... and on a straight path the move is straight (reframing on the way)
+        unless the camera turns by this fraction of the angle travelled round P (a small
+        crane or arc turns with its orbit, by about all of it).
     dolly_cone: a straight move within this angle (radians, 15 deg) of the sight line to
         the subject is a dolly.
     dolly_zoom: a dolly-zoom needs |log focal change| >= this fraction of |log distance change|.
@@ -100,6 +105,8 @@ class Thresholds:
     relative_move: float = 0.1
     turn_with: float = 0.25
     still_rotation: float = 0.03
+    straight_path: float = 0.03
+    turn_on_line: float = 0.75
     dolly_cone: float = np.radians(15.0)
     dolly_zoom: float = 0.5
     world_frame: float = 0.5
@@ -352,7 +359,15 @@ def _relative_travel(position, world_from_cam, axes0, anchor, rot, ride, th: Thr
     turn = np.linalg.norm(turn_vec, axis=-1).max(-1)
     cos_travel = np.sum(rel * rel[:, :1], -1) / np.maximum(dist * dist[:, :1], 1e-300)
     travel = np.arccos(np.clip(cos_travel, -1.0, 1.0)).max(-1)
-    straight = turn < np.maximum(th.still_rotation, th.turn_with * travel)
+    # a straight path is a straight move even if the camera turns on the way (reframing)
+    chord_v = rel[:, -1] - rel[:, 0]
+    chord_len = np.linalg.norm(chord_v, axis=-1)
+    unit = chord_v / np.maximum(chord_len, 1e-300)[:, None]
+    offset = rel - rel[:, :1]
+    across = offset - np.einsum("btj,bj->bt", offset, unit)[..., None] * unit[:, None]
+    bow = np.linalg.norm(across, axis=-1).max(-1) / np.maximum(chord_len, 1e-300)
+    straight = (turn < np.maximum(th.still_rotation, th.turn_with * travel)) | (
+        (bow < th.straight_path) & (turn < th.turn_on_line * travel))
 
     # straight: a dolly inside the cone round the sight line, else the largest axis
     axes_v = np.abs(np.stack([d_tow, d_lat, d_vert], -1))
@@ -404,7 +419,7 @@ def _relative_travel(position, world_from_cam, axes0, anchor, rot, ride, th: Thr
     values = dict(d0=d0, relative_excursion_frame=rel_exc, subject_excursion=subject_exc,
                   distance=d_dist, orbit=d_orbit, orbit_turned=orbit, elevation=d_elev,
                   lateral=d_lat, towards=d_tow, vertical=d_vert, turn=turn, travel_angle=travel,
-                  is_dolly=is_dolly.astype(float))
+                  is_dolly=is_dolly.astype(float), bow=bow)
     return mtype, channel, values, series
 
 
