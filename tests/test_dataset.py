@@ -124,7 +124,7 @@ def test_resume_after_a_killed_run(tmp_path):
     """Kill a generating subprocess once a shard is done: no truncated shard, and a rerun
     keeps the finished shards and ends byte-identical to an uninterrupted run."""
     root = tmp_path / "killed"
-    cmd = [sys.executable, "-m", "lenscraft", "dataset", "generate", "--samples", "2000",
+    cmd = [sys.executable, "-m", "lenscraft", "dataset", "generate", "--samples", "3000",
            "--shard-size", "100", "--seed", "5", "--out", str(root)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     deadline = time.time() + 120
@@ -146,11 +146,11 @@ def test_resume_after_a_killed_run(tmp_path):
     with pytest.raises(InputError, match="incomplete"):
         read_rows(root)
     done = len(manifest["shards"])
-    m2 = generate(root, 2000, seed=5, shard_size=100)
+    m2 = generate(root, 3000, seed=5, shard_size=100)
     assert m2["last_run"]["shards_kept"] >= done
-    assert m2["last_run"]["shards_made"] == 20 - m2["last_run"]["shards_kept"]
+    assert m2["last_run"]["shards_made"] == 30 - m2["last_run"]["shards_kept"]
     fresh = tmp_path / "fresh"
-    generate(fresh, 2000, seed=5, shard_size=100)
+    generate(fresh, 3000, seed=5, shard_size=100)
     assert shard_bytes(root) == shard_bytes(fresh)
     assert not list(root.glob(".*.tmp"))
 

@@ -3,8 +3,8 @@
 Each shard is a deterministic function of ``(settings, shard index)``: its random streams
 come from ``SeedSequence([seed, shard_index])``, so the bytes do not depend on the number
 of workers, the engine or the order in which shards finish. The parent process owns
-``manifest.json``: it is rewritten (atomically) after every finished shard, so a killed
-run leaves a manifest listing exactly the shards that are complete on disk; shards are
+``manifest.json``: it is rewritten (atomically) as shards finish (at most once a second),
+so a killed run leaves a manifest listing only shards that are complete on disk; shards are
 written under a temporary name and renamed, so none is ever truncated. A rerun into the
 same folder with the same settings keeps every shard whose SHA-256 matches the manifest and
 makes the others.
@@ -33,6 +33,8 @@ from lenscraft.language import vocabulary as V
 from lenscraft.trajectory import write_text_atomic
 
 MANIFEST = "manifest.json"
+#: least seconds between two rewrites of the manifest while shards finish
+MANIFEST_EVERY_S = 1.0
 ENGINES = ("local", "ray")
 ProgressFn = Callable[[int, int], None]
 
@@ -455,10 +457,16 @@ def generate(out_dir: str | Path, samples: int, seed: int = 0, frames: int = 30,
     if progress:
         progress(rows_done, settings.samples)
 
+    last_write = time.monotonic()
+
     def done(summary: dict[str, Any]) -> None:
-        nonlocal rows_done
+        nonlocal rows_done, last_write
         manifest["shards"][summary["index"]] = summary
-        _write_manifest(out, manifest)
+        # at most once a second (a big dataset's manifest is not small); a killed run then
+        # only has to remake the shards of its last second
+        if time.monotonic() - last_write >= MANIFEST_EVERY_S:
+            _write_manifest(out, manifest)
+            last_write = time.monotonic()
         rows_done += summary["rows"]
         if progress:
             progress(rows_done, settings.samples)
