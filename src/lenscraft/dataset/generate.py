@@ -336,6 +336,16 @@ def _single_threaded_children():
                 os.environ[k] = v
 
 
+def _one_blas_thread() -> None:
+    """Worker start: one BLAS thread (a forked worker keeps the parent's thread pool size,
+    which the environment variables of ``_single_threaded_children`` cannot change)."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # optional: without it, spawned workers still read the variables
+        return
+    threadpool_limits(1)
+
+
 def _mp_context():
     """``fork`` on Linux (workers inherit the imported simulator: no second start-up of
     about a second each) unless torch is loaded (its thread pools do not survive a fork);
@@ -355,7 +365,7 @@ def _run_local(settings: GenerateSettings, todo: list[int], out: Path, workers: 
             done(_write_shard(sd, i, str(out)))
         return
     with _single_threaded_children(), ProcessPoolExecutor(
-        max_workers=min(workers, len(todo)), mp_context=_mp_context()
+        max_workers=min(workers, len(todo)), mp_context=_mp_context(), initializer=_one_blas_thread,
     ) as pool:
         pending = {pool.submit(_write_shard, sd, i, str(out)) for i in todo}
         try:
