@@ -123,6 +123,17 @@ def _smooth_yaw(yaw, width):
     return y
 
 
+#: speed class -> its gentlest easing (least peak acceleration for that profile)
+GENTLEST = {"slowToFast": "easeInQuad", "fastToSlow": "easeOutQuad",
+            "smoothStartStop": "easeInOutQuad", "constant": "linear"}
+
+
+def _with_rows(p, rows, values):
+    out = p.copy()
+    out[rows] = values
+    return out
+
+
 def _lerp(a, b, p):
     """a, b (B, ...) and p (B, T) -> (B, T, ...)."""
     shape = p.shape + (1,) * (a.ndim - 1)
@@ -319,13 +330,28 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     limited = np.flatnonzero(np.isfinite(ins.max_acceleration) & ~(mt == _MT["static"]))
     if len(limited) and t_n >= 3:
         cap = ins.max_acceleration[limited] * size[limited, 1]
-        for _ in range(2):
-            rel = yaw_unapply(cy[limited], sy[limited], pos[limited] - c[limited])
+        # first towards the gentlest profile of the same speed class (so a slow-to-fast move
+        # stays slow-to-fast), then, if even that is too sharp, towards constant speed
+        speed = codes["movement.speed"][limited]
+        gentle = _eased(np.array([V.EASINGS.index(GENTLEST[V.MOVEMENT_SPEEDS[k]]) for k in speed]), tt)
+
+        def peak_of(pp):
+            pos_l = positions(_with_rows(p, limited, pp))[limited]
+            rel = yaw_unapply(cy[limited], sy[limited], pos_l - c[limited])
             acc = np.linalg.norm(rel[:, 2:] - 2 * rel[:, 1:-1] + rel[:, :-2], axis=-1) * fps**2
-            peak = acc.max(axis=1)
-            lam = np.where(peak > cap, 1.0 - cap / np.maximum(peak, 1e-12), 0.0)
-            p[limited] = (1 - lam[:, None]) * p[limited] + lam[:, None] * tt[None, :]
-            pos = positions(p)
+            return acc.max(axis=1)
+
+        mine, soft = p[limited], gentle
+        peak, peak_soft = peak_of(mine), peak_of(soft)
+        lam = np.clip((peak - cap) / np.maximum(peak - peak_soft, 1e-12), 0.0, 1.0)
+        lam = np.where(peak > cap, lam, 0.0)
+        q = (1 - lam[:, None]) * mine + lam[:, None] * soft
+        for _ in range(2):  # the blend's peak is below the blend of the peaks: refine
+            peak_q = peak_of(q)
+            mu = np.where(peak_q > cap, 1.0 - cap / np.maximum(peak_q, 1e-12), 0.0)
+            q = (1 - mu[:, None]) * q + mu[:, None] * tt[None, :]
+        p[limited] = q
+        pos = positions(p)
     # ground clearance and the subject's box, every frame
     pos[..., 1] = np.maximum(pos[..., 1], clear[:, None])
     pos = push_out(pos, c, np.broadcast_to(box_half[:, None], (b, t_n, 3)) * 1.0001, (cy, sy))
