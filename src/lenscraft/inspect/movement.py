@@ -20,7 +20,7 @@ without a subject).
 2. **Travelling with a subject** — relative to the point P (the frame-0 measured ROI
    centre, carried with the subject), in the subject's own frame (so an orbit is a change
    of view, as DESIGN.md defines views), or in the world when the camera travels less than
-   half as far there (a camera sliding past a moving subject); for a static subject the two
+   a quarter as far there (a camera sliding past a moving subject); for a static subject the two
    are one:
    - *without turning* (in that frame; a turn below
      ``turn_with`` of the angle travelled round P): a straight move. Along the sight line to
@@ -109,7 +109,7 @@ class Thresholds:
     turn_on_line: float = 0.75
     dolly_cone: float = np.radians(15.0)
     dolly_zoom: float = 0.5
-    world_frame: float = 0.5
+    world_frame: float = 0.25
     scene_distance: float = 1.0
 
 
