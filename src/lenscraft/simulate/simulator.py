@@ -209,16 +209,17 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         ndc1 = np.where(solve_end[:, None], s1["ndc"], ndc1)
         rho0 = np.linalg.norm(p0 - roi0_c, axis=-1)
         rho1 = np.linalg.norm(s1["position"] - roi1_c, axis=-1)
-        # dolly: straight along the line of sight to the ROI centre, at least
-        # DOLLY_MIN_CHANGE nearer (farther), the lens unchanged
+        # dolly: to the final setup's line of sight, at least DOLLY_MIN_CHANGE nearer
+        # (farther) than the start, the lens unchanged
         dolly = _group(mt, ("dollyIn", "dollyOut"))
         into = mt == _MT["dollyIn"]
         d1 = np.where(into, np.minimum(rho1, DOLLY_MIN_CHANGE * rho0), np.maximum(rho1, rho0 / DOLLY_MIN_CHANGE))
-        u = (p0 - roi0_c) / rho0[:, None]
-        centre_in = inside_box(roi0_c, c[:, 0], box_half, srot[0])
-        t_exit = np.where(centre_in, ray_exit(roi0_c, u, c[:, 0], box_half * 1.001, srot[0]), 0.0)
-        d1 = np.where(into, np.maximum(d1, np.minimum(1.001 * t_exit, rho0)), d1)
-        p1 = np.where(dolly[:, None], carry(roi0_c + d1[:, None] * u), p1)
+        # on the final setup's own line of sight (its angle and view about the final ROI)
+        u = (s1["position"] - roi1_c) / rho1[:, None]
+        centre_in = inside_box(roi1_c, c[:, -1], box_half, srot[-1])
+        t_exit = np.where(centre_in, ray_exit(roi1_c, u, c[:, -1], box_half * 1.001, srot[-1]), 0.0)
+        d1 = np.where(into, np.maximum(d1, np.minimum(1.001 * t_exit, rho1)), d1)
+        p1 = np.where(dolly[:, None], roi1_c + d1[:, None] * u, p1)
         f1 = np.where(dolly, f0, f1)
         # arcs and cranes keep their distance (static distance); the lens makes up the size
         orbit_end = _group(mt, ("arcLeft", "arcRight", "craneUp", "craneDown"))
