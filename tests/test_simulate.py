@@ -137,12 +137,15 @@ def test_pan_left_keeps_its_place_and_turns_left(shots):
 def test_dolly_in_shortens_the_distance_and_dolly_out_lengthens_it(shots):
     for movement, sign in (("dollyIn", -1), ("dollyOut", 1)):
         ins, subj, cam, rows = _static_rows(shots, movement)
-        centre, _, _ = _roi(ins, subj, "initial.shot_size", 0)
-        d = np.linalg.norm(cam.position[rows] - centre[rows, None], axis=-1)
+        c0, _, _ = _roi(ins, subj, "initial.shot_size", 0)
+        c1, _, _ = _roi(ins, subj, "final.shot_size", -1)  # each end about the ROI it frames
+        d = np.stack([np.linalg.norm(cam.position[rows, 0] - c0[rows], axis=-1),
+                      np.linalg.norm(cam.position[rows, -1] - c1[rows], axis=-1)], -1)
         assert rows.sum() > 20 and np.all(sign * (d[:, -1] - d[:, 0]) > 0)
         # by a visible amount, unless the subject's box or the ground is in the way
         assert np.mean(sign * (d[:, -1] - d[:, 0]) > 0.1 * d[:, 0]) > 0.97
-        np.testing.assert_allclose(cam.focal_length_mm[rows], np.broadcast_to(cam.focal_length_mm[rows, :1], d.shape))
+        f = cam.focal_length_mm[rows]
+        np.testing.assert_allclose(f, np.broadcast_to(f[:, :1], f.shape))
 
 
 def test_truck_left_moves_along_the_cameras_minus_x(shots):
