@@ -70,7 +70,7 @@ def main() -> None:
     cls = rng.integers(0, len(CLASS_NAMES), args.shots)
     motion = np.where(mv, rng.integers(1, len(V.SUBJECT_MOTIONS), args.shots), 0)
     t_subj, subjects = best(lambda: sample_subjects(cls, motion, args.frames, args.fps, np.random.default_rng(2)))
-    sim = lambda: simulate(instruction, subjects, args.frames, args.fps, np.random.default_rng(3))  # noqa: E731
+    sim = lambda: simulate(instruction, subjects, args.frames, args.fps, np.random.default_rng(3))
     t_sim, cam = best(sim)
     assert cam.position.shape == (args.shots, args.frames, 3)
     print(f"machine: {os.cpu_count()} CPUs; numpy {np.__version__}")

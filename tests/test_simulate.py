@@ -6,16 +6,26 @@ import pytest
 
 from lenscraft.errors import InputError
 from lenscraft.geometry.lens import box_corners, occupancy, project
-from lenscraft.geometry.rotations import camera_axes, quat_to_matrix, yaw_matrix, yaw_pitch_roll
+from lenscraft.geometry.rotations import camera_axes, yaw_matrix, yaw_pitch_roll
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 from lenscraft.language.instruction import LOW_LEVEL_FIELDS, LOW_LEVEL_PHRASES, Instruction
 from lenscraft.language.schema import parse_shot
 from lenscraft.simulate import (
-    REJECT_REASONS, InstructionBatch, compile_codes, compile_shot, simulate,
+    REJECT_REASONS,
+    InstructionBatch,
+    compile_codes,
+    compile_shot,
+    simulate,
 )
 from lenscraft.simulate.framing import FOCAL_RANGE_MM
-from lenscraft.subject import CLASS_NAMES, SUBJECT_CLASSES, SubjectBatch, sample_subjects, track_from_spec
+from lenscraft.subject import (
+    CLASS_NAMES,
+    SUBJECT_CLASSES,
+    SubjectBatch,
+    sample_subjects,
+    track_from_spec,
+)
 
 MT = {m: i for i, m in enumerate(V.MOVEMENT_TYPES)}
 N_SHOTS = 3000
@@ -255,7 +265,7 @@ def test_max_acceleration_is_respected_for_straight_moves():
     sb = SubjectBatch.from_tracks([tr])
     base = compile_shot(parse_shot({"initial": {"shot_size": "LS"}, "movement": {"type": "dollyIn", "speed": "slowToFast"}}))
     free = simulate(base, sb, 30, 30.0, rng)
-    acc = lambda p: np.linalg.norm(p[2:] - 2 * p[1:-1] + p[:-2], axis=-1).max() * 30.0**2  # noqa: E731
+    acc = lambda p: np.linalg.norm(p[2:] - 2 * p[1:-1] + p[:-2], axis=-1).max() * 30.0**2
     peak = acc(free.position[0])
     limit = 0.3 * peak / tr.size[0, 1]  # subject heights / s^2
     capped = simulate(base.model_copy(update={"max_acceleration": limit}), sb, 30, 30.0, rng)

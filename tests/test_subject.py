@@ -5,7 +5,13 @@ import pytest
 
 from lenscraft.errors import InputError
 from lenscraft.language.vocabulary import SUBJECT_MOTIONS
-from lenscraft.subject import CLASS_NAMES, SUBJECT_CLASSES, SubjectBatch, sample_subjects, track_from_spec
+from lenscraft.subject import (
+    CLASS_NAMES,
+    SUBJECT_CLASSES,
+    SubjectBatch,
+    sample_subjects,
+    track_from_spec,
+)
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,6 @@ from __future__ import annotations
 import numpy as np
 
 from lenscraft.geometry.lens import DEFAULT_FOCAL_MM, DEFAULT_SENSOR_MM
-from lenscraft.geometry.rotations import look_at_matrix
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 
