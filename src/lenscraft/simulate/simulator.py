@@ -295,13 +295,25 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         daz = np.angle(np.exp(1j * (az1 - az0)))  # cranes: the short way (~0)
         daz = np.where(m_arc == _MT["arcLeft"], -np.mod(az0 - az1, 2 * np.pi), daz)
         daz = np.where(m_arc == _MT["arcRight"], np.mod(az1 - az0, 2 * np.pi), daz)
+    i_ride_all = i_ride
     if len(i_ride):
         turn = ys[i_ride] - ys[i_ride, :1]
         ride_cs = (np.cos(turn), np.sin(turn))
 
-    def positions(p):
-        """Camera positions (B, T, 3) for progress ``p`` (B, T), each mode on its own rows."""
+    def positions(p, only=None):
+        """Camera positions (B, T, 3) for progress ``p`` (B, T), each mode on its own rows
+        (``only``: compute just these rows; the others hold the start position)."""
         pos = np.broadcast_to(p0[:, None], (b, t_n, 3)).copy()  # fixed point
+        if only is not None:
+            want = np.zeros(b, bool)
+            want[only] = True
+            return _positions(p, pos, i_line[want[i_line]], i_arc_sel(want), i_ride[want[i_ride]])
+        return _positions(p, pos, i_line, np.arange(len(i_arc)), i_ride)
+
+    def i_arc_sel(want):
+        return np.flatnonzero(want[i_arc])
+
+    def _positions(p, pos, i_line, k_arc, i_ride):
         if len(i_line):
             q = p[i_line]
             line = _lerp(l0[i_line], l1[i_line], q)
@@ -309,15 +321,18 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
             w = (ins.alpha * aware)[i_line, None] * q * (1 - q)
             line = line - w[..., None] * bulge_dir[:, None]
             pos[i_line] = c[i_line] + yaw_apply(cy[i_line], sy[i_line], line)
-        if len(i_arc):
-            q = p[i_arc]
-            rho = rho0[:, None] * (rho1 / rho0)[:, None] ** q  # equal ends: static distance
-            el = el0[:, None] + q * (el1 - el0)[:, None]
-            az = az0[:, None] + q * daz[:, None]
+        if len(k_arc):
+            rows = i_arc[k_arc]
+            q = p[rows]
+            r0_, r1_ = rho0[k_arc, None], rho1[k_arc, None]
+            rho = r0_ * (r1_ / r0_) ** q  # equal ends: static distance
+            el = el0[k_arc, None] + q * (el1 - el0)[k_arc, None]
+            az = az0[k_arc, None] + q * daz[k_arc, None]
             local = rho[..., None] * spherical(el, az)
-            pos[i_arc] = roi_c(p, i_arc) + yaw_apply(cy[i_arc], sy[i_arc], local)
+            pos[rows] = roi_c(p, rows) + yaw_apply(cy[rows], sy[rows], local)
         if len(i_ride):
-            pos[i_ride] = c[i_ride] + yaw_apply(*ride_cs, (p0 - c[:, 0])[i_ride, None])
+            k = np.searchsorted(i_ride_all, i_ride)
+            pos[i_ride] = c[i_ride] + yaw_apply(ride_cs[0][k], ride_cs[1][k], (p0 - c[:, 0])[i_ride, None])
         return pos
 
     def roi_c(p, rows=slice(None)):
@@ -337,7 +352,7 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         gentle = _eased(np.array([V.EASINGS.index(GENTLEST[V.MOVEMENT_SPEEDS[k]]) for k in speed]), tt)
 
         def peak_of(pp):
-            pos_l = positions(_with_rows(p, limited, pp))[limited]
+            pos_l = positions(_with_rows(p, limited, pp), limited)[limited]
             rel = yaw_unapply(cy[limited], sy[limited], pos_l - c[limited])
             acc = np.linalg.norm(rel[:, 2:] - 2 * rel[:, 1:-1] + rel[:, :-2], axis=-1) * fps**2
             return acc.max(axis=1)
