@@ -121,19 +121,19 @@ def test_other_seed_other_bytes(tmp_path):
 
 
 def test_resume_after_a_killed_run(tmp_path):
-    """Kill a generating subprocess once a shard is done: no truncated shard, and a rerun
-    keeps the finished shards and ends byte-identical to an uninterrupted run."""
+    """Kill a generating subprocess once a shard is done: no truncated shard, the dataset
+    reads as incomplete, and a rerun keeps the shards the manifest lists and ends
+    byte-identical to an uninterrupted run."""
     root = tmp_path / "killed"
     cmd = [sys.executable, "-m", "lenscraft", "dataset", "generate", "--samples", "3000",
            "--shard-size", "100", "--seed", "5", "--out", str(root)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     deadline = time.time() + 120
-    try:
+    try:  # kill as soon as the first shard is on disk (the run is then far from done)
         while time.time() < deadline and proc.poll() is None:
-            m = load_manifest(root) if (root / "manifest.json").exists() else None
-            if m and len(m["shards"]) >= 2:
+            if any(root.glob("shard-*.parquet")):
                 break
-            time.sleep(0.02)
+            time.sleep(0.01)
     finally:
         proc.kill()
         proc.wait()
