@@ -202,8 +202,13 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     ndc1 = target_ndc(ffr, s0["half"])
     roll1 = np.radians(ins.dutch_angle_deg) * _group(mt, ("dutchLeft", "dutchRight"))
     if np.any(solve_end):
-        s1 = solve_setup(roi1_c, roi1_s, srot[-1], ELEVATION_RAD[fa], yaw[:, -1] + VIEW_AZ[fview],
-                         SHOT_OCCUPANCY[fshot], ffr, clear, c[:, -1], half)
+        e = np.flatnonzero(solve_end)  # only these rows need a solved end (others: the start)
+        part = solve_setup(roi1_c[e], roi1_s[e], srot[-1][e], ELEVATION_RAD[fa[e]],
+                           yaw[e, -1] + VIEW_AZ[fview[e]], SHOT_OCCUPANCY[fshot[e]], ffr[e], clear[e],
+                           c[e, -1], half[e])
+        s1 = {"position": p0.copy(), "focal": f0.copy(), "ndc": ndc1.copy()}
+        for k in s1:
+            s1[k][e] = part[k]
         p1 = np.where(solve_end[:, None], s1["position"], p1)
         f1 = np.where(solve_end, s1["focal"], f1)
         ndc1 = np.where(solve_end[:, None], s1["ndc"], ndc1)
