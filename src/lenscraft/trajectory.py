@@ -273,6 +273,10 @@ class Trajectory:
         )
 
 
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
+
 def write_text_atomic(path: str | Path, text: str | bytes) -> Path:
     """Write a file so that readers never see half of it: temporary file in the same
     folder, fsync, then ``os.replace``. Raises ``InputError`` if the folder is unwritable."""
@@ -287,6 +291,7 @@ def write_text_atomic(path: str | Path, text: str | bytes) -> Path:
             fh.write(text.encode() if isinstance(text, str) else text)
             fh.flush()
             os.fsync(fh.fileno())
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file normal permissions
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
