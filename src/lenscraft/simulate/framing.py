@@ -82,11 +82,12 @@ def compose(position, target, ndc, focal_mm, roll=None):
     f = np.asarray(focal_mm, float)
     vx = ndc[..., 0] * SENSOR[0] / (2.0 * f)
     vy = ndc[..., 1] * SENSOR[1] / (2.0 * f)
-    beta = -np.arctan(vy)  # tan(b) = vy / vz with vz = -1
-    cb, sb = np.cos(beta), np.sin(beta)
-    zp = vy * sb - cb
-    alpha = np.arctan(-vx / zp)
-    ca, sa = np.cos(alpha), np.sin(alpha)
+    # b = -atan(vy) (tan b = vy / vz with vz = -1), a = atan(vx / sqrt(1 + vy^2)): their
+    # cosines and sines written algebraically
+    ry = np.sqrt(1.0 + vy * vy)
+    rxy = np.sqrt(1.0 + vx * vx + vy * vy)
+    cb, sb = 1.0 / ry, -vy / ry
+    ca, sa = ry / rxy, vx / rxy
     # look-at columns x, y, z (camera +Z points back at the eye)
     z = _unit(np.asarray(position, float) - np.asarray(target, float))
     x = np.stack([z[..., 2], np.zeros_like(z[..., 0]), -z[..., 0]], -1)  # cross(+Y, z)
