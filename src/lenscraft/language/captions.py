@@ -119,6 +119,8 @@ def caption(shot: Shot, style: int = 0) -> str:
     move = _MOVE[shot.movement.type] if shot.movement.type else ""
     speed = _SPEED[shot.movement.speed] if shot.movement.speed else ""
     style %= N_STYLES
+    if not (start or end or move or speed):
+        return "A shot with every field left to its default."
     if style == 0:
         parts = [f"The shot opens {start}" if start else "The shot opens"]
         if move:
