@@ -132,6 +132,10 @@ class LensCraftNet(nn.Module):
         self.decoder = nn.ModuleList(Block(cfg, cross=True) for _ in range(cfg.n_dec_layers))
         self.dec_ln = nn.LayerNorm(d)
         self.camera_out = nn.Linear(d, cfg.camera_dim)
+        # Small embeddings (as nanoGPT's 0.02): torch's N(0, 1) default would drown the
+        # inputs and the text condition under constant type vectors of norm ~sqrt(d).
+        for emb in (self.type_emb, self.time_emb):
+            nn.init.normal_(emb.weight, std=0.02)
 
     def _subject_tokens(self, subject, vbox):
         t = subject.shape[1]
