@@ -64,6 +64,10 @@ def shoot(
     spec = _as_spec(shot)
     if prompt is not None:
         spec = _merge_prompt(spec, prompt)
+    if isinstance(subject, SubjectTrack):
+        if frames is not None and frames != subject.n_frames:
+            raise InputError(f"frames: {frames} asked, but the subject track has {subject.n_frames} frames")
+        frames = subject.n_frames
     frames = spec.frames if frames is None else frames
     fps = spec.fps if fps is None else fps
     if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)):
@@ -72,8 +76,6 @@ def shoot(
         raise InputError(f"fps: must be a positive number, got {fps!r}")
     frames, fps = int(frames), float(fps)
     track = _as_track(spec.subject if subject is None else subject, frames, fps, seed)
-    if isinstance(subject, SubjectTrack):
-        frames = track.n_frames
     if frames < 2:
         raise InputError(f"frames: a shot needs at least 2 frames, got {frames}")
     keyframes = _check_keyframes(keyframes, frames)
