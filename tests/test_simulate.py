@@ -396,3 +396,21 @@ def test_bad_codes_and_mismatched_batches():
         simulate(ins, sb, 20, 30.0)  # the track has 30 frames
     with pytest.raises(InputError):
         simulate(ins, sb, 30, 0.0)
+
+
+def test_batch_compile_agrees_with_one_shot_compile():
+    from lenscraft.language.schema import Shot
+    from lenscraft.simulate import shot_codes
+
+    rng = np.random.default_rng(9)
+    codes = _codes(300, rng, 0.5)
+    moving = rng.random(300) < 0.5
+    batch = compile_codes(codes, moving)  # no rng: the documented defaults
+    for i in range(300):
+        shot = Shot.from_fields({k: (None if v[i] < 0 else V.field_values(*k.split("."))[v[i]]) for k, v in codes.items()})
+        assert all(shot_codes(shot)[k][0] == codes[k][i] for k in codes)
+        if batch.valid[i]:
+            assert compile_shot(shot, bool(moving[i])) == batch.instruction.instruction(i)
+        else:
+            with pytest.raises(InputError):
+                compile_shot(shot, bool(moving[i]))
