@@ -70,6 +70,8 @@ def register(app: typer.Typer) -> None:
         speed: bool = typer.Option(True, "--speed/--no-speed", help="Measure the speed table."),
         ccd_steps: Optional[int] = typer.Option(None, help="Time this many CCD steps and scale to 1000."),
         thirdparty: Optional[Path] = typer.Option(None, help="Folder with et/ and datadop/ real samples."),
+        speed_json: Optional[Path] = typer.Option(
+            None, help="Use a speed table measured earlier (benchmarks/bench_engines.py --json)."),
     ) -> None:
         """Run every available engine on the test split and write report.md."""
         from lenscraft.evaluate.report import build_report
@@ -78,7 +80,7 @@ def register(app: typer.Typer) -> None:
             data_dir=data, out_dir=out, samples=samples,
             engines=[e.strip() for e in engines.split(",") if e.strip()], seed=seed, progress=True,
             judge_path=judge_weights, model_weights=model_weights, ablation_dir=ablation, speed=speed,
-            ccd_steps=ccd_steps, thirdparty=thirdparty,
+            ccd_steps=ccd_steps, thirdparty=thirdparty, speed_json=speed_json,
         )
         typer.echo(str(path))
 

@@ -375,7 +375,7 @@ def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=
 def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] = ENGINES, seed: int = 0,
                  progress: bool = False, judge_path=None, model_weights=None, ablation_dir=None,
                  speed: bool = True, speed_batch: int = 128, ccd_steps: Optional[int] = None,
-                 thirdparty=None, k: int = 3) -> Path:
+                 thirdparty=None, k: int = 3, speed_json=None) -> Path:
     """Write ``out_dir/report.md`` (+ report.json, plans.png, tsne.png, real.png); returns
     the report path."""
     from tqdm import tqdm
@@ -486,8 +486,14 @@ def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] =
             figures["real"] = plot_plans(out / "real.png", panels).name
     bar.update(1)
 
-    speed_rows = []
-    if speed:
+    speed_rows, speed_machine = [], None
+    if speed_json is not None:  # a table measured earlier in one run (benchmarks/bench_engines.py --json)
+        from lenscraft.evaluate.speed import SpeedRow
+
+        saved = json.loads(Path(speed_json).read_text())
+        speed_rows = [SpeedRow(**r) for r in saved["rows"]]
+        speed_machine = saved.get("machine")
+    elif speed:
         from lenscraft.evaluate.speed import speed_table
 
         speed_rows = speed_table(batch=speed_batch, ccd_steps=ccd_steps)
@@ -495,7 +501,7 @@ def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] =
     bar.close()
 
     md = _markdown(rows, missing, multimodal, ablation, ablation_note, speed_rows, figures, real_notes,
-                   judge, data_dir, samples, seed, time.perf_counter() - t_start)
+                   judge, data_dir, samples, seed, time.perf_counter() - t_start, speed_machine)
     path = write_text_atomic(out / "report.md", md)
     record = {"main": [_record(r) for r in rows], "missing": missing,
               "multimodal": [_record(r) for r in multimodal], "ablation": [_record(r) for r in ablation],
@@ -510,7 +516,7 @@ def _record(r: Scored) -> dict:
 
 
 def _markdown(rows, missing, multimodal, ablation, ablation_note, speed_rows, figures, real_notes,
-              judge, data_dir, samples, seed, seconds) -> str:
+              judge, data_dir, samples, seed, seconds, speed_machine=None) -> str:
     import platform
 
     from lenscraft.evaluate.speed import speed_markdown
@@ -542,7 +548,8 @@ def _markdown(rows, missing, multimodal, ablation, ablation_note, speed_rows, fi
         if any(r.subset == sub for r in ablation):
             md += [f"### {sub}", "", _main_table(ablation, {}, sub), ""]
     md += ["## Speed", ""]
-    md += [speed_markdown(speed_rows, f"{platform.machine()} CPU"), ""] if speed_rows else ["Not measured (--no-speed).", ""]
+    md += ([speed_markdown(speed_rows, speed_machine or f"{platform.machine()} CPU"), ""] if speed_rows
+           else ["Not measured (--no-speed).", ""])
     md += ["## Figures", ""]
     for key, name in figures.items():
         md += [f"![{key}]({name})" if not key.endswith("_missing") else f"{key}: {name}", ""]
