@@ -331,9 +331,9 @@ def solve_setup(roi_center, roi_size, subject_rot, elevation, azimuth, occ_targe
         half[r_] = new_half
         new_d = delta[r_] + (d[r_] - delta[r_]) * (occ / occ_target[r_]) ** damp[r_]
         new_d = np.maximum(new_d, 1.05 * delta[r_] + 1e-9)
-        moved = np.abs(new_d - d[r_]) > 1e-7 * new_d
+        moved = np.abs(new_d - d[r_]) > 1e-6 * new_d
         d[r_] = new_d
-        active = r_[moved | outer[r_]]
+        active = r_[moved]
         if not len(active):
             break
     ndc_t = target_ndc(framing, half)
