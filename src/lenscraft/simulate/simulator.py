@@ -72,7 +72,7 @@ HEADING_SMOOTHING = 0.25
 DOLLY_ZOOM_MIN_RADII = 2.5
 #: dollies and zooms change the distance (focal length) by at least this factor, so a
 #: subject whose shot sizes look alike (a book: ABox = VBox) still gets a visible move
-DOLLY_MIN_CHANGE = 0.85
+DOLLY_MIN_CHANGE = 0.8
 
 
 @dataclass
