@@ -10,6 +10,7 @@ depend on what the shot is); no simulator needed.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -42,13 +43,15 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
     pos, rot, focal, subject = shots(args.shots, args.frames)
-    best = np.inf
+    best, best_cpu = np.inf, np.inf
     for _ in range(args.repeat):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         inspect_batch(pos, rot, focal, (36.0, 20.25), 30.0, subject)
         best = min(best, time.perf_counter() - start)
-    print(f"{args.shots} shots x {args.frames} frames: {best:.2f} s, "
-          f"{args.shots / best:,.0f} shots/s (best of {args.repeat})")
+        best_cpu = min(best_cpu, time.process_time() - start_cpu)
+    print(f"{args.shots} shots x {args.frames} frames: {best:.2f} s wall, {best_cpu:.2f} s CPU; "
+          f"{args.shots / best:,.0f} shots/s wall, {args.shots / best_cpu:,.0f} shots/s per CPU "
+          f"second (best of {args.repeat}; load average {os.getloadavg()[0]:.1f})")
 
 
 if __name__ == "__main__":

@@ -432,3 +432,13 @@ def test_bad_inputs_raise_input_errors():
         inspect_batch(p * np.nan, q, 30.0, SENSOR, 30.0)
     with pytest.raises(InputError, match="subject"):
         inspect_batch(p, q, 30.0, SENSOR, 30.0, {"center": np.zeros((1, 5, 3))})
+
+
+def test_chunked_reading_equals_one_pass(rng):
+    shots, _ = _movement_batch(rng, ["arcLeft", "dollyIn", "panRight"], 3)
+    pos, rot, focal, subj = batch(shots)
+    whole = inspect_batch(pos, rot, focal, SENSOR, 30.0, subj, chunk=len(pos))
+    parts = inspect_batch(pos, rot, focal, SENSOR, 30.0, subj, chunk=2)
+    assert set(whole) == set(parts)
+    for key in whole:
+        assert np.array_equal(whole[key], parts[key], equal_nan=True), key

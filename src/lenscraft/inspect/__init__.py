@@ -72,9 +72,13 @@ def _camera_arrays(position, rotation, focal_length_mm, sensor_mm, fps):
     return position, rotation / norm, focal, sensor
 
 
+#: shots read per vectorized pass (bounds the memory of the projected points: ~190 a frame)
+CHUNK = 256
+
+
 def inspect_batch(position, rotation, focal_length_mm, sensor_mm, fps, subject=None, *,
-                  prefer_shot_size=None,
-                  thresholds: Thresholds = Thresholds()) -> dict[str, np.ndarray]:
+                  prefer_shot_size=None, thresholds: Thresholds = Thresholds(),
+                  chunk: int = CHUNK) -> dict[str, np.ndarray]:
     """Read B camera shots of T frames.
 
     Parameters
@@ -92,6 +96,8 @@ def inspect_batch(position, rotation, focal_length_mm, sensor_mm, fps, subject=N
         VBox), read this one when it is among them; otherwise the tightest that fits. It
         never overrides a size that fits worse. Default None: a blind reading.
     thresholds : tolerances of the movement reading (``movement.Thresholds``).
+    chunk : shots per vectorized pass; larger batches are read ``chunk`` shots at a time
+        (the same result, less memory).
 
     Returns
     -------
@@ -106,18 +112,34 @@ def inspect_batch(position, rotation, focal_length_mm, sensor_mm, fps, subject=N
     position, rotation, focal, sensor = _camera_arrays(
         position, rotation, focal_length_mm, sensor_mm, fps)
     b, t = position.shape[:2]
+    subj = None if subject is None else SubjectArrays.from_any(subject, b, t)
+    prefer = None if prefer_shot_size is None else np.broadcast_to(
+        np.asarray(prefer_shot_size, int).reshape(b, -1), (b, t))
+    parts = []
+    for lo in range(0, b, max(1, chunk)):
+        sl = slice(lo, lo + max(1, chunk))
+        parts.append(_inspect(position[sl], rotation[sl], focal[sl], sensor,
+                              None if subj is None else subj.subset(sl),
+                              None if prefer is None else prefer[sl], thresholds))
+    if len(parts) == 1:
+        return parts[0]
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+
+
+def _inspect(position, rotation, focal, sensor, subj, prefer, thresholds) -> dict[str, np.ndarray]:
+    """``inspect_batch`` on checked arrays, one vectorized pass."""
+    b, t = position.shape[:2]
     yaw, pitch, roll = yaw_pitch_roll(rotation)
     out: dict[str, np.ndarray] = {
         "yaw_deg": np.degrees(yaw), "pitch_deg": np.degrees(pitch), "roll_deg": np.degrees(roll),
     }
-    if subject is None:
+    if subj is None:
         for name in SETUP_CODES:
             out[name] = np.full((b, t), -1)
         out["visible_fraction"] = np.full((b, t), np.nan)
-        roi_offset, subj = None, None
+        roi_offset = None
     else:
-        subj = SubjectArrays.from_any(subject, b, t)
-        out.update(measure_frames(position, rotation, focal, sensor, subj, prefer_shot_size))
+        out.update(measure_frames(position, rotation, focal, sensor, subj, prefer))
         roi_offset = out["roi_offset"][:, 0]
     out.update(read_movement(position, rotation, focal, subj, roi_offset, thresholds))
     return out

@@ -88,6 +88,11 @@ class SubjectArrays:
             raise InputError("subject: box sizes must be positive")
         return cls(center, size, yaw, off, asize)
 
+    def subset(self, index) -> "SubjectArrays":
+        """The shots ``index`` (a slice or index array) of the batch."""
+        return SubjectArrays(self.center[index], self.size[index], self.yaw[index],
+                             self.abox_offset[index], self.abox_size[index])
+
     def world_from_subject(self) -> np.ndarray:
         """(B, T, 3, 3) rotation of the subject frame into the world."""
         return yaw_matrix(self.yaw)

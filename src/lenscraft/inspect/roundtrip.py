@@ -185,26 +185,46 @@ def _cause(rt: RoundTrip, key: str, i: int) -> str:
 CAUSES = {
     "box": "camera brushed the subject's box (pushed off its path)",
     "spin": "camera spins about its view axis looking steeply down",
-    "weak": "the move is under 0.1 rad (6 deg) in every channel",
+    "reversed": "the asked move's channel goes the other way",
+    "weak": "the asked move's channel is under 0.1 rad (6 deg)",
+    "compound": "the asked move is there, but a larger other move goes with it",
+    "moved": "the asked static camera moves",
+    "frame": "a follow/track read as a relative move, or the other way round",
     "other": "other",
 }
+#: movement family -> (the inspector's channel, sign of the first word of the pair)
+ASKED_CHANNEL = {
+    "pan": ("pan_effective", +1), "tilt": ("tilt_effective", +1), "dutch": ("roll", +1),
+    "zoom": ("zoom", +1), "dollyIn": ("distance", -1), "dollyOut": ("distance", +1),
+    "dollyInZoomOut": ("distance", -1), "dollyOutZoomIn": ("distance", +1),
+    "arc": ("orbit_turned", -1), "crane": ("elevation", +1), "truck": ("lateral", -1),
+    "pedestal": ("vertical", +1),
+}
+_FIRST = ("Left", "Up", "In")
 
 
 def movement_cause(rt: RoundTrip, i: int) -> str:
     """The measured cause of a movement-type miss of shot ``i`` (a key of ``CAUSES``)."""
     r = rt.reading
-    size = rt.subjects.size[i].max()
-    if np.min(r["box_clearance"][i]) < 0.05 * size:
+    asked = V.MOVEMENT_TYPES[rt.asked["movement.type"][i]]
+    if np.min(r["box_clearance"][i]) < 0.05 * rt.subjects.size[i].max():
         return "box"
     if abs(r["roll"][i]) > 0.5 and np.max(np.abs(r["pitch_deg"][i])) > 50.0:
         return "spin"
-    channels = [r[c][i] for c in ("zoom", "pan_effective", "tilt_effective", "roll")]
-    if "distance" in r:
-        channels += [r[c][i] for c in ("distance", "orbit_turned", "elevation", "towards",
-                                       "lateral", "vertical")]
-    if np.max(np.abs(channels)) < 0.1:
+    family = next((k for k in sorted(ASKED_CHANNEL, key=len, reverse=True) if asked.startswith(k)), None)
+    if family is None:
+        return {"static": "moved", "follow": "frame", "track": "frame"}.get(asked, "other")
+    channel, sign = ASKED_CHANNEL[family]
+    if channel not in r:
+        return "other"
+    value = r[channel][i]
+    if family in ("pan", "tilt", "dutch", "zoom", "arc", "crane", "truck", "pedestal"):
+        sign = sign if asked.endswith(_FIRST) else -sign
+    if value * sign < -0.05:
+        return "reversed"
+    if abs(value) < 0.1:
         return "weak"
-    return "other"
+    return "compound"
 
 
 #: the movement channels a miss lists (movement.read_movement's outputs)
