@@ -263,8 +263,13 @@ def misses(rt: RoundTrip) -> dict[str, dict[tuple[str, str], list[tuple[int, str
     return out
 
 
+#: fields whose every miss the report lists (the ones the round trip is held to)
+LIST_ALL = tuple(V.field_key("initial", f) for f in SETUP) + ("movement.type",)
+
+
 def report(rt: RoundTrip, markdown: bool = False, examples: int = 3) -> str:
-    """Rates per field and every miss grouped by (asked, read), with measured causes."""
+    """Rates per field and the misses grouped by (asked, read) with measured causes: every
+    miss of ``LIST_ALL``, ``examples`` per group of the other fields."""
     from lenscraft.subject import CLASS_NAMES
 
     rates, blind = rt.rates(), rt.rates(blind=True)
@@ -290,7 +295,7 @@ def report(rt: RoundTrip, markdown: bool = False, examples: int = 3) -> str:
         lines += ["", f"### {key}: {sum(len(v) for v in groups.values())} misses", ""]
         for (want, got), items in groups.items():
             lines.append(f"- asked {want}, read {got}: {len(items)}")
-            for i, cause in items[:examples]:
+            for i, cause in (items if key in LIST_ALL else items[:examples]):
                 cls = CLASS_NAMES[rt.subjects.class_index[i]]
                 motion = V.SUBJECT_MOTIONS[rt.subjects.motion_index[i]]
                 mt = V.MOVEMENT_TYPES[rt.asked["movement.type"][i]]
