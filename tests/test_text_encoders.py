@@ -5,8 +5,7 @@ import pytest
 
 from lenscraft.errors import InputError, MissingDependencyError
 from lenscraft.language import captions
-from lenscraft.text import get_encoder, phrase_embeddings
-from lenscraft.text import phrases
+from lenscraft.text import get_encoder, phrase_embeddings, phrases
 
 
 @pytest.fixture(scope="module")

@@ -69,7 +69,7 @@ def test_every_mentioned_movement_is_in_the_text():
 def test_order_families_put_both_setups_in_text():
     corpus = P.generate_corpus(800, 4, "test", noise=False)
     for text, codes in zip(corpus.texts, corpus.codes):
-        for section_cols in (range(0, 4), range(6, 10)):
+        for section_cols in (range(4), range(6, 10)):
             if any(codes[c] >= 0 for c in section_cols) and codes[1] >= 0:
                 shot = V.SHOT_SIZES[codes[1]]
                 forms = _forms(L.SHOT_NP, shot) + _forms(L.SHOT_BARE, shot)

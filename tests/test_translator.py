@@ -127,9 +127,9 @@ def test_training_smoke_reproducible(tmp_path, monkeypatch):
     """A tiny training run learns something and the same seed gives the same weights."""
     import torch
 
+    from lenscraft.text.paraphrase import generate_corpus
     from lenscraft.text.training import TrainConfig, evaluate_translator, train_translator
     from lenscraft.text.translator import Translator
-    from lenscraft.text.paraphrase import generate_corpus
 
     monkeypatch.setenv("LENSCRAFT_CACHE", str(tmp_path / "cache"))
     cfg = TrainConfig(seed=3, n_train=300, epochs=2, batch_size=64)

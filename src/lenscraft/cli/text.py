@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -15,7 +14,7 @@ def register(app: typer.Typer) -> None:
         prompt: str = typer.Argument(..., help="What the shot should be, in words."),
         top_k: int = typer.Option(5, "--top-k", "-k", help="How many candidate shots to list."),
         as_json: bool = typer.Option(False, "--json", help="Print {\"candidates\": [...]} as JSON."),
-        weights: Optional[Path] = typer.Option(None, "--weights",
+        weights: Path | None = typer.Option(None, "--weights",
                                                help="Folder of translator weights (default: shipped)."),
     ) -> None:
         """Translate a free-text prompt into the most probable shot descriptions."""
@@ -36,7 +35,9 @@ def register(app: typer.Typer) -> None:
         table.add_column("final")
         for i, c in enumerate(cands, 1):
             d = c.shot.to_dict()
-            cell = lambda part: ", ".join(f"{k}={v}" for k, v in d.get(part, {}).items()) or "-"
+            def cell(part: str, d: dict = d) -> str:
+                return ", ".join(f"{k}={v}" for k, v in d.get(part, {}).items()) or "-"
+
             table.add_row(str(i), f"{c.probability:.3f}", cell("initial"), cell("movement"),
                           cell("final"))
         Console().print(table)
@@ -50,9 +51,9 @@ def register(app: typer.Typer) -> None:
                                  help="Folder for translator.safetensors + translator.json "
                                       "(default: the package's weights folder)."),
         seed: int = typer.Option(0, "--seed", help="Seed of the corpus, initialization and order."),
-        n_train: int = typer.Option(40000, "--n-train", help="Training prompts."),
+        n_train: int = typer.Option(36000, "--n-train", help="Training prompts."),
         n_test: int = typer.Option(1000, "--n-test", help="Held-out prompts (unseen template families)."),
-        epochs: int = typer.Option(12, "--epochs"),
+        epochs: int = typer.Option(10, "--epochs"),
         threads: int = typer.Option(1, "--threads", help="torch threads (fixed for reproducibility)."),
         quiet: bool = typer.Option(False, "--quiet", help="No per-epoch progress."),
     ) -> None:
@@ -76,7 +77,7 @@ def register(app: typer.Typer) -> None:
 
     @translator.command("evaluate")
     def evaluate(
-        weights: Optional[Path] = typer.Option(None, "--weights",
+        weights: Path | None = typer.Option(None, "--weights",
                                                help="Folder of translator weights (default: shipped)."),
         n: int = typer.Option(1000, "--n", help="Held-out prompts (unseen template families)."),
         seed: int = typer.Option(1, "--seed", help="Seed of the held-out corpus."),

@@ -18,4 +18,4 @@ def translate(prompt: str, top_k: int = 5, **kwargs):
     return _translate(prompt, top_k, **kwargs)
 
 
-__all__ = ["TextEncoder", "get_encoder", "phrase_embeddings", "cache_dir", "translate"]
+__all__ = ["TextEncoder", "cache_dir", "get_encoder", "phrase_embeddings", "translate"]

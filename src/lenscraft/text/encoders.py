@@ -20,9 +20,9 @@ from __future__ import annotations
 
 import os
 import threading
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
@@ -32,7 +32,7 @@ from lenscraft.errors import InputError, MissingDependencyError
 MAX_TOKENS = 128
 
 _CLIP_HUB_NAME = "openai/clip-vit-base-patch32"
-_CACHE: dict[str, "TextEncoder"] = {}
+_CACHE: dict[str, TextEncoder] = {}
 _LOCK = threading.Lock()
 
 

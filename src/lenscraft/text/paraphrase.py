@@ -213,6 +213,14 @@ FAMILIES: dict[str, tuple[str, ...]] = {
     "caption_like": ("[The shot opens on {S0}][, then the camera {MOVES}[ {SPEED}]][, ending on {S1}].",
                      "[The camera {MOVES}[ {SPEED}]][, starting on {S0}][ and finishing on {S1}].",
                      "[Start on {S0}][; {MOVE}[ {SPEED}]][; end on {S1}]."),
+    "postfix_markers": ("[{S0} to begin with][, {S1} at the finish][; {MOVE}[ {SPEED}]].",
+                        "[{MOVE}[ {SPEED}]][ - {S0} initially][, {S1} in the final frame].",
+                        "[{S1} as the final image][, {S0} as the opening one][; {MOVING}[ {SPEED}]]."),
+    "conclude": ("[{MOVE}[ {SPEED}]][, opening with {S0}][, and conclude on {S1}].",
+                 "[Set up {S0}][, {MOVE}[ {SPEED}]][, then wind up on {S1}].",
+                 "[Close out on {S1}][; the camera {MOVES}[ {SPEED}]][; it begins on {S0}]."),
+    "bring_camera": ("[Bring the camera from {B0} ][toward {B1}][, {MOVING}[ {SPEED}]].",
+                     "[Take us from {B0} ][to {B1}][ with the camera {MOVING}[ {SPEED}]]."),
     # --- test families (never seen in training)
     "end_after": ("[End on {S1}][ after starting on {S0}][, {MOVING}[ {SPEED}]].",
                   "[End up in {S1}][ after opening on {S0}][; {MOVE}[ {SPEED}] to get there]."),
@@ -260,7 +268,7 @@ def _tidy(text: str) -> str:
     text = re.sub(r"\s+([,;:.?!])", r"\1", text)
     text = re.sub(r"([,;:])(?=[,;:.?!])", "", text)
     text = re.sub(r"^[\s,;:.|\-]+", "", text)
-    text = re.sub(r"^(and|then) ", "", text, flags=re.I)
+    text = re.sub(r"^(and|then) ", "", text, flags=re.IGNORECASE)
     text = re.sub(r"\.\s*\.", ".", text)
     return text[:1].upper() + text[1:] if text else text
 

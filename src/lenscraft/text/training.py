@@ -17,7 +17,6 @@ import hashlib
 import os
 import time
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -25,16 +24,21 @@ from lenscraft.errors import InputError
 from lenscraft.text.encoders import TextEncoder, get_encoder
 from lenscraft.text.paraphrase import FIELD_KEYS, FIELD_VALUES, Corpus, generate_corpus
 from lenscraft.text.phrases import cache_dir
-from lenscraft.text.translator import (Translator, TranslatorConfig, _build_net,
-                                       classes_to_codes, top_k_joint)
+from lenscraft.text.translator import (
+    Translator,
+    TranslatorConfig,
+    _build_net,
+    classes_to_codes,
+    top_k_joint,
+)
 
 
 @dataclass(frozen=True)
 class TrainConfig:
     seed: int = 0
-    n_train: int = 40000
+    n_train: int = 36000
     n_test: int = 1000
-    epochs: int = 12
+    epochs: int = 10
     batch_size: int = 128
     lr: float = 2e-3
     weight_decay: float = 0.01
@@ -137,7 +141,7 @@ def train_translator(train: TrainConfig = TrainConfig(), model: TranslatorConfig
     batches_per_epoch = -(-len(corpus.texts) // train.batch_size)
     total = batches_per_epoch * train.epochs
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=train.lr, total_steps=total,
-                                                pct_start=0.1)
+                                                pct_start=max(0.1, 2.0 / total))  # >= 2 warm-up steps
     lossf = torch.nn.CrossEntropyLoss(label_smoothing=train.label_smoothing)
     losses = []
     t1 = time.perf_counter()
@@ -201,5 +205,10 @@ def evaluate_translator(translator: Translator, corpus: Corpus, *, max_k: int = 
             "field_accuracy_when_specified": specified}
 
 
-__all__ = ["TrainConfig", "train_translator", "evaluate_translator", "token_features",
-           "classes_to_codes"]
+__all__ = [
+    "TrainConfig",
+    "classes_to_codes",
+    "evaluate_translator",
+    "token_features",
+    "train_translator",
+]

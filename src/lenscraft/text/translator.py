@@ -147,10 +147,12 @@ def codes_to_shot(codes) -> Shot:
 
 # --- input checks ------------------------------------------------------------------------
 
-_COMMON_EN = frozenset("""a an the and or but then to from of in on at by with without for into
-onto over under as is are be it its this that these those we you i me my our your he she him
-her his they them their while until after before start end begin finish first last make keep
-let can could would should please want like shot camera very slowly quickly fast slow some""".split())
+_COMMON_EN = frozenset("""
+a an the and or but then to from of in on at by with without for into onto over under as
+is are be it its this that these those we you i me my our your he she him her his they
+them their while until after before start end begin finish first last make keep let can
+could would should please want like shot camera very slowly quickly fast slow some
+""".split())
 _WORD = re.compile(r"[^\W\d_]+", re.UNICODE)
 
 
@@ -181,7 +183,7 @@ class Translator:
 
     # --- io
     @classmethod
-    def load(cls, path: str | Path | None = None) -> "Translator":
+    def load(cls, path: str | Path | None = None) -> Translator:
         """Load from a folder holding translator.safetensors + translator.json (default:
         the weights shipped in the package)."""
         from safetensors.torch import load_file
