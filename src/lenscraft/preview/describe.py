@@ -22,6 +22,19 @@ def shot_caption(shot: dict[str, Any] | None) -> str | None:
         return None
 
 
+def resolved_shot(traj) -> dict[str, Any] | None:
+    """The shot as the compiler resolved it (every default filled in), from the
+    ``instruction`` a simulator trajectory carries; else the shot that was asked for."""
+    ins = traj.extra.get("instruction") if isinstance(traj.extra, dict) else None
+    if not isinstance(ins, dict) or "initial" not in ins:
+        return traj.shot
+    shot = {"initial": ins.get("initial"),
+            "movement": {"type": ins.get("movement_type"), "speed": ins.get("speed")},
+            "final": ins.get("final")}
+    return {k: {f: v for f, v in part.items() if v is not None}
+            for k, part in shot.items() if isinstance(part, dict)}
+
+
 def shot_line(shot: dict[str, Any] | None) -> str | None:
     """The SCD as one compact line: ``initial: closeUp, eye, front | dollyIn
     (smoothStartStop) | final: extremeCloseUp``; None without a shot."""

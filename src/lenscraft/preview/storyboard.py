@@ -22,7 +22,9 @@ import numpy as np
 from lenscraft.errors import InputError
 from lenscraft.geometry.lens import box_corners, project
 from lenscraft.preview import geometry as G
-from lenscraft.preview.describe import facts_line, format_length, shot_caption, shot_line
+from lenscraft.preview.describe import (
+    facts_line, format_length, resolved_shot, shot_caption, shot_line,
+)
 from lenscraft.trajectory import Trajectory, write_text_atomic
 
 # One palette for the storyboard and the HTML viewer (viewer/assets/viewer.js).
@@ -96,7 +98,7 @@ def _figure(traj: Trajectory, frames: np.ndarray, dpi: int):
 
 def _header(fig, traj: Trajectory) -> float:
     """Title (the caption) and two lines of facts; returns the figure fraction below them."""
-    title = shot_caption(traj.shot) or (
+    title = shot_caption(resolved_shot(traj)) or (
         "Camera path (no subject)" if traj.subject is None else "Camera trajectory"
     )
     title_lines = _wrap(title, 118).count("\n") + 1
@@ -104,7 +106,10 @@ def _header(fig, traj: Trajectory) -> float:
     fig.text(0.045, y, _wrap(title, 118), fontsize=14, weight="bold", color=COLORS["text"],
              va="top", linespacing=1.25)
     y -= 0.034 * title_lines + 0.012
-    lines = [s for s in (shot_line(traj.shot), facts_line(traj)) if s]
+    asked = shot_line(traj.shot)
+    if traj.shot is not None:
+        asked = f"asked: {asked}" if asked else "asked: nothing (every field at its default)"
+    lines = [s for s in (asked, facts_line(traj)) if s]
     fig.text(0.045, y, "\n".join(lines), fontsize=9.5, color=COLORS["muted"], va="top",
              family="DejaVu Sans Mono", linespacing=1.5)
     return y - 0.027 * len(lines) - 0.01
