@@ -9,23 +9,24 @@ fraction of the camera's distance to the subject (or of ``Thresholds.scene_dista
 without a subject).
 
 1. **Standing still** (the camera's excursion is below ``fixed_position``): the largest of
-   zoom (log focal length), pan, tilt and roll — rotations about the camera's own frame-0
-   Y and X axes (accumulated frame to frame, so well defined looking straight down) and
-   roll, the turn about its view axis as far as the horizon tilts with it (views within 1
-   degree of vertical have no horizon: the turn about the view axis), positive = left,
-   up, up-vector leaning left. With a subject, a turning camera's pan and tilt are read
+   zoom (log focal length), pan and tilt — turns about the camera's own frame-0 Y and X
+   axes (accumulated frame to frame, so well defined looking straight down) — and roll,
+   the turn about its view axis as far as the horizon tilts with it (views within 1 degree
+   of vertical have no horizon: the turn about the view axis); positive = left, up,
+   up-vector leaning left. With a subject, a turning camera's pan and tilt are read
    from how the subject point moves across its view (so a turn that merely follows a
    moving subject is not a pan and does not hide a zoom); for a static subject that is the
    turn itself. Nothing above ``static``: ``static`` (or a pan/tilt following the subject).
 2. **Travelling with a subject** — relative to the point P (the frame-0 measured ROI
    centre, carried with the subject), in the subject's own frame (so an orbit is a change
    of view, as DESIGN.md defines views), or in the world when the camera travels less than
-   a quarter as far there (a camera sliding past a moving subject); for a static subject the two
-   are one:
-   - *without turning* (in that frame; a turn below
-     ``turn_with`` of the angle travelled round P): a straight move. Along the sight line to
-     P within ``dolly_cone`` is a dolly; otherwise the largest of its travel towards P,
-     along its own frame-0 X (truck) and along world Y (pedestal);
+   a quarter as far there (a camera sliding past a moving subject); for a static subject
+   the two are one:
+   - *without turning* (in that frame; a turn below ``turn_with`` of the angle travelled
+     round P, or below ``turn_on_line`` of it on a path bowing less than
+     ``straight_path``): a straight move. Along the sight line to P within ``dolly_cone``
+     is a dolly; otherwise the largest of its travel towards P, along its own frame-0 X
+     (truck) and along world Y (pedestal);
    - *turning*: a move round P — the largest of log distance (dolly), orbit angle about
      the vertical through P (arc; counted only as far as the camera turns with it, so a
      path passing over P does not read as an orbit) and elevation seen from P (crane);
@@ -33,13 +34,12 @@ without a subject).
      ``dolly_zoom`` of the distance change, is a dolly-zoom (other focal changes of a
      travelling camera are lens adjustments: a zoom is made from a fixed point);
    - a moving subject that the camera travels with (relative pose nearly fixed while the
-     subject travels, with or without the subject's turns, no relative channel above
-     ``relative_move``) is ``follow`` when the camera is behind the subject's direction of
+     subject travels, with or without the subject's turns, neither that excursion nor a
+     relative channel above ``relative_move``) is ``follow`` when the camera is behind the subject's direction of
      travel and ``track`` otherwise.
 3. **Travelling without a subject**: the largest of its travel along its own view (dolly),
    frame-0 X (truck) and world Y (pedestal); dolly and zoom against each other make a
-   dolly-zoom. Arcs and cranes need a subject to be told from trucks and
-   pedestals.
+   dolly-zoom. Arcs and cranes need a subject to be told from trucks and pedestals.
 
 The speed class comes from the profile of the chosen channel's per-frame speed: its time
 centroid (late = ``slowToFast``, early = ``fastToSlow``) and, when centred, the share of
