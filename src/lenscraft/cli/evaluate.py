@@ -72,6 +72,8 @@ def register(app: typer.Typer) -> None:
         thirdparty: Optional[Path] = typer.Option(None, help="Folder with et/ and datadop/ real samples."),
         speed_json: Optional[Path] = typer.Option(
             None, help="Use a speed table measured earlier (benchmarks/bench_engines.py --json)."),
+        ccd_sample_steps: Optional[int] = typer.Option(
+            None, help="Sample the CCD-style model with this many strided DDPM steps (default: all 1000)."),
     ) -> None:
         """Run every available engine on the test split and write report.md."""
         from lenscraft.evaluate.report import build_report
@@ -81,6 +83,7 @@ def register(app: typer.Typer) -> None:
             engines=[e.strip() for e in engines.split(",") if e.strip()], seed=seed, progress=True,
             judge_path=judge_weights, model_weights=model_weights, ablation_dir=ablation, speed=speed,
             ccd_steps=ccd_steps, thirdparty=thirdparty, speed_json=speed_json,
+            ccd_sample_steps=ccd_sample_steps,
         )
         typer.echo(str(path))
 

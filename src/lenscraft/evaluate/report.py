@@ -115,7 +115,7 @@ def run_model(pairs: ShotPairs, seed: int, mode: str = "prompt", weights=None) -
 
 
 def run_baseline(kind: str, pairs: ShotPairs, seed: int, texts: Optional[Sequence[str]] = None,
-                 batch: int = 128) -> ShotArrays:
+                 batch: int = 128, steps: Optional[int] = None) -> ShotArrays:
     from lenscraft.evaluate.baselines import load_baseline
 
     try:
@@ -123,18 +123,20 @@ def run_baseline(kind: str, pairs: ShotPairs, seed: int, texts: Optional[Sequenc
     except InputError as err:
         raise EngineMissing(str(err)) from None
     texts = list(pairs.captions if texts is None else texts)
-    outs = [model.generate(pairs.shots[i:i + batch], texts[i:i + batch], seed=seed + i)
+    kw = {} if steps is None else {"steps": int(steps)}
+    outs = [model.generate(pairs.shots[i:i + batch], texts[i:i + batch], seed=seed + i, **kw)
             for i in range(0, len(pairs), batch)]
     return _with_camera(pairs, *(np.concatenate([o[k] for o in outs]) for k in range(3)))
 
 
-def run_engine(name: str, pairs: ShotPairs, seed: int, mode: str = "prompt", model_weights=None) -> ShotArrays:
+def run_engine(name: str, pairs: ShotPairs, seed: int, mode: str = "prompt", model_weights=None,
+               ccd_sample_steps: Optional[int] = None) -> ShotArrays:
     if name == "simulator":
         return run_simulator(pairs, seed)
     if name == "model":
         return run_model(pairs, seed, mode, model_weights)
     if name in ("et", "ccd"):
-        return run_baseline(name, pairs, seed)
+        return run_baseline(name, pairs, seed, steps=ccd_sample_steps if name == "ccd" else None)
     raise InputError(f"--engines: unknown engine {name!r}; allowed: {', '.join(ENGINES)}")
 
 
@@ -342,7 +344,8 @@ def _closest_point_of_rays(position: np.ndarray, rotation: np.ndarray) -> np.nda
     return x
 
 
-def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=None):
+def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=None,
+             ccd_sample_steps: Optional[int] = None):
     """Each engine on each real shot: (panels for plot_plans, notes)."""
     panels, notes = [], []
     for name, cap, shots in real_shots(thirdparty):
@@ -362,7 +365,8 @@ def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=
                                           if shot.get(*k.split(".")) else -1]) for k in FIELD_KEYS}
                     cols.append(("model", run_model(ShotPairs(shots, [cap], [cap], codes), seed, "prompt", model_weights)))
                 else:
-                    cols.append((eng, run_baseline(eng, pairs, seed)))
+                    cols.append((eng, run_baseline(eng, pairs, seed,
+                                                   steps=ccd_sample_steps if eng == "ccd" else None)))
             except (EngineMissing, ImportError, LensCraftError) as err:
                 notes.append(f"{name}: {eng} missing ({str(err).splitlines()[0][:120]})")
         panels.append((f"{name}: {cap}", cols))
@@ -375,7 +379,7 @@ def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=
 def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] = ENGINES, seed: int = 0,
                  progress: bool = False, judge_path=None, model_weights=None, ablation_dir=None,
                  speed: bool = True, speed_batch: int = 128, ccd_steps: Optional[int] = None,
-                 thirdparty=None, k: int = 3, speed_json=None) -> Path:
+                 thirdparty=None, k: int = 3, speed_json=None, ccd_sample_steps: Optional[int] = None) -> Path:
     """Write ``out_dir/report.md`` (+ report.json, plans.png, tsne.png, real.png); returns
     the report path."""
     from tqdm import tqdm
@@ -418,7 +422,7 @@ def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] =
                 continue
             t0 = time.perf_counter()
             try:
-                fake = run_engine(eng, pairs, seed, "prompt", model_weights)
+                fake = run_engine(eng, pairs, seed, "prompt", model_weights, ccd_sample_steps)
             except EngineMissing as err:
                 missing[eng] = str(err).splitlines()[0]
                 continue
@@ -481,7 +485,7 @@ def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] =
                 figures["tsne_missing"] = f"scikit-learn not importable ({err})"
     real_notes = []
     if thirdparty is not None and Path(thirdparty).exists():
-        panels, real_notes = run_real(engines, Path(thirdparty), seed, model_weights)
+        panels, real_notes = run_real(engines, Path(thirdparty), seed, model_weights, ccd_sample_steps)
         if panels:
             figures["real"] = plot_plans(out / "real.png", panels).name
     bar.update(1)
@@ -500,6 +504,8 @@ def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] =
     bar.update(1)
     bar.close()
 
+    if ccd_sample_steps is not None:
+        real_notes = [f"ccd sampled with {ccd_sample_steps} strided DDPM steps of its 1000 (CPU budget)"] + real_notes
     md = _markdown(rows, missing, multimodal, ablation, ablation_note, speed_rows, figures, real_notes,
                    judge, data_dir, samples, seed, time.perf_counter() - t_start, speed_machine)
     path = write_text_atomic(out / "report.md", md)
@@ -554,7 +560,7 @@ def _markdown(rows, missing, multimodal, ablation, ablation_note, speed_rows, fi
     for key, name in figures.items():
         md += [f"![{key}]({name})" if not key.endswith("_missing") else f"{key}: {name}", ""]
     if real_notes:
-        md += ["Real data notes:", ""] + [f"- {n}" for n in real_notes] + [""]
+        md += ["Notes:", ""] + [f"- {n}" for n in real_notes] + [""]
     if missing:
         md += ["## Missing engines", ""] + [f"- **{k}**: {v}" for k, v in missing.items()] + [""]
     return "\n".join(md)
