@@ -47,9 +47,14 @@ def test_encode_tokens_masks_and_order(enc):
 
 def test_bf16_close_to_fp32(enc):
     bf = get_encoder("minilm", bf16=True)
+    bw = get_encoder("minilm", precision="bf16")
+    assert bf.precision == "autocast" and bw.precision == "bf16"
     texts = ["the camera cranes up over the castle", "hold still on her face, eye level"]
-    cos = (enc.encode(texts) * bf.encode(texts)).sum(1)
-    assert np.all(cos > 0.999)
+    for other in (bf, bw):
+        cos = (enc.encode(texts) * other.encode(texts)).sum(1)
+        assert np.all(cos > 0.999)
+    with pytest.raises(InputError, match="precision"):
+        get_encoder("minilm", precision="fp8")
 
 
 def test_bad_inputs(enc):

@@ -82,21 +82,21 @@ def register(app: typer.Typer) -> None:
         n: int = typer.Option(1000, "--n", help="Held-out prompts (unseen template families)."),
         seed: int = typer.Option(1, "--seed", help="Seed of the held-out corpus."),
         split: str = typer.Option("test", "--split", help="'test' (unseen families) or 'train'."),
-        fp32: bool = typer.Option(False, "--fp32", help="Encode with fp32 instead of the weights' bf16."),
+        precision: str = typer.Option(None, "--precision",
+                                      help="Encoder precision: fp32, autocast or bf16 "
+                                           "(default: the weights' runtime precision)."),
     ) -> None:
         """Recall@1..10 of the complete shot description and per-field accuracy."""
-        import dataclasses
-
         from lenscraft.text.paraphrase import generate_corpus
         from lenscraft.text.training import evaluate_translator
         from lenscraft.text.translator import Translator, load_translator
 
         model = load_translator(weights)
-        if fp32:
-            model = Translator(dataclasses.replace(model.cfg, bf16=False), model.net, model.meta)
+        if precision:
+            model = Translator(model.cfg, model.net, model.meta, precision=precision)
         metrics = evaluate_translator(model, generate_corpus(n, seed, split), cache=False)
         typer.echo(json.dumps({"split": split, "seed": seed,
-                               "encoder_precision": "fp32" if not model.cfg.bf16 else "bf16",
+                               "encoder_precision": model.encoder.precision,
                                **metrics}, indent=2))
 
     app.add_typer(translator, name="translator")

@@ -62,7 +62,9 @@ class TextEncoder:
 
     ``pooling`` is ``"mean"`` (MiniLM: mean of the token states, as sentence-transformers
     does) or ``"projection"`` (CLIP: the end-of-text state through the text projection).
-    ``bf16`` runs the transformer under CPU bf16 autocast (see docs/text.md for when).
+    ``precision``: ``"fp32"``; ``"autocast"`` runs the fp32 weights under CPU bf16
+    autocast (fast for batches); ``"bf16"`` holds the weights in bf16 (fastest for single
+    prompts). docs/text.md has the measurements.
     """
 
     id: str
@@ -71,8 +73,12 @@ class TextEncoder:
     tokenizer: object
     pooling: str
     token_dim: int
-    bf16: bool = False
+    precision: str = "fp32"
     batch_size: int = 64
+
+    @property
+    def bf16(self) -> bool:
+        return self.precision != "fp32"
 
     def _forward(self, texts: list[str]):
         import torch
@@ -80,7 +86,7 @@ class TextEncoder:
         batch = self.tokenizer(texts, padding=True, truncation=True, max_length=MAX_TOKENS,
                                return_tensors="pt")
         with torch.inference_mode(), torch.autocast("cpu", dtype=torch.bfloat16,
-                                                    enabled=self.bf16):
+                                                    enabled=self.precision == "autocast"):
             out = self.model(**batch)
         return batch, out
 
@@ -145,15 +151,15 @@ def minilm_path() -> Path:
     return path
 
 
-def _load_minilm(bf16: bool) -> TextEncoder:
+def _load_minilm(precision: str) -> TextEncoder:
     _offline()
     from transformers import AutoModel, AutoTokenizer
 
     path = minilm_path()
     tok = AutoTokenizer.from_pretrained(str(path), local_files_only=True)
     model = AutoModel.from_pretrained(str(path), local_files_only=True).eval()
-    return TextEncoder(id="minilm-l6-v2", dim=384, model=model, tokenizer=tok,
-                       pooling="mean", token_dim=384, bf16=bf16)
+    return TextEncoder(id="minilm-l6-v2", dim=384, model=_cast(model, precision), tokenizer=tok,
+                       pooling="mean", token_dim=384, precision=precision)
 
 
 def _clip_location(path: str | None) -> str:
@@ -181,7 +187,7 @@ def _clip_location(path: str | None) -> str:
     return _CLIP_HUB_NAME
 
 
-def _load_clip(path: str | None, bf16: bool) -> TextEncoder:
+def _load_clip(path: str | None, precision: str) -> TextEncoder:
     _offline()
     try:
         from transformers import CLIPTextModelWithProjection, CLIPTokenizer
@@ -194,14 +200,22 @@ def _load_clip(path: str | None, bf16: bool) -> TextEncoder:
         model = CLIPTextModelWithProjection.from_pretrained(where, local_files_only=True).eval()
     except OSError as err:
         raise MissingDependencyError(f"cannot load CLIP from {where}: {err}") from None
-    return TextEncoder(id="clip-vit-b32", dim=int(model.config.projection_dim), model=model,
-                       tokenizer=tok, pooling="projection",
-                       token_dim=int(model.config.hidden_size), bf16=bf16)
+    return TextEncoder(id="clip-vit-b32", dim=int(model.config.projection_dim),
+                       model=_cast(model, precision), tokenizer=tok, pooling="projection",
+                       token_dim=int(model.config.hidden_size), precision=precision)
 
 
-def get_encoder(name: str = "minilm", *, bf16: bool = False) -> TextEncoder:
+def _cast(model, precision: str):
+    import torch
+
+    return model.to(torch.bfloat16) if precision == "bf16" else model
+
+
+def get_encoder(name: str = "minilm", *, bf16: bool = False,
+                precision: str | None = None) -> TextEncoder:
     """The text encoder called ``name``: ``"minilm"`` (default, ships with the install),
     ``"clip"`` or ``"clip:/local/path"``. Loaded once per process and reused.
+    ``precision``: ``"fp32"`` (default), ``"autocast"`` (= ``bf16=True``) or ``"bf16"``.
 
     Raises ``InputError`` for an unknown name and ``MissingDependencyError`` (with how to
     provide the weights) when CLIP is asked for but not available offline.
@@ -213,8 +227,12 @@ def get_encoder(name: str = "minilm", *, bf16: bool = False) -> TextEncoder:
     if kind not in ("minilm", "clip"):
         raise InputError(f"encoder: unknown encoder {name!r}; allowed: 'minilm', 'clip', "
                          "'clip:/path/to/weights'")
-    key = f"{kind}:{path}:{bf16}"
+    precision = precision or ("autocast" if bf16 else "fp32")
+    if precision not in ("fp32", "autocast", "bf16"):
+        raise InputError(f"precision: expected 'fp32', 'autocast' or 'bf16', got {precision!r}")
+    key = f"{kind}:{path}:{precision}"
     with _LOCK:
         if key not in _CACHE:
-            _CACHE[key] = _load_minilm(bf16) if kind == "minilm" else _load_clip(path or None, bf16)
+            _CACHE[key] = (_load_minilm(precision) if kind == "minilm"
+                           else _load_clip(path or None, precision))
         return _CACHE[key]

@@ -62,7 +62,8 @@ def token_features(texts: list[str], encoder: TextEncoder, *, cache: bool = True
     """Ragged token features of ``texts``: ``tokens`` (total_tokens, D) float16 and
     ``offsets`` (N + 1,) int64 (text i is tokens[offsets[i]:offsets[i+1]]). Cached under
     ``cache_dir()`` by encoder id, bf16 flag and texts hash (memory-mapped on reuse)."""
-    name = f"tokens-{encoder.id}-{'bf16' if encoder.bf16 else 'fp32'}-{_texts_hash(texts)}"
+    prec = {"autocast": "bf16", "fp32": "fp32"}.get(encoder.precision, encoder.precision + "w")
+    name = f"tokens-{encoder.id}-{prec}-{_texts_hash(texts)}"
     folder = cache_dir() / "translator" / name
     if cache and (folder / "offsets.npy").exists():
         return np.load(folder / "tokens.npy", mmap_mode="r"), np.load(folder / "offsets.npy")

@@ -47,7 +47,8 @@ class TranslatorConfig:
 
     encoder: str = "minilm"            # get_encoder name
     encoder_id: str = "minilm-l6-v2"   # TextEncoder.id the features came from
-    bf16: bool = True                  # encoder under bf16 autocast (docs/text.md)
+    bf16: bool = True                  # training features: encoder under bf16 autocast
+    runtime_precision: str = "bf16"    # encoder precision in translate() (docs/text.md)
     in_dim: int = 384
     d_model: int = 128
     n_heads: int = 4
@@ -170,11 +171,12 @@ class Translator:
     """Loaded translator: encoder + TranslatorNet. ``Translator.load()`` reads the shipped
     weights; ``__call__(prompt, top_k)`` returns candidates."""
 
-    def __init__(self, cfg: TranslatorConfig, net, meta: dict | None = None) -> None:
+    def __init__(self, cfg: TranslatorConfig, net, meta: dict | None = None, *,
+                 precision: str | None = None) -> None:
         self.cfg = cfg
         self.net = net.eval()
         self.meta = meta or {}
-        self.encoder = get_encoder(cfg.encoder, bf16=cfg.bf16)
+        self.encoder = get_encoder(cfg.encoder, precision=precision or cfg.runtime_precision)
         if self.encoder.id != cfg.encoder_id:
             raise LensCraftError(f"translator weights expect encoder {cfg.encoder_id!r}, "
                                  f"but {cfg.encoder!r} loaded {self.encoder.id!r}")
