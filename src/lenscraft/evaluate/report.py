@@ -111,7 +111,16 @@ def run_model(pairs: ShotPairs, seed: int, mode: str = "prompt", weights=None) -
     subject = {"center": s.subject_center, "yaw": s.subject_yaw, "size": s.subject_size,
                "abox_offset": s.abox_offset, "abox_size": s.abox_size}
     out = sample(model, asked, subject, camera, visible)
-    return _with_camera(pairs, out["position"], out["rotation"], out["focal_length_mm"])
+    pos, rot, foc = out["position"], out["rotation"], out["focal_length_mm"]
+    if "keyframes" in mode:  # as the engine does: bend each track through its keyframes
+        from lenscraft.model.keyframes import parse_keyframes, project
+
+        for b in range(n):
+            kfs = parse_keyframes([{"frame": int(f), "position": s.position[b, f].tolist(),
+                                    "rotation": s.rotation[b, f].tolist()} for f in np.flatnonzero(visible[b])],
+                                  s.n_frames)
+            pos[b], rot[b], foc[b] = project(pos[b], rot[b], foc[b], kfs)
+    return _with_camera(pairs, pos, rot, foc)
 
 
 def run_baseline(kind: str, pairs: ShotPairs, seed: int, texts: Optional[Sequence[str]] = None,
@@ -176,8 +185,9 @@ def _fmt(x, digits=3):
 
 
 def _main_table(rows: list[Scored], missing: dict[str, str], subset: str) -> str:
-    head = ("| engine | n | FD ↓ | P ↑ | R ↑ | D ↑ | C ↑ | alignment ↑ | adherence ↑ | jerk / ref | speed / ref |\n"
-            "|---|---|---|---|---|---|---|---|---|---|---|")
+    head = ("| engine | n | FD ↓ | P ↑ | R ↑ | D ↑ | C ↑ | alignment ↑ | adherence ↑ | jerk / ref | speed / ref |"
+            " keyframe error (sizes, deg) |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|")
     lines = [head]
     for r in rows:
         if r.subset != subset:
@@ -187,10 +197,15 @@ def _main_table(rows: list[Scored], missing: dict[str, str], subset: str) -> str
         lines.append(f"| {r.engine} | {r.n} | {_fmt(m.get('fd'), 2)} | {_fmt(m.get('precision'))} | "
                      f"{_fmt(m.get('recall'))} | {_fmt(m.get('density'))} | {_fmt(m.get('coverage'))} | "
                      f"{_fmt(m.get('alignment'), 2)} | {_fmt(a.get('mean'))} | {_fmt(ratio.get('jerk'), 2)} | "
-                     f"{_fmt(ratio.get('speed'), 2)} |")
+                     f"{_fmt(ratio.get('speed'), 2)} | {_kf(a)} |")
     for name, why in missing.items():
-        lines.append(f"| {name} | missing: {why} | | | | | | | | | |")
+        lines.append(f"| {name} | missing: {why} | | | | | | | | | | |")
     return "\n".join(lines)
+
+
+def _kf(adh: dict) -> str:
+    kf = adh.get("keyframes")
+    return "" if not kf else f"{_fmt(kf['position'], 3)}, {_fmt(kf['rotation_deg'], 1)}"
 
 
 def _field_table(rows: list[Scored], subset: str) -> str:
@@ -437,6 +452,14 @@ def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] =
             for mode in tqdm(MODES, desc=f"multimodal ({sub})", disable=not progress, leave=False):
                 fake = run_model(pairs, seed, mode, model_weights)
                 m, adh, emb = score(judge, real_emb[sub], text_emb[sub], fake, pairs, k)
+                if "keyframes" in mode:  # error at the keyframes the model was given
+                    from lenscraft.evaluate.adherence import keyframe_error
+
+                    vis = keyframe_plan(len(pairs), pairs.shots.n_frames, seed)
+                    kfs = [[{"frame": int(f), "position": pairs.shots.position[b, f],
+                             "rotation": pairs.shots.rotation[b, f]} for f in np.flatnonzero(vis[b])]
+                           for b in range(len(pairs))]
+                    adh["keyframes"] = keyframe_error(fake, kfs)
                 multimodal.append(Scored(mode, sub, len(pairs), m, adh, 0.0, emb, fake))
     bar.update(1)
 
