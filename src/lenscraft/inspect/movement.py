@@ -56,6 +56,7 @@ from scipy.spatial.transform import Rotation
 
 from lenscraft.geometry.rotations import camera_axes, quat_to_matrix, yaw_pitch_roll
 from lenscraft.inspect.frames import SubjectArrays
+from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 
 MT = {name: i for i, name in enumerate(V.MOVEMENT_TYPES)}
@@ -412,7 +413,7 @@ def _relative_travel(position, world_from_cam, axes0, anchor, rot, ride, th: Thr
     offset_h = rel_world[..., [0, 2]]
     cos_behind = np.sum(velocity * offset_h, -1) / np.maximum(
         np.linalg.norm(velocity, axis=-1) * np.linalg.norm(offset_h, axis=-1), 1e-12)
-    behind = cos_behind.mean(-1) < -np.cos(np.radians(67.5))
+    behind = cos_behind.mean(-1) < np.cos(np.radians(M.BEHIND_MIN_DEG))
     mtype = np.where(moves_with, _pick(behind, "follow", "track"), mtype)
     channel = np.where(moves_with, _CH["path"], channel)
 

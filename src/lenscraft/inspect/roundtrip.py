@@ -133,6 +133,44 @@ def run(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float = 30.0) -
     return RoundTrip(asked, moving, subjects, camera, reading, blind, dict(rejected), instruction)
 
 
+def run_uniform(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float = 30.0) -> RoundTrip:
+    """Like :func:`run`, but the shots are drawn by the dataset's sampler
+    (``lenscraft.dataset.sampling.sample_shots``): movement types uniform over all 23,
+    50/50 static / moving subjects, follow and track always with a moving subject. This is
+    the sample the dataset's round trip is held to; it has far fewer ``static`` shots."""
+    from lenscraft.dataset.sampling import sample_shots
+    from lenscraft.simulate import simulate
+    from lenscraft.subject import sample_subjects
+
+    rng = np.random.default_rng(seed)
+    draw = sample_shots(shots, rng)
+    asked = {k: np.asarray(v) for k, v in draw.compiled.resolved_codes.items()}
+    instruction = draw.compiled.instruction
+    subjects = sample_subjects(draw.class_index, draw.motion_index, frames, fps, rng)
+    camera = simulate(instruction, subjects, frames, fps, rng)
+    prefer = np.full((shots, frames), -1)
+    prefer[:, 0] = asked["initial.shot_size"]
+    prefer[:, -1] = asked["final.shot_size"]
+    args = (camera.position, camera.rotation, camera.focal_length_mm, camera.sensor_mm, fps, subjects)
+    reading = inspect_batch(*args, prefer_shot_size=prefer)
+    blind = inspect_batch(*args)
+    return RoundTrip(asked, np.asarray(draw.moving), subjects, camera, reading, blind,
+                     dict(draw.rejections), instruction)
+
+
+def per_movement(rt: RoundTrip) -> str:
+    """Markdown table: movement type read back per asked type, static / moving subject."""
+    got, want = rt.measured("movement.type"), rt.asked["movement.type"]
+    lines = ["| movement | static subject | moving subject |", "|---|---|---|"]
+    for i, name in enumerate(V.MOVEMENT_TYPES):
+        cells = []
+        for sel in (~rt.moving, rt.moving):
+            m = (want == i) & sel
+            cells.append(f"{100 * np.mean(got[m] == i):.0f}% ({int(m.sum())})" if m.any() else "—")
+        lines.append(f"| {name} | {cells[0]} | {cells[1]} |")
+    return "\n".join(lines)
+
+
 def _concat_instructions(parts):
     if len(parts) == 1:
         return parts[0]
@@ -313,9 +351,13 @@ def main(argv=None) -> int:
     parser.add_argument("--frames", type=int, default=30)
     parser.add_argument("--examples", type=int, default=3, help="examples listed per miss group")
     parser.add_argument("--markdown", action="store_true")
+    parser.add_argument("--uniform", action="store_true",
+                        help="draw shots with the dataset's sampler (movement types uniform)")
     args = parser.parse_args(argv)
-    rt = run(args.shots, args.seed, args.frames)
+    rt = (run_uniform if args.uniform else run)(args.shots, args.seed, args.frames)
     sys.stdout.write(report(rt, args.markdown, args.examples) + "\n")
+    if args.uniform:
+        sys.stdout.write("\n" + per_movement(rt) + "\n")
     return 0
 
 

@@ -35,7 +35,7 @@ REJECT_REASONS: tuple[str, ...] = (
     "camera_angle_contradiction",
     "subject_view_contradiction",
     "subject_framing_contradiction",
-    "initial_view_contradiction",  # follow from the front, track from the front or back
+    "initial_view_contradiction",  # follow from the front or side, track from the front or (3/4) back
     "ambiguous_movement",  # no movement given and the final setup changes several fields
 )
 _R = {name: i for i, name in enumerate(REJECT_REASONS)}
@@ -55,8 +55,8 @@ _CELL = {cell: i for i, cell in enumerate(M.FRAMING_CELL.values())}
 #: view -> position on the 45-degree ring of azimuths (0 = front, +1 = +45 deg, ...)
 _RING = np.array([int(round(M.VIEW_AZIMUTH[v] / (np.pi / 4))) % 8 for v in V.SUBJECT_VIEWS])
 _RING_TO_VIEW = np.argsort(_RING)
-_BACKISH = np.array([v in ("back", "threeQuarterBackLeft", "threeQuarterBackRight") for v in V.SUBJECT_VIEWS])
-_FRONTBACK = np.array([v in ("front", "back") for v in V.SUBJECT_VIEWS])
+_BACKISH = np.array([v in M.FOLLOW_VIEWS for v in V.SUBJECT_VIEWS])
+_FRONTBACK = np.array([v not in M.TRACK_VIEWS for v in V.SUBJECT_VIEWS])  # track cannot start here
 
 
 @dataclass(frozen=True)
@@ -176,7 +176,9 @@ def _progress(field_step, a, b, sign):
         return np.where(k <= 4, k, -1), np.ones(len(a), bool)
     main, other = (_COL, _ROW) if field_step == "col" else (_ROW, _COL)
     steps = (main[b] - main[a]) * sign
-    keep_other = (other[b] == other[a]) | (np.abs(main[b]) == 2)
+    # an outer end drops the other axis, unless the start is outer on it (outerLeft ->
+    # outerBottom is a pan and a tilt, not one step of either)
+    keep_other = (other[b] == other[a]) | ((np.abs(main[b]) == 2) & (np.abs(other[a]) < 2))
     return steps, keep_other
 
 
@@ -389,7 +391,8 @@ def _explain(reason: str, shot: Shot, resolved: dict[str, np.ndarray]) -> str:
         return (f"{what} needs a moving subject, but subject.motion is static; give a subject motion "
                 f"(one of {', '.join(V.SUBJECT_MOTIONS[1:])}) or another movement")
     if reason == "initial_view_contradiction":
-        need = "a back or three-quarter back view" if mt == "follow" else "a side or three-quarter view"
+        need = ("a back or three-quarter back view" if mt == "follow"
+                else "a side or three-quarter front view (from behind it is a follow)")
         return f"{what} contradicts initial.subject_view {ini('subject_view')!r}: {mt} films the subject from {need}"
     if reason == "ambiguous_movement":
         return ("final changes more than one of shot_size, subject_view and camera_angle and movement.type "

@@ -35,6 +35,8 @@ from lenscraft.simulate.framing import (
     BOX_MARGIN,
     ELEVATION_RAD,
     FOCAL_RANGE_MM,
+    FR_COL,
+    FR_ROW,
     SENSOR,
     SHOT_FACTOR,
     SHOT_OCCUPANCY,
@@ -200,6 +202,16 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     p1 = p0.copy()
     f1 = f0.copy()
     ndc1 = target_ndc(ffr, s0["half"])
+    # a pan / truck to an outer column keeps the subject's row (and a tilt / pedestal to an
+    # outer row its column): the outer cell has no row (column), so any height beyond the
+    # edge is that cell, and re-centring the other axis would add a tilt (pan) that can be
+    # larger than the asked move itself
+    sideways = _group(mt, ("panLeft", "panRight", "truckLeft", "truckRight"))
+    upways = _group(mt, ("tiltUp", "tiltDown", "pedestalUp", "pedestalDown"))
+    keep_row = sideways & (np.abs(FR_COL[ffr]) == 2) & (np.abs(ndc0[:, 1]) <= 1.0)
+    keep_col = upways & (np.abs(FR_ROW[ffr]) == 2) & (np.abs(ndc0[:, 0]) <= 1.0)
+    ndc1[:, 1] = np.where(keep_row, ndc0[:, 1], ndc1[:, 1])
+    ndc1[:, 0] = np.where(keep_col, ndc0[:, 0], ndc1[:, 0])
     roll1 = np.radians(ins.dutch_angle_deg) * _group(mt, ("dutchLeft", "dutchRight"))
     if np.any(solve_end):
         e = np.flatnonzero(solve_end)  # only these rows need a solved end (others: the start)
