@@ -96,9 +96,6 @@ def view_from_azimuth(azimuth) -> np.ndarray:
     return np.argmin(np.abs(diff), axis=-1)
 
 
-# --- framing ---------------------------------------------------------------------------
-#: framing -> (column, row) with column -1 left / 0 centre / +1 right, row +1 top / -1 bottom;
-#: outer* use +-2: the ROI centre beyond that edge of the frame.
 #: follow keeps behind a moving subject, track alongside it (DESIGN.md §1): the views each
 #: may start from (the camera's place in the subject's frame), and the boundary between
 #: them, as the angle between the subject's direction of travel and the direction from
@@ -108,6 +105,9 @@ TRACK_VIEWS = ("left", "right", "threeQuarterFrontLeft", "threeQuarterFrontRight
 BEHIND_MIN_DEG = 112.5
 
 
+# --- framing ---------------------------------------------------------------------------
+#: framing -> (column, row) with column -1 left / 0 centre / +1 right, row +1 top / -1 bottom;
+#: outer* use +-2: the ROI centre beyond that edge of the frame.
 FRAMING_CELL: dict[str, tuple[int, int]] = {
     "left": (-1, 0), "right": (1, 0), "top": (0, 1), "bottom": (0, -1), "center": (0, 0),
     "topLeft": (-1, 1), "topRight": (1, 1), "bottomLeft": (-1, -1), "bottomRight": (1, -1),
