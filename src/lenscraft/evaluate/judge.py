@@ -522,6 +522,19 @@ def judge_retrieval(judge: Judge, data: JudgeData, pool: int = 32, n_pools: int 
     return out
 
 
+def _check_judge_seed(data_dir) -> None:
+    """Warn when a judge is about to train on a dataset made with the generators' default
+    seed (0): the judge must not share the generators' training data."""
+    import warnings
+
+    from lenscraft.dataset import open_dataset
+
+    seed = open_dataset(Path(data_dir)).manifest.get("settings", {}).get("seed")
+    if seed == 0:
+        warnings.warn(f"--data {data_dir}: made with seed 0, the generators' default; train the judge on a "
+                      f"dataset of its own (e.g. `lenscraft dataset generate --seed {JUDGE_SEED}`)")
+
+
 def train_judge(out: str | Path | None = DEFAULT_WEIGHTS, data_dir: str | Path | None = None,
                 samples: int = 20000, steps: int = 1500, seed: int = JUDGE_SEED, heldout: float = 0.1,
                 cfg: JudgeConfig = JudgeConfig(), batch: int = 128, lr: float = 1e-3,
@@ -534,6 +547,7 @@ def train_judge(out: str | Path | None = DEFAULT_WEIGHTS, data_dir: str | Path |
 
     t0 = time.perf_counter()
     if data_dir is not None:
+        _check_judge_seed(data_dir)
         data = dataset_judge_data(data_dir, "train", limit=samples)
     else:
         bar = tqdm(total=samples, desc="simulate judge data", disable=not progress)
