@@ -2,12 +2,17 @@
 
 import numpy as np
 import pytest
+from test_evaluate_judge import _scenes
 
-from lenscraft.evaluate.adherence import adherence, field_adherence, keyframe_error, motion_statistics
+from lenscraft.evaluate.adherence import (
+    adherence,
+    field_adherence,
+    keyframe_error,
+    motion_statistics,
+)
 from lenscraft.evaluate.features import ShotArrays
 from lenscraft.geometry.rotations import look_at_quat
 from lenscraft.language import vocabulary as V
-from test_evaluate_judge import _scenes
 
 pytest.importorskip("lenscraft.inspect")
 

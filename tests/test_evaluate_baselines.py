@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_evaluate_judge import _scenes
 
 from lenscraft.errors import InputError
 from lenscraft.evaluate.features import ShotArrays
 from lenscraft.geometry.lens import project
-from lenscraft.geometry.rotations import look_at_quat, rotate_about_axis
-from test_evaluate_judge import _scenes
+from lenscraft.geometry.rotations import rotate_about_axis
 
 torch = pytest.importorskip("torch")
 
@@ -84,7 +84,12 @@ def test_ddpm_schedule_and_a_perfect_denoiser():
 
 @pytest.mark.parametrize("kind", ["et", "ccd"])
 def test_tiny_training_generate_and_weights_round_trip(kind, tmp_path, monkeypatch):
-    from lenscraft.evaluate.baselines import generate_ccd, generate_et, load_baseline, train_baseline
+    from lenscraft.evaluate.baselines import (
+        generate_ccd,
+        generate_et,
+        load_baseline,
+        train_baseline,
+    )
     from lenscraft.trajectory import SubjectTrack
 
     torch.set_num_threads(1)

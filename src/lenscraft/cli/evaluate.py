@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -37,10 +36,10 @@ def register(app: typer.Typer) -> None:
 
     @judge.command("train")
     def judge_train(
-        data: Optional[Path] = typer.Option(
+        data: Path | None = typer.Option(
             None, "--data", help="A dataset directory (lenscraft dataset generate); default: simulate."
         ),
-        out: Optional[Path] = typer.Option(
+        out: Path | None = typer.Option(
             None, "--out", help="Weights file to write (default: the shipped judge weights)."
         ),
         samples: int = typer.Option(20000, help="Training samples when simulating."),
@@ -64,15 +63,15 @@ def register(app: typer.Typer) -> None:
         samples: int = typer.Option(512, help="Test shots per subset (static, dynamic)."),
         engines: str = typer.Option("simulator,model,et,ccd", help="Comma-separated engines to run."),
         seed: int = typer.Option(0, help="Sampling seed of the generators."),
-        judge_weights: Optional[Path] = typer.Option(None, "--judge", help="Judge weights (default: shipped)."),
-        model_weights: Optional[Path] = typer.Option(None, "--model-weights", help="LensCraft checkpoint."),
-        ablation: Optional[Path] = typer.Option(None, "--ablation", help="Folder of ablation checkpoints."),
+        judge_weights: Path | None = typer.Option(None, "--judge", help="Judge weights (default: shipped)."),
+        model_weights: Path | None = typer.Option(None, "--model-weights", help="LensCraft checkpoint."),
+        ablation: Path | None = typer.Option(None, "--ablation", help="Folder of ablation checkpoints."),
         speed: bool = typer.Option(True, "--speed/--no-speed", help="Measure the speed table."),
-        ccd_steps: Optional[int] = typer.Option(None, help="Time this many CCD steps and scale to 1000."),
-        thirdparty: Optional[Path] = typer.Option(None, help="Folder with et/ and datadop/ real samples."),
-        speed_json: Optional[Path] = typer.Option(
+        ccd_steps: int | None = typer.Option(None, help="Time this many CCD steps and scale to 1000."),
+        thirdparty: Path | None = typer.Option(None, help="Folder with et/ and datadop/ real samples."),
+        speed_json: Path | None = typer.Option(
             None, help="Use a speed table measured earlier (benchmarks/bench_engines.py --json)."),
-        ccd_sample_steps: Optional[int] = typer.Option(
+        ccd_sample_steps: int | None = typer.Option(
             None, help="Sample the CCD-style model with this many strided DDPM steps (default: all 1000)."),
     ) -> None:
         """Run every available engine on the test split and write report.md."""
@@ -94,12 +93,12 @@ def register(app: typer.Typer) -> None:
     def baseline_train(
         kind: str = typer.Option(..., "--kind", help="'et' or 'ccd'."),
         data: Path = typer.Option(..., "--data", help="Dataset directory (its train split)."),
-        out: Optional[Path] = typer.Option(None, "--out", help="Weights file (default: where engines look)."),
+        out: Path | None = typer.Option(None, "--out", help="Weights file (default: where engines look)."),
         preset: str = typer.Option("small", help="Network size: paper, small, tiny."),
         steps: int = typer.Option(10000, help="Optimizer steps (match the LensCraft run's)."),
         batch: int = typer.Option(128, help="Batch size (match the LensCraft run's)."),
         lr: float = typer.Option(1e-4, help="AdamW learning rate."),
-        limit: Optional[int] = typer.Option(None, help="Use only the first N training shots."),
+        limit: int | None = typer.Option(None, help="Use only the first N training shots."),
         seed: int = typer.Option(0),
     ) -> None:
         """Train a baseline on a dataset with a given step/batch budget."""

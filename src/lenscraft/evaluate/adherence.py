@@ -14,8 +14,6 @@ Shapes: B batch, T frames.
 
 from __future__ import annotations
 
-from typing import Optional
-
 import numpy as np
 
 from lenscraft.errors import InputError
@@ -98,8 +96,8 @@ def keyframe_error(shots: ShotArrays, keyframes: list[list[dict]]) -> dict[str, 
             "rotation_deg": float(np.mean(dang)) if dang else float("nan")}
 
 
-def adherence(shots: ShotArrays, codes: dict[str, np.ndarray], reference: Optional[ShotArrays] = None,
-              keyframes: Optional[list[list[dict]]] = None) -> dict:
+def adherence(shots: ShotArrays, codes: dict[str, np.ndarray], reference: ShotArrays | None = None,
+              keyframes: list[list[dict]] | None = None) -> dict:
     """Everything above for one engine's batch: ``fields`` (per-field share), ``mean``
     (mean over the asked fields), ``motion`` and, with a reference, ``motion_ratio``
     (engine / reference); ``keyframes`` when given."""

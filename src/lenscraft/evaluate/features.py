@@ -26,13 +26,19 @@ The subject scale is the largest VBox extent at frame 0.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Optional, Sequence
 
 import numpy as np
 
 from lenscraft.errors import InputError
-from lenscraft.geometry.lens import DEFAULT_FOCAL_MM, DEFAULT_SENSOR_MM, box_corners, occupancy, project
+from lenscraft.geometry.lens import (
+    DEFAULT_FOCAL_MM,
+    DEFAULT_SENSOR_MM,
+    box_corners,
+    occupancy,
+    project,
+)
 from lenscraft.geometry.rotations import quat_to_matrix, yaw_matrix
 
 N_FEATURES = 27
@@ -91,7 +97,7 @@ class ShotArrays:
     def n_frames(self) -> int:
         return self.position.shape[1]
 
-    def __getitem__(self, index) -> "ShotArrays":
+    def __getitem__(self, index) -> ShotArrays:
         """Select samples (an index array, a slice or a boolean mask)."""
         pick = np.arange(self.batch_size)[index]
         pick = np.atleast_1d(pick)
@@ -102,11 +108,11 @@ class ShotArrays:
         )
 
     @classmethod
-    def concat(cls, parts: Sequence["ShotArrays"]) -> "ShotArrays":
+    def concat(cls, parts: Sequence[ShotArrays]) -> ShotArrays:
         """Stack batches with the same frame count along B."""
         if not parts:
             raise InputError("concat: no batches")
-        cat = lambda name: np.concatenate([getattr(p, name) for p in parts])  # noqa: E731
+        cat = lambda name: np.concatenate([getattr(p, name) for p in parts])
         return cls(cat("position"), cat("rotation"), cat("focal_length_mm"), cat("subject_center"),
                    cat("subject_size"), cat("subject_yaw"), cat("abox_offset"), cat("abox_size"),
                    parts[0].fps, parts[0].sensor_mm)
@@ -117,7 +123,7 @@ class ShotArrays:
         return self.subject_center + np.einsum("btij,bj->bti", rot, self.abox_offset)
 
     @classmethod
-    def from_trajectories(cls, trajectories: Sequence, n_frames: Optional[int] = None) -> "ShotArrays":
+    def from_trajectories(cls, trajectories: Sequence, n_frames: int | None = None) -> ShotArrays:
         """Stack ``Trajectory`` objects (each with a subject) resampled to ``n_frames``
         (default: the first one's length)."""
         if not trajectories:

@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Callable, Optional, Sequence
 
 import numpy as np
 
@@ -58,7 +58,7 @@ class JudgeConfig:
         return json.dumps(asdict(self), sort_keys=True)
 
     @classmethod
-    def from_json(cls, text: str) -> "JudgeConfig":
+    def from_json(cls, text: str) -> JudgeConfig:
         return cls(**json.loads(text))
 
 
@@ -154,7 +154,7 @@ def info_nce(z_traj, z_text, logit_scale, same_shot=None):
 class Judge:
     """A trained judge. ``embed_shots`` / ``embed_texts`` give (N, embed_dim) unit vectors."""
 
-    def __init__(self, net, cfg: JudgeConfig, meta: Optional[dict] = None):
+    def __init__(self, net, cfg: JudgeConfig, meta: dict | None = None):
         self.net = net.eval()
         self.cfg = cfg
         self.meta = dict(meta or {})
@@ -216,7 +216,7 @@ class Judge:
         return path
 
     @classmethod
-    def load(cls, path: str | Path = DEFAULT_WEIGHTS) -> "Judge":
+    def load(cls, path: str | Path = DEFAULT_WEIGHTS) -> Judge:
         from safetensors import safe_open
         from safetensors.torch import load_file
 
@@ -253,7 +253,7 @@ class JudgeData:
     def __len__(self) -> int:
         return len(self.captions)
 
-    def subset(self, idx) -> "JudgeData":
+    def subset(self, idx) -> JudgeData:
         idx = np.asarray(idx)
         return JudgeData(self.features[idx], [self.captions[i] for i in idx], [self.shot_keys[i] for i in idx])
 
@@ -284,14 +284,14 @@ class ShotPairs:
     shots: ShotArrays
     captions: list[str]
     shot_keys: list[str]
-    codes: Optional[dict] = None  # asked high-level codes, dotted field -> (B,) int, -1 unset
-    moving: Optional[np.ndarray] = None  # (B,) bool
+    codes: dict | None = None  # asked high-level codes, dotted field -> (B,) int, -1 unset
+    moving: np.ndarray | None = None  # (B,) bool
     extra: dict = field(default_factory=dict)  # other (B, ...) columns: class_index, motion_index
 
     def __len__(self) -> int:
         return len(self.captions)
 
-    def subset(self, idx) -> "ShotPairs":
+    def subset(self, idx) -> ShotPairs:
         idx = np.atleast_1d(np.arange(len(self))[idx])
         return ShotPairs(self.shots[idx], [self.captions[i] for i in idx], [self.shot_keys[i] for i in idx],
                          None if self.codes is None else {k: np.asarray(v)[idx] for k, v in self.codes.items()},
@@ -367,7 +367,7 @@ def simulate_judge_data(samples: int, seed: int = JUDGE_SEED, frames: int = 30, 
     return JudgeData(canonical_features(pairs.shots), pairs.captions, pairs.shot_keys)
 
 
-def dataset_pairs(data_dir: str | Path, split: str = "train", limit: Optional[int] = None) -> ShotPairs:
+def dataset_pairs(data_dir: str | Path, split: str = "train", limit: int | None = None) -> ShotPairs:
     """Shots, captions, asked codes and the moving flag of a dataset split (interface D)."""
     from lenscraft.dataset import open_dataset, read_rows  # interface (D)
     from lenscraft.language import vocabulary as V
@@ -390,7 +390,7 @@ def dataset_pairs(data_dir: str | Path, split: str = "train", limit: Optional[in
     return ShotPairs(shots, caps, keys, codes or None, moving, extra)
 
 
-def dataset_judge_data(data_dir: str | Path, split: str = "train", limit: Optional[int] = None) -> JudgeData:
+def dataset_judge_data(data_dir: str | Path, split: str = "train", limit: int | None = None) -> JudgeData:
     """Judge pairs from a dataset directory that was generated with a seed of its own for
     the judge (never the generators' training set)."""
     pairs = dataset_pairs(data_dir, split, limit)
@@ -438,7 +438,7 @@ def shot_arrays_from_rows(rows: dict, fps: float = 30.0, sensor_mm=None) -> Shot
 
 @dataclass
 class JudgeTrainResult:
-    path: Optional[Path]
+    path: Path | None
     steps: int
     train_samples: int
     heldout_samples: int

@@ -29,13 +29,13 @@ from scipy.spatial.distance import cdist
 from lenscraft.errors import InputError
 
 __all__ = [
+    "PRDC",
+    "alignment_score",
+    "alignment_scores",
+    "distribution_metrics",
     "frechet_distance",
     "prdc",
-    "PRDC",
-    "alignment_scores",
-    "alignment_score",
     "recall_at_k",
-    "distribution_metrics",
 ]
 
 

@@ -18,9 +18,9 @@ import json
 import textwrap
 import time
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Optional, Sequence
 
 import numpy as np
 
@@ -123,8 +123,8 @@ def run_model(pairs: ShotPairs, seed: int, mode: str = "prompt", weights=None) -
     return _with_camera(pairs, pos, rot, foc)
 
 
-def run_baseline(kind: str, pairs: ShotPairs, seed: int, texts: Optional[Sequence[str]] = None,
-                 batch: int = 128, steps: Optional[int] = None) -> ShotArrays:
+def run_baseline(kind: str, pairs: ShotPairs, seed: int, texts: Sequence[str] | None = None,
+                 batch: int = 128, steps: int | None = None) -> ShotArrays:
     from lenscraft.evaluate.baselines import load_baseline
 
     try:
@@ -139,7 +139,7 @@ def run_baseline(kind: str, pairs: ShotPairs, seed: int, texts: Optional[Sequenc
 
 
 def run_engine(name: str, pairs: ShotPairs, seed: int, mode: str = "prompt", model_weights=None,
-               ccd_sample_steps: Optional[int] = None) -> ShotArrays:
+               ccd_sample_steps: int | None = None) -> ShotArrays:
     if name == "simulator":
         return run_simulator(pairs, seed)
     if name == "model":
@@ -160,8 +160,8 @@ class Scored:
     metrics: dict = field(default_factory=dict)
     adherence: dict = field(default_factory=dict)
     seconds: float = 0.0
-    embeddings: Optional[np.ndarray] = None
-    shots: Optional[ShotArrays] = None
+    embeddings: np.ndarray | None = None
+    shots: ShotArrays | None = None
 
 
 def score(judge, real_emb, text_emb, fake: ShotArrays, pairs: ShotPairs, k: int = 3) -> tuple[dict, dict, np.ndarray]:
@@ -360,7 +360,7 @@ def _closest_point_of_rays(position: np.ndarray, rotation: np.ndarray) -> np.nda
 
 
 def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=None,
-             ccd_sample_steps: Optional[int] = None):
+             ccd_sample_steps: int | None = None):
     """Each engine on each real shot: (panels for plot_plans, notes)."""
     panels, notes = [], []
     for name, cap, shots in real_shots(thirdparty):
@@ -393,8 +393,8 @@ def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=
 
 def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] = ENGINES, seed: int = 0,
                  progress: bool = False, judge_path=None, model_weights=None, ablation_dir=None,
-                 speed: bool = True, speed_batch: int = 128, ccd_steps: Optional[int] = None,
-                 thirdparty=None, k: int = 3, speed_json=None, ccd_sample_steps: Optional[int] = None) -> Path:
+                 speed: bool = True, speed_batch: int = 128, ccd_steps: int | None = None,
+                 thirdparty=None, k: int = 3, speed_json=None, ccd_sample_steps: int | None = None) -> Path:
     """Write ``out_dir/report.md`` (+ report.json, plans.png, tsne.png, real.png); returns
     the report path."""
     from tqdm import tqdm

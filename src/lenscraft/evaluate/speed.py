@@ -19,8 +19,8 @@ so the cost is linear in the steps; the row is marked "extrapolated".
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from typing import Callable, Optional
 
 import numpy as np
 
@@ -103,7 +103,7 @@ def _et_case(config: str, batch: int, frames: int, text_len: int = 24):
     return run, sum(p.numel() for p in model.net.parameters()), calls, ""
 
 
-def _ccd_case(config: str, batch: int, frames: int, steps: Optional[int]):
+def _ccd_case(config: str, batch: int, frames: int, steps: int | None):
     import torch
 
     from lenscraft.evaluate.baselines import build_baseline
@@ -120,7 +120,7 @@ def _ccd_case(config: str, batch: int, frames: int, steps: Optional[int]):
     return run, sum(p.numel() for p in model.net.parameters()), n, note, model.cfg.steps / n
 
 
-def _case(name: str, config: str, batch: int, frames: int, ccd_steps: Optional[int]):
+def _case(name: str, config: str, batch: int, frames: int, ccd_steps: int | None):
     """(run, parameters, network calls, note, cost scale) of one engine at one batch size."""
     if name == "lenscraft":
         return (*_lenscraft_case(config, batch, frames), 1.0)
@@ -132,7 +132,7 @@ def _case(name: str, config: str, batch: int, frames: int, ccd_steps: Optional[i
 
 
 def speed_table(batch: int = 128, frames: int = 30, repeats: int = 3, lenscraft_config: str = "paper",
-                baseline_config: str = "paper", ccd_steps: Optional[int] = None,
+                baseline_config: str = "paper", ccd_steps: int | None = None,
                 engines=("lenscraft", "et", "ccd"), flop_batch: int = 8,
                 progress: Callable[[str], None] | None = None) -> list[SpeedRow]:
     """Seconds per batch of ``batch`` (mean and std over ``repeats``, after a warm-up call at

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 import threading
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -31,9 +31,11 @@ def _project_encoder():
         from lenscraft.text import get_encoder  # interface (T)
     except ImportError:
         return None
+    from lenscraft.errors import LensCraftError
+
     try:
         return get_encoder("minilm")
-    except Exception:  # the text part not ready: fall back to our own loader
+    except (LensCraftError, ImportError, OSError):  # the text part not usable: our own loader
         return None
 
 

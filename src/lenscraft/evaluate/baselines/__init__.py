@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Callable, Optional
 
 import numpy as np
 
@@ -100,7 +100,7 @@ class BaselineTrainResult:
     final_loss: float
     seconds: float
     parameters: int
-    path: Optional[str] = None
+    path: str | None = None
     losses: list = field(default_factory=list)
 
     def summary(self) -> dict:
@@ -202,5 +202,13 @@ def generate_ccd(shot, subject, n_frames: int, fps: float, *, keyframes=None, so
     return _generate("ccd", shot, subject, n_frames, fps, keyframes, source, seed)
 
 
-__all__ = ["KINDS", "build_baseline", "load_baseline", "save_baseline", "train_baseline",
-           "generate_et", "generate_ccd", "default_weights_path"]
+__all__ = [
+    "KINDS",
+    "build_baseline",
+    "default_weights_path",
+    "generate_ccd",
+    "generate_et",
+    "load_baseline",
+    "save_baseline",
+    "train_baseline",
+]

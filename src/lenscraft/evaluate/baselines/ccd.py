@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import torch
-import torch.nn as nn
+from torch import nn
 
 from lenscraft.errors import InputError
 from lenscraft.evaluate.baselines.common import ChannelStats, TimeEmbedding, frame_positions
@@ -191,5 +191,5 @@ class CCDStyle:
         return asdict(self.cfg)
 
     @classmethod
-    def from_config_dict(cls, d: dict) -> "CCDStyle":
+    def from_config_dict(cls, d: dict) -> CCDStyle:
         return cls(replace(CCDConfig(), **d))

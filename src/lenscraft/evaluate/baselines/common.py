@@ -19,11 +19,10 @@ from pathlib import Path
 
 import numpy as np
 import torch
-import torch.nn as nn
+from torch import nn
 
 from lenscraft.errors import InputError
 from lenscraft.geometry.rotations import matrix_to_quat, quat_to_matrix, yaw_matrix
-
 
 # --------------------------------------------------------------------------- scene frame
 
@@ -73,7 +72,7 @@ class ChannelStats:
     std: np.ndarray
 
     @classmethod
-    def fit(cls, x: np.ndarray, min_std: float = 1e-3) -> "ChannelStats":
+    def fit(cls, x: np.ndarray, min_std: float = 1e-3) -> ChannelStats:
         flat = np.asarray(x, np.float64).reshape(-1, x.shape[-1])
         return cls(flat.mean(0), np.maximum(flat.std(0), min_std))
 
@@ -87,7 +86,7 @@ class ChannelStats:
         return {"mean": np.asarray(self.mean).tolist(), "std": np.asarray(self.std).tolist()}
 
     @classmethod
-    def from_dict(cls, d: dict) -> "ChannelStats":
+    def from_dict(cls, d: dict) -> ChannelStats:
         return cls(np.asarray(d["mean"], np.float64), np.asarray(d["std"], np.float64))
 
 

@@ -21,12 +21,19 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import torch
-import torch.nn as nn
+from torch import nn
 
 from lenscraft.errors import InputError
 from lenscraft.evaluate.baselines.common import (
-    ChannelStats, CrossBlock, TimeEmbedding, frame_positions, from_scene, quat_from_rot6d,
-    rot6d_from_quat, scene_frame, to_scene,
+    ChannelStats,
+    CrossBlock,
+    TimeEmbedding,
+    frame_positions,
+    from_scene,
+    quat_from_rot6d,
+    rot6d_from_quat,
+    scene_frame,
+    to_scene,
 )
 from lenscraft.evaluate.text_features import TEXT_DIM, token_embeddings
 from lenscraft.geometry.lens import DEFAULT_FOCAL_MM
@@ -212,5 +219,5 @@ class ETStyle:
         return asdict(self.cfg)
 
     @classmethod
-    def from_config_dict(cls, d: dict) -> "ETStyle":
+    def from_config_dict(cls, d: dict) -> ETStyle:
         return cls(replace(ETConfig(), **d))
