@@ -361,3 +361,42 @@ def solve_setup(roi_center, roi_size, subject_rot, elevation, azimuth, occ_targe
     rot = compose(pos, roi_center, ndc_t, f)
     return {"position": pos, "rotation": rot, "focal": f, "ndc": ndc_t, "half": half,
             "distance": np.linalg.norm(pos - roi_center, axis=-1)}
+
+
+def roll_and_reaim(world_from_cam, position, target, ndc, focal_mm, roll):
+    """``world_from_camera`` (..., 3, 3): ``world_from_cam`` (..., 3, 3) rolled by ``roll``
+    (...,) radians about its own view axis (+ = up leans to the camera's left), then turned
+    by the smallest swing (no turn about any axis but one perpendicular to the two
+    directions) that puts ``target`` (..., 3) seen from ``position`` (..., 3) at ``ndc``
+    (..., 2) with ``focal_mm`` (...,).
+
+    R' = R . Rz(roll) . S with S d = Rz(roll)^T R^T w (d: the wanted direction of the
+    target in camera coordinates, w: its direction in the world), so R'^T w = d. With a
+    zero roll and an R that already aims at the target, S is the identity. This is how a
+    dutch rolls (about the view axis, so the up vector leans by the roll whatever the
+    pitch) and how a camera that cannot keep its horizon level (looking steeply down at an
+    off-centre subject) keeps its start orientation and only swings to keep its framing,
+    never spinning about its view axis."""
+    f = np.asarray(focal_mm, float)
+    d = np.stack([ndc[..., 0] * SENSOR[0] / (2.0 * f), ndc[..., 1] * SENSOR[1] / (2.0 * f),
+                  -np.ones_like(f)], -1)
+    d = _unit(d)
+    w = _unit(np.asarray(target, float) - np.asarray(position, float))
+    u = np.einsum("...ji,...j->...i", world_from_cam, w)  # R^T w
+    cr, sr = np.cos(roll), np.sin(roll)
+    # Rz(roll)^T u
+    u = np.stack([cr * u[..., 0] + sr * u[..., 1], -sr * u[..., 0] + cr * u[..., 1], u[..., 2]], -1)
+    axis = _cross(d, u)
+    s = np.sqrt(np.sum(axis * axis, -1))
+    c = np.sum(d * u, -1)
+    k = axis / np.maximum(s, 1e-12)[..., None]
+    # Rodrigues: S = I + sin K + (1 - cos) K^2, K = [k]x
+    kx, ky, kz = k[..., 0], k[..., 1], k[..., 2]
+    zero = np.zeros_like(kx)
+    K = np.stack([np.stack([zero, -kz, ky], -1), np.stack([kz, zero, -kx], -1),
+                  np.stack([-ky, kx, zero], -1)], -2)
+    eye = np.broadcast_to(np.eye(3), K.shape)
+    S = eye + s[..., None, None] * K + (1.0 - c)[..., None, None] * (K @ K)
+    Rz = np.zeros(K.shape)
+    Rz[..., 0, 0], Rz[..., 0, 1], Rz[..., 1, 0], Rz[..., 1, 1], Rz[..., 2, 2] = cr, -sr, sr, cr, 1.0
+    return world_from_cam @ Rz @ S

@@ -48,6 +48,7 @@ from lenscraft.simulate.framing import (
     occupancy_and_half,
     project,
     push_out,
+    roll_and_reaim,
     ray_exit,
     solve_setup,
     spherical,
@@ -397,7 +398,16 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     fixed = _group(mt, ("static", "truckLeft", "truckRight", "pedestalUp", "pedestalDown"))
     rot = np.empty((b, t_n, 3, 3))
     aim = np.flatnonzero(~fixed)
-    rot[aim] = compose(pos[aim], target[aim], ndc[aim], focal[aim], roll[aim])
+    rot[aim] = compose(pos[aim], target[aim], ndc[aim], focal[aim])
+    # a camera on a fixed point that cannot keep its horizon level in some frame (looking
+    # steeply down at an off-centre subject, docs/simulator.md) keeps its start orientation
+    # and only swings to hold the framing; dutch rolls turn about the view axis
+    unlevel = np.any(np.abs(rot[:, :, 1, 0]) > 1e-3, axis=1) & ins.static_location & ~fixed
+    rolled = np.flatnonzero(unlevel | (roll1 != 0.0))
+    if len(rolled):
+        ref = np.where(unlevel[rolled, None, None, None], rot[rolled, :1], rot[rolled])
+        rot[rolled] = roll_and_reaim(ref, pos[rolled], target[rolled], ndc[rolled],
+                                     focal[rolled], roll[rolled])
     if np.any(dz):
         roi_s = _lerp(roi0_s, roi0_s, p)
         sub = np.flatnonzero(dz)
