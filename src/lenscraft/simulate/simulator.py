@@ -98,6 +98,10 @@ class CameraBatch:
                           self.sensor_mm, subject, shot, engine)
 
 
+#: the elevation (rad) a crane up to eye level reaches at least: 3/4 of the eye band
+CRANE_EYE_TOP = np.radians(0.75 * M.EYE_BAND_DEG)
+
+
 def _group(mt, names) -> np.ndarray:
     return np.isin(mt, [_MT[n] for n in names])
 
@@ -310,6 +314,11 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         az0 = np.arctan2(rel0[i_arc, 0], rel0[i_arc, 2])
         az1 = np.arctan2(rel1[i_arc, 0], rel1[i_arc, 2])
         m_arc = mt[i_arc]
+        # a crane up from a ground-limited low angle to eye level would rise a degree or two
+        # (low is as low as the ground allows): it rises to CRANE_EYE_TOP instead, still eye
+        # level, so that the crane is a visible move
+        to_eye = (m_arc == _MT["craneUp"]) & (fa[i_arc] == V.CAMERA_ANGLES.index("eye"))
+        el1 = np.where(to_eye, np.maximum(el1, CRANE_EYE_TOP), el1)
         daz = np.angle(np.exp(1j * (az1 - az0)))  # cranes: the short way (~0)
         daz = np.where(m_arc == _MT["arcLeft"], -np.mod(az0 - az1, 2 * np.pi), daz)
         daz = np.where(m_arc == _MT["arcRight"], np.mod(az1 - az0, 2 * np.pi), daz)
