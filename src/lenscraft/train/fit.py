@@ -38,7 +38,10 @@ def _callbacks(out: Path, tcfg: TrainConfig, progress: bool, meter):
     from lightning.pytorch.callbacks import EarlyStopping, ModelCheckpoint
 
     cbs = [ModelCheckpoint(dirpath=out / "checkpoints", monitor="val_loss", mode="min",
-                           save_last=True, save_top_k=1, filename="best-{step}"),
+                           save_top_k=1, filename="best-{step}"),
+           # "last" at every validation, whatever the score (resume, and the final weights)
+           ModelCheckpoint(dirpath=out / "checkpoints", monitor=None, save_top_k=1, filename="last",
+                           every_n_train_steps=tcfg.val_every),
            EarlyStopping(monitor="val_loss", mode="min", patience=tcfg.patience), meter]
     if progress:
         from lightning.pytorch.callbacks import TQDMProgressBar
@@ -93,6 +96,8 @@ def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: Tra
     start = time.perf_counter()
     trainer.fit(module, loader, val_loader, ckpt_path=str(last) if resume and last.exists() else None)
     seconds = time.perf_counter() - start
+    if devices <= 1:  # the final state (forked DDP workers saved theirs at the last validation)
+        trainer.save_checkpoint(last)
     best = Path(trainer.checkpoint_callback.best_model_path or last)
     score = trainer.checkpoint_callback.best_model_score
     steps = int(trainer.global_step)
