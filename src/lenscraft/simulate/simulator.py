@@ -69,8 +69,11 @@ HANDHELD_HZ = (0.9, 1.7, 2.9)
 #: visibility constraint: the ROI centre is kept within this NDC range
 VISIBLE_NDC = 0.9
 #: the subject's heading that carries follow / track cameras is smoothed over this
-#: fraction of the shot, so a zigzagging subject does not swing the camera
-HEADING_SMOOTHING = 0.25
+#: fraction of the shot, so a zigzag's corners do not jerk the camera; otherwise it rides
+#: with the subject (behind or beside it in the subject's own frame: DESIGN.md's follow /
+#: track). A quarter of the shot left the camera neither with the subject nor steady in
+#: the world on zigzags and waves (read as arcs: 0.2 points of the uniform round trip)
+HEADING_SMOOTHING = 0.1
 #: a dolly-in-zoom-out stops this many ROI radii (half diagonals) from the ROI centre
 DOLLY_ZOOM_MIN_RADII = 2.5
 #: dollies and zooms change the distance (focal length) by at least this factor, so a
