@@ -41,6 +41,7 @@ def _callbacks(out: Path, tcfg: TrainConfig, progress: bool, meter):
                            save_top_k=1, filename="best-{step}"),
            # "last" at every validation, whatever the score (resume, and the final weights)
            ModelCheckpoint(dirpath=out / "checkpoints", monitor=None, save_top_k=1, filename="last",
+                           enable_version_counter=False,
                            every_n_train_steps=tcfg.val_every),
            EarlyStopping(monitor="val_loss", mode="min", patience=tcfg.patience), meter]
     if progress:
