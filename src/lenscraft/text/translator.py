@@ -105,7 +105,9 @@ class Candidate:
     codes: tuple[int, ...] = field(default=(), repr=False)  # (10,) -1 = not specified
 
     def to_dict(self) -> dict:
-        return {"shot": self.shot.to_dict(), "probability": self.probability}
+        """``{"shot": SCD without empty sections, "probability": p}``."""
+        shot = {k: v for k, v in self.shot.to_dict().items() if v}
+        return {"shot": shot, "probability": self.probability}
 
 
 # --- joint top-k ------------------------------------------------------------------------
