@@ -68,3 +68,21 @@ def test_deterministic(trip):
     first = roundtrip.run(200, seed=0)
     assert np.array_equal(again.camera.position, first.camera.position)
     assert np.array_equal(again.reading["movement_type"], first.reading["movement_type"])
+
+
+@pytest.fixture(scope="module")
+def uniform():
+    pytest.importorskip("lenscraft.dataset.sampling", reason="the dataset sampler has not landed")
+    return roundtrip.run_uniform(SHOTS, seed=0)
+
+
+def test_uniform_movements_read_back(uniform):
+    """The dataset's sample (movement types uniform over all 23, 50/50 static / moving
+    subjects) is held to the same rates: it has few trivially read static shots."""
+    rates = uniform.rates()
+    counts = np.bincount(uniform.asked["movement.type"], minlength=len(V.MOVEMENT_TYPES))
+    assert counts.min() >= SHOTS // len(V.MOVEMENT_TYPES) - 1
+    for f in V.SETUP_FIELDS:
+        assert rates[f"initial.{f}"] >= 0.98, f
+    assert rates["movement.type"] >= 0.95, (
+        f"movement.type: {100 * rates['movement.type']:.2f}%\n{roundtrip.per_movement(uniform)}")

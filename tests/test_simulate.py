@@ -414,3 +414,71 @@ def test_batch_compile_agrees_with_one_shot_compile():
         else:
             with pytest.raises(InputError):
                 compile_shot(shot, bool(moving[i]))
+
+
+def test_follow_starts_behind_and_track_beside():
+    """follow keeps behind, track alongside (DESIGN.md §1; meaning.FOLLOW_VIEWS /
+    TRACK_VIEWS): each is accepted exactly from its own views."""
+    n = len(V.SUBJECT_VIEWS)
+    codes = {k: np.full(2 * n, -1) for k in (V.field_key(s, f) for s, f in V.HIGH_LEVEL_FIELDS)}
+    codes["movement.type"] = np.repeat([MT["follow"], MT["track"]], n)
+    codes["initial.subject_view"] = np.tile(np.arange(n), 2)
+    res = compile_codes(codes, np.ones(2 * n, bool), np.random.default_rng(0))
+    for i, view in enumerate(V.SUBJECT_VIEWS):
+        assert res.valid[i] == (view in M.FOLLOW_VIEWS), view
+        assert res.valid[n + i] == (view in M.TRACK_VIEWS), view
+        if not res.valid[n + i]:
+            assert REJECT_REASONS[res.reason[n + i]] == "initial_view_contradiction"
+    assert not set(M.FOLLOW_VIEWS) & set(M.TRACK_VIEWS)
+    with pytest.raises(InputError, match="follow"):
+        compile_shot(parse_shot({"initial": {"subject_view": "threeQuarterBackLeft"},
+                                 "movement": {"type": "track"}}), moving=True)
+
+
+@pytest.mark.parametrize("move, start, end", [
+    ("tiltDown", "topLeft", "outerTop"), ("tiltUp", "bottomRight", "outerBottom"),
+    ("panLeft", "topRight", "outerRight"), ("panRight", "bottomLeft", "outerLeft"),
+    ("pedestalUp", "bottomRight", "outerBottom"),
+])
+def test_moves_to_an_outer_cell_keep_the_other_axis(move, start, end):
+    """A tilt to outerTop keeps the subject's column (any column beyond the top edge is
+    outerTop), so the camera does not also pan; likewise pans keep the row."""
+    shot = parse_shot({"initial": {"subject_framing": start, "camera_angle": "high"},
+                       "movement": {"type": move}})
+    ins = compile_shot(shot, moving=False)
+    assert ins.final.subject_framing == end
+    cam = simulate(ins, SubjectBatch.from_tracks([track_from_spec("human")]), 30, 30.0)
+    tr = track_from_spec("human")
+    roi = _roi(InstructionBatch.from_instructions([ins]), SubjectBatch.from_tracks([tr]),
+               "initial.shot_size", 0)[0]
+    ndc, _ = project(roi[:, None], cam.position[0], cam.rotation[0], cam.focal_length_mm[0])
+    ndc = ndc[:, 0]  # (T, 2)
+    kept = 0 if move.startswith(("tilt", "pedestal")) else 1
+    # a turn keeps it exactly; a pedestal's perspective shifts it a little, in its third
+    assert abs(ndc[-1, kept] - ndc[0, kept]) < (0.15 if move.startswith("pedestal") else 0.05)
+    assert abs(ndc[-1, kept]) > 1 / 3
+    assert M.framing_from_ndc(ndc[-1]) == V.SUBJECT_FRAMINGS.index(end)
+
+
+def test_fixed_cameras_never_spin_about_their_view_axis(shots):
+    """Pans and tilts from a fixed point never roll: the horizon and the turn about the
+    view axis do not change together by as much as the move itself, at any angle (a
+    level pan of a pitched camera turns about its view axis but keeps the horizon; a
+    camera that cannot be level, looking steeply down at an off-centre subject, keeps its
+    start orientation and swings, which leans the horizon without a view-axis turn)."""
+    from lenscraft.geometry.rotations import quat_to_matrix
+    from lenscraft.inspect.movement import accumulated_rotation
+
+    ins, subj, cam = shots
+    mt = ins.codes["movement.type"]
+    rows = np.flatnonzero(np.isin(mt, [MT[m] for m in ("panLeft", "panRight", "tiltUp", "tiltDown")])
+                          & (subj.motion_index == 0) & (ins.easing != V.EASINGS.index("handHeld")))
+    q = cam.rotation[rows]
+    turn = accumulated_rotation(quat_to_matrix(q), "local")[:, -1]  # (b, 3) tilt, pan, view
+    _, pitch, roll = yaw_pitch_roll(q)
+    horizon = (np.unwrap(roll, axis=1) - roll[:, :1])[:, -1]
+    both = np.where(np.sign(horizon) == np.sign(turn[:, 2]), np.minimum(np.abs(horizon), np.abs(turn[:, 2])), 0.0)
+    swing = np.hypot(turn[:, 0], turn[:, 1])
+    steep = np.abs(pitch).max(-1) > np.radians(89.0)  # no horizon at all
+    assert len(rows) > 100
+    assert np.all((both < np.maximum(0.5 * swing, 0.02)) | steep)
