@@ -144,3 +144,18 @@ def test_training_smoke_reproducible(tmp_path, monkeypatch):
     assert set(metrics["recall"]) == {f"R@{k}" for k in range(1, 11)}
     r = list(metrics["recall"].values())
     assert all(x <= y for x, y in zip(r, r[1:]))
+
+
+def test_cli_translator_train_tiny(tmp_path, monkeypatch, capsys):
+    from lenscraft.cli import main
+    from lenscraft.text.translator import Translator
+
+    monkeypatch.setenv("LENSCRAFT_CACHE", str(tmp_path / "cache"))
+    out = tmp_path / "w"
+    assert main(["translator", "train", "--n-train", "120", "--epochs", "1", "--n-test", "20",
+                 "--out", str(out), "--quiet"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["n"] == 20 and "R@10" in report["recall"]
+    meta = json.loads((out / "translator.json").read_text())
+    assert meta["training"]["train"]["n_train"] == 120 and "test" in meta["metrics"]
+    Translator.load(out)

@@ -141,8 +141,11 @@ def train_translator(train: TrainConfig = TrainConfig(), model: TranslatorConfig
     opt = torch.optim.AdamW(net.parameters(), lr=train.lr, weight_decay=train.weight_decay)
     batches_per_epoch = -(-len(corpus.texts) // train.batch_size)
     total = batches_per_epoch * train.epochs
-    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=train.lr, total_steps=total,
-                                                pct_start=max(0.1, 2.0 / total))  # >= 2 warm-up steps
+    if total >= 8:  # one-cycle, at least 2 warm-up steps
+        sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=train.lr, total_steps=total,
+                                                    pct_start=max(0.1, 2.0 / total))
+    else:  # too few steps for a schedule (smoke runs)
+        sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda step: 1.0)
     lossf = torch.nn.CrossEntropyLoss(label_smoothing=train.label_smoothing)
     losses = []
     t1 = time.perf_counter()
