@@ -22,6 +22,10 @@ from lenscraft.language.vocabulary import SUBJECT_MOTIONS
 SPEED_RANGE = (0.5, 1.0)
 
 
+#: how sharp the zigzag's corners are (1 = a true triangle wave, instant turns)
+ZIGZAG_ROUNDING = 0.8
+
+
 def _paths(motion_index, s, size_l, side, radius_k):
     """Local ground-plane offsets (B, T, 2) as (x, z) for distances ``s`` (B, T).
 
@@ -39,10 +43,12 @@ def _paths(motion_index, s, size_l, side, radius_k):
     th = s / r
     x = np.where(m == 2, sd * r * (1 - np.cos(th)), x)
     z = np.where(m == 2, r * np.sin(th), z)
-    # zigzag: forward, with a triangle wave sideways (amplitude 0.25 L, period 1.5 L)
+    # zigzag: forward, with a triangle wave sideways (amplitude 0.25 L, period 1.5 L) whose
+    # corners are rounded over about a seventh of the period (arcsin of a clipped cosine):
+    # a subject whose heading follows its velocity cannot turn 70 degrees in no time, and
+    # a camera riding with it would have to jump
     period = 1.5 * L
-    phase = (s / period) % 1.0
-    tri = 4.0 * np.abs(phase - 0.5) - 1.0  # 1 -> -1 -> 1
+    tri = np.arcsin(ZIGZAG_ROUNDING * np.cos(2.0 * np.pi * s / period)) / np.arcsin(ZIGZAG_ROUNDING)
     x = np.where(m == 3, sd * 0.25 * L * (1.0 - tri), x)
     z = np.where(m == 3, s * 0.95, z)
     # spiral: a circle whose radius grows by 30 % a radian
