@@ -35,8 +35,10 @@ without a subject).
      travelling camera are lens adjustments: a zoom is made from a fixed point);
    - a moving subject that the camera travels with (relative pose nearly fixed while the
      subject travels, with or without the subject's turns, neither that excursion nor a
-     relative channel above ``relative_move``) is ``follow`` when the camera is behind the subject's direction of
-     travel and ``track`` otherwise.
+     relative channel above ``relative_move``) is ``follow`` when the camera is behind the
+     subject's direction of travel (on average more than ``meaning.BEHIND_MIN_DEG`` from
+     it, the boundary between ``meaning.FOLLOW_VIEWS`` and ``TRACK_VIEWS``) and ``track``
+     otherwise.
 3. **Travelling without a subject**: the largest of its travel along its own view (dolly),
    frame-0 X (truck) and world Y (pedestal); dolly and zoom against each other make a
    dolly-zoom. Arcs and cranes need a subject to be told from trucks and pedestals.
