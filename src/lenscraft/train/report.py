@@ -180,7 +180,12 @@ def curves(run_dir: str, png: str) -> dict:
     from lenscraft.trajectory import write_text_atomic
 
     logs = sorted(Path(run_dir).glob("logs/version_*/metrics.csv"), key=lambda p: int(p.parent.name.split("_")[1]))
-    rows = [r for r in csv.DictReader(open(logs[-1]))]
+    rows = []
+    for log in logs:  # a resumed run continues in a new version: it replaces later steps
+        new = list(csv.DictReader(open(log)))
+        if new:
+            first = min(int(r["step"]) for r in new)
+            rows = [r for r in rows if int(r["step"]) < first] + new
     def series(key):
         pts = [(int(r["step"]), float(r[key])) for r in rows if r.get(key) not in (None, "")]
         return np.array(pts).reshape(-1, 2)
