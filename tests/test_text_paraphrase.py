@@ -112,3 +112,14 @@ def test_conjugation():
     assert P._conjugate("pan left", "gerund") == "panning left"
     assert P._conjugate("move in on it", "gerund") == "moving in on it"
     assert P._conjugate("do a dolly zoom", "third") == "does a dolly zoom"
+
+
+def test_caption_corpus_matches_captions():
+    from lenscraft.language import captions
+    from lenscraft.language.schema import Shot
+
+    a, b = P.caption_corpus(60, 0), P.caption_corpus(60, 0)
+    assert a.texts == b.texts and len(a.texts) == 60
+    assert np.all((a.codes >= 0).any(1))
+    for i, (t, c) in enumerate(zip(a.texts, a.codes)):
+        assert t == captions.caption(Shot.from_fields(P.codes_to_fields(c)), i % captions.N_STYLES)

@@ -81,20 +81,23 @@ def register(app: typer.Typer) -> None:
                                                help="Folder of translator weights (default: shipped)."),
         n: int = typer.Option(1000, "--n", help="Held-out prompts (unseen template families)."),
         seed: int = typer.Option(1, "--seed", help="Seed of the held-out corpus."),
-        split: str = typer.Option("test", "--split", help="'test' (unseen families) or 'train'."),
+        split: str = typer.Option("test", "--split",
+                                  help="'test' (unseen families), 'train', or 'captions' "
+                                       "(the dataset captions of language/captions.py)."),
         precision: str = typer.Option(None, "--precision",
                                       help="Encoder precision: fp32, autocast or bf16 "
                                            "(default: the weights' runtime precision)."),
     ) -> None:
         """Recall@1..10 of the complete shot description and per-field accuracy."""
-        from lenscraft.text.paraphrase import generate_corpus
+        from lenscraft.text.paraphrase import caption_corpus, generate_corpus
         from lenscraft.text.training import evaluate_translator
         from lenscraft.text.translator import Translator, load_translator
 
         model = load_translator(weights)
         if precision:
             model = Translator(model.cfg, model.net, model.meta, precision=precision)
-        metrics = evaluate_translator(model, generate_corpus(n, seed, split), cache=False)
+        corpus = caption_corpus(n, seed) if split == "captions" else generate_corpus(n, seed, split)
+        metrics = evaluate_translator(model, corpus, cache=False)
         typer.echo(json.dumps({"split": split, "seed": seed,
                                "encoder_precision": model.encoder.precision,
                                **metrics}, indent=2))

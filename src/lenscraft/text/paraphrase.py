@@ -403,3 +403,17 @@ def generate_corpus(n: int, seed: int, split: str = "train", *, noise: bool = Tr
     fam = [families[int(i)] for i in rng.integers(0, len(families), n)]
     texts = [render(c, f, rng, noise=noise) for c, f in zip(codes, fam)]
     return Corpus(texts=texts, codes=codes, family=fam)
+
+
+def caption_corpus(n: int, seed: int) -> Corpus:
+    """``n`` dataset captions (``language.captions.caption``, styles in turn) of sampled
+    non-empty SCDs: how well the translator reads the project's own captions."""
+    from lenscraft.language import captions
+    from lenscraft.language.schema import Shot
+
+    rng = np.random.default_rng([seed, 2])
+    codes = sample_codes(2 * n + 10, rng)
+    codes = codes[(codes >= 0).any(1)][:n]
+    texts = [captions.caption(Shot.from_fields(codes_to_fields(c)), i % captions.N_STYLES)
+             for i, c in enumerate(codes)]
+    return Corpus(texts=texts, codes=codes, family=["caption"] * len(texts))
