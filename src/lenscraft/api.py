@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -62,8 +63,9 @@ def shoot(
     Returns a ``Trajectory`` in world metres with ``.subject``, ``.shot`` (the SCD asked
     for) and ``.engine`` set. Raises ``InputError`` on bad input."""
     spec = _as_spec(shot)
-    if prompt is not None:
-        spec = _merge_prompt(spec, prompt)
+    readings = None if prompt is None else _prompt_readings(spec, prompt)
+    if readings is not None:
+        spec = readings[0][0]
     if isinstance(subject, SubjectTrack):
         if frames is not None and frames != subject.n_frames:
             raise InputError(f"frames: {frames} asked, but the subject track has {subject.n_frames} frames")
@@ -76,6 +78,9 @@ def shoot(
         raise InputError(f"fps: must be a positive number, got {fps!r}")
     frames, fps = int(frames), float(fps)
     track = _as_track(spec.subject if subject is None else subject, frames, fps, seed)
+    translation = None
+    if readings is not None:
+        spec, translation = _first_fileable(readings, track, prompt)
     if frames < 2:
         raise InputError(f"frames: a shot needs at least 2 frames, got {frames}")
     keyframes = _check_keyframes(keyframes, frames)
@@ -88,6 +93,9 @@ def shoot(
         traj.shot = spec.shot().to_dict()
     if traj.subject is None:
         traj.subject = track
+    if translation is not None:
+        traj.extra["prompt"] = prompt
+        traj.extra["translation"] = translation
     return traj
 
 
@@ -111,7 +119,14 @@ def _as_spec(shot) -> Spec:
     raise InputError(f"shot: expected a Shot, Spec, dict or spec file path, got {type(shot).__name__}")
 
 
-def _merge_prompt(spec: Spec, prompt: str) -> Spec:
+#: How many of the translator's readings of a prompt are tried, most probable first, before
+#: giving up on a prompt whose readings all contradict themselves.
+PROMPT_CANDIDATES = 20
+
+
+def _prompt_readings(spec: Spec, prompt: str) -> list[tuple[Spec, float]]:
+    """The translator's most probable readings of ``prompt`` (best first), each merged with
+    the fields given explicitly in ``spec`` (those win), with its probability."""
     try:
         from lenscraft.text.translator import translate
     except ImportError as err:
@@ -120,12 +135,45 @@ def _merge_prompt(spec: Spec, prompt: str) -> Spec:
         ) from None
     if not isinstance(prompt, str) or not prompt.strip():
         raise InputError("prompt: expected some text describing the shot")
-    found = translate(prompt, top_k=1)[0].shot.to_dict()
     given = spec.shot().to_dict()
-    for section, fields in given.items():
-        found.setdefault(section, {}).update(fields)
-    return parse_spec({**found, "subject": spec.subject.model_dump(by_alias=True, exclude_none=True),
-                       "frames": spec.frames, "fps": spec.fps})
+    scene = {"subject": spec.subject.model_dump(by_alias=True, exclude_none=True),
+             "frames": spec.frames, "fps": spec.fps}
+    out = []
+    for cand in translate(prompt, top_k=PROMPT_CANDIDATES):
+        found = cand.shot.to_dict()
+        for section, fields in given.items():
+            found.setdefault(section, {}).update(fields)
+        out.append((parse_spec({**found, **scene}), float(cand.probability)))
+    return out
+
+
+def _first_fileable(readings: list[tuple[Spec, float]], track: SubjectTrack,
+                    prompt: str) -> tuple[Spec, dict]:
+    """The most probable reading that can be filmed around this subject (the compiler
+    accepts it). A less probable reading is used with a warning naming why the better ones
+    were dropped; none at all -> ``InputError`` with the best reading's contradiction."""
+    from lenscraft.simulate import compile_shot
+    from lenscraft.subject import SubjectBatch
+
+    moving = bool(SubjectBatch.from_tracks([track]).moving[0])
+    first_error = None
+    for rank, (spec, prob) in enumerate(readings, start=1):
+        try:
+            compile_shot(spec.shot(), moving)
+        except InputError as err:
+            first_error = first_error or err
+            continue
+        if rank > 1:
+            warnings.warn(
+                f"the most probable reading of the prompt cannot be filmed ({first_error}); "
+                f"using reading #{rank} (p = {prob:.3f}): {spec.shot().to_dict()}",
+                UserWarning, stacklevel=3)
+        return spec, {"rank": rank, "probability": prob, "shot": spec.shot().to_dict()}
+    raise InputError(
+        f"prompt: none of the {len(readings)} most probable readings of {prompt[:80]!r} can be "
+        f"filmed; the best one fails with: {first_error}. Give the conflicting fields explicitly "
+        "(flags or --spec) to override the prompt"
+    )
 
 
 def _as_track(subject, frames: int, fps: float, seed: int) -> SubjectTrack:
