@@ -1,4 +1,4 @@
-# A low-angle arc round a walking human, ending on a close-up from the front left.
+# A low-angle arc round a standing human, from the front round to its right side (the camera moves to its own left).
 initial:
   camera_angle: low
   shot_size: fullShot
@@ -8,7 +8,7 @@ movement:
   type: arcLeft
   speed: smoothStartStop
 final:
-  shot_size: closeUp
+  subject_view: right
 subject:
   class: human
   motion: static
