@@ -221,6 +221,11 @@ FAMILIES: dict[str, tuple[str, ...]] = {
                  "[Close out on {S1}][; the camera {MOVES}[ {SPEED}]][; it begins on {S0}]."),
     "bring_camera": ("[Bring the camera from {B0} ][toward {B1}][, {MOVING}[ {SPEED}]].",
                      "[Take us from {B0} ][to {B1}][ with the camera {MOVING}[ {SPEED}]]."),
+    # marker families, built from marker lists (_START_POST etc. below): the ways of
+    # marking the start / end of a shot vary independently of the clause order.
+    "post_markers": (),
+    "verb_markers": (),
+    "lead_markers": (),
     # --- test families (never seen in training)
     "end_after": ("[End on {S1}][ after starting on {S0}][, {MOVING}[ {SPEED}]].",
                   "[End up in {S1}][ after opening on {S0}][; {MOVE}[ {SPEED}] to get there]."),
@@ -232,6 +237,58 @@ FAMILIES: dict[str, tuple[str, ...]] = {
                    "[Move the camera from {B0} ][over to {B1}][ by {MOVING}[ {SPEED}]]."),
     "please_wrap": ("[Please {MOVE}[ {SPEED}]][; open with {S0}][, wrap up on {S1}].",),
 }
+# Markers for the marker families. The exact connectives of the test families
+# ("at the start", "by the end", "wrap up on", ...) are deliberately left out, so the
+# test still measures unseen wordings.
+_START_POST = ("to begin with", "initially", "at first", "at the outset", "at the top",
+               "up front", "early on", "at the beginning", "to open", "to kick off",
+               "as the opener", "in the first frame", "to start off")
+_END_POST = ("at the finish", "in the end", "by the finish", "at the close", "at the end",
+             "as the closer", "by the last frame", "eventually", "in the final frame",
+             "to finish", "to close", "by the close", "at the very end", "by the final frame",
+             "when it is over", "to end on")
+_START_VERB = ("begin on", "start on", "open on", "kick off with", "lead with", "start from",
+               "begin with", "start out on", "set out from", "open up on", "come in on")
+_END_VERB = ("finish on", "end on", "close on", "settle on", "come to rest on", "land on",
+             "finish up on", "end up on", "round off on", "arrive at", "conclude on",
+             "resolve on", "end with", "finish with", "settle into", "hold on",
+             "finish up in", "close out on", "end in")
+_START_LEAD = ("At the outset,", "To begin,", "First off,", "Early on,", "In the first frame,",
+               "To open,", "Up front,", "At first,", "Initially,")
+_END_LEAD = ("in the end,", "by the finish,", "at the close,", "finally,", "eventually,",
+             "in the final frame,", "to finish,", "by the last frame,", "at the very end,",
+             "ultimately,")
+
+
+def _marker_patterns() -> dict[str, tuple[str, ...]]:
+    pats: dict[str, list[str]] = {"post_markers": [], "verb_markers": [], "lead_markers": []}
+    for sm in _START_POST:
+        for em in _END_POST:
+            pats["post_markers"] += [
+                f"[{{MOVE}}[ {{SPEED}}]][: {{S0}} {sm}][, {{S1}} {em}].",
+                f"[{{S0}} {sm}][, {{S1}} {em}][; {{MOVE}}[ {{SPEED}}]].",
+                f"[{{S1}} {em}][, {{S0}} {sm}][ - {{MOVING}}[ {{SPEED}}]].",
+                f"[The camera {{MOVES}}[ {{SPEED}}]][, with {{S0}} {sm}][ and {{S1}} {em}].",
+            ]
+    for sv in _START_VERB:
+        for ev in _END_VERB:
+            pats["verb_markers"] += [
+                f"[{{MOVE}}[ {{SPEED}}]][; {sv} {{S0}}][, {ev} {{S1}}].",
+                f"[{sv.capitalize()} {{S0}}][, {ev} {{S1}}][, and {{MOVE}}[ {{SPEED}}] on the way].",
+                f"[{ev.capitalize()} {{S1}}][; {sv} {{S0}}][; {{MOVE}}[ {{SPEED}}]].",
+                f"[{{MOVE}}[ {{SPEED}}]][ and {ev} {{S1}}][ - {sv} {{S0}}].",
+            ]
+    for sl in _START_LEAD:
+        for el in _END_LEAD:
+            pats["lead_markers"] += [
+                f"[{sl} {{S0}}; ][{{MOVE}}[ {{SPEED}}]; ][{el} {{S1}}.]",
+                f"[{{MOVE}}[ {{SPEED}}]. ][{sl} {{S0}}. ][{el.capitalize()} {{S1}}.]",
+                f"[{el.capitalize()} {{S1}}][; {sl[0].lower() + sl[1:]} {{S0}}][; {{MOVING}}[ {{SPEED}}]].",
+            ]
+    return {k: tuple(v) for k, v in pats.items()}
+
+
+FAMILIES.update(_marker_patterns())
 TEST_FAMILIES: tuple[str, ...] = ("end_after", "first_then_last", "let_camera",
                                   "should_begin_as", "transition", "please_wrap")
 TRAIN_FAMILIES: tuple[str, ...] = tuple(f for f in FAMILIES if f not in TEST_FAMILIES)
