@@ -52,7 +52,7 @@ class TranslatorConfig:
     in_dim: int = 384
     d_model: int = 128
     n_heads: int = 4
-    n_layers: int = 1
+    n_layers: int = 2
     d_ff: int = 256
     dropout: float = 0.1
     max_len: int = MAX_TOKENS
