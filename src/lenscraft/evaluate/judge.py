@@ -196,24 +196,14 @@ class Judge:
 
     def save(self, path: str | Path) -> Path:
         """Write weights + config (safetensors metadata), atomically."""
-        import os
-        import tempfile
 
-        from safetensors.torch import save_file
+        from safetensors.torch import save
 
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
+        from lenscraft.trajectory import write_text_atomic
+
         state = {k: v.detach().contiguous().cpu() for k, v in self.net.state_dict().items()}
         meta = {"config": self.cfg.to_json(), "meta": json.dumps(self.meta, sort_keys=True)}
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-        os.close(fd)
-        try:
-            save_file(state, tmp, metadata=meta)
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-        return path
+        return write_text_atomic(path, save(state, metadata=meta))
 
     @classmethod
     def load(cls, path: str | Path = DEFAULT_WEIGHTS) -> Judge:

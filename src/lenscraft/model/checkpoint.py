@@ -8,13 +8,10 @@ compute, so that a checkpoint made for other settings is refused with an ``Input
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import torch
 
 from lenscraft.errors import InputError
 from lenscraft.language.captions import phrase_table_hash
@@ -55,7 +52,9 @@ class Checkpoint:
 def save(path: str | Path, net: LensCraftNet, phrases: PhraseTable, normalization: Normalization,
          info: dict | None = None) -> Path:
     """Write ``path`` (.safetensors) atomically."""
-    from safetensors.torch import save_file
+    from safetensors.torch import save
+
+    from lenscraft.trajectory import write_text_atomic
 
     path = Path(path)
     tensors = {f"net.{k}": v.detach().cpu().contiguous() for k, v in net.state_dict().items()}
@@ -71,16 +70,7 @@ def save(path: str | Path, net: LensCraftNet, phrases: PhraseTable, normalizatio
         "low_phrase_hash": _low_phrase_hash(),
         "info": json.dumps(info or {}),
     }
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    os.close(fd)
-    try:
-        save_file(tensors, tmp, metadata=meta)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+    return write_text_atomic(path, save(tensors, metadata=meta))
 
 
 def load(path: str | Path | None = None) -> Checkpoint:

@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -140,20 +138,12 @@ class CrossBlock(nn.Module):
 
 def save_weights(path: str | Path, net: nn.Module, meta: dict) -> Path:
     """state_dict + JSON ``meta`` (config, stats, training record) in one safetensors file."""
-    from safetensors.torch import save_file
+    from safetensors.torch import save
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from lenscraft.trajectory import write_text_atomic
+
     state = {k: v.detach().contiguous().cpu() for k, v in net.state_dict().items()}
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    os.close(fd)
-    try:
-        save_file(state, tmp, metadata={"meta": json.dumps(meta, sort_keys=True)})
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+    return write_text_atomic(path, save(state, metadata={"meta": json.dumps(meta, sort_keys=True)}))
 
 
 def read_weights(path: str | Path) -> tuple[dict, dict]:
