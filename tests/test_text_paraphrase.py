@@ -123,3 +123,37 @@ def test_caption_corpus_matches_captions():
     assert np.all((a.codes >= 0).any(1))
     for i, (t, c) in enumerate(zip(a.texts, a.codes)):
         assert t == captions.caption(Shot.from_fields(P.codes_to_fields(c)), i % captions.N_STYLES)
+
+
+def test_held_out_test_set_is_pinned():
+    """Train-grammar changes must leave the held-out test prompts exactly as they were
+    (the 1,000 prompts, seed 1, that `lenscraft translator evaluate` scores)."""
+    from lenscraft.text.training import _texts_hash
+
+    corpus = P.generate_corpus(1000, 1, "test")
+    assert _texts_hash(corpus.texts) == "ab382dad79236b9a"
+    assert int(corpus.codes.sum()) == 9137
+
+
+# connectives of the test families, which no train pattern may use
+TEST_CONNECTIVES = ("at the start", "by the end", "wrap", "let the camera", "please",
+                    "transition", "should begin", "end as", "after starting", "after opening",
+                    "last,", "to get there", "over to", "then {move}[ {speed}]. ")
+
+
+def test_train_patterns_avoid_test_connectives():
+    for fam in P.TRAIN_FAMILIES:
+        assert P.FAMILIES[fam], fam
+        for pat in P.FAMILIES[fam]:
+            low = pat.lower()
+            assert not [c for c in TEST_CONNECTIVES if c in low], (fam, pat)
+    for marker in P._START_POST + P._END_POST + P._START_VERB + P._END_VERB + P._START_LEAD + P._END_LEAD:
+        assert not [c for c in TEST_CONNECTIVES if c in marker.lower()], marker
+
+
+def test_marker_patterns_are_fixed():
+    """The marker families (mixed_markers draws its pairs from a fixed generator) are the
+    same at every import: the corpus, hence the weights, stay reproducible."""
+    again = P._marker_patterns()
+    for fam, pats in again.items():
+        assert pats == P.FAMILIES[fam]

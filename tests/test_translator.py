@@ -159,3 +159,55 @@ def test_cli_translator_train_tiny(tmp_path, monkeypatch, capsys):
     meta = json.loads((out / "translator.json").read_text())
     assert meta["training"]["train"]["n_train"] == 120 and "test" in meta["metrics"]
     Translator.load(out)
+
+
+def test_top_k_swap_is_the_swap_mixture(rng):
+    """top_k_swap ranks by m(c) = sum_S w^|S| (1-w)^(n-|S|) q(swap_S c); brute force on
+    small spaces (4 fields = 2 initial/final pairs), and w = 0 is top_k_joint."""
+    from lenscraft.text.translator import top_k_swap
+
+    pairs = ((0, 2), (1, 3))
+    for _ in range(20):
+        sizes = rng.integers(2, 5, 2)
+        probs = [rng.dirichlet(np.ones(n) * 0.5) for n in (*sizes, *sizes)]
+        assert top_k_swap(probs, 5, 0.0, pairs) == top_k_joint(probs, 5)
+        w = 0.1
+
+        def q(c):
+            return np.prod([p[i] for p, i in zip(probs, c)])
+
+        def m(c):
+            total = 0.0
+            for mask in range(4):
+                d = list(c)
+                for j, (a, b) in enumerate(pairs):
+                    if mask >> j & 1:
+                        d[a], d[b] = d[b], d[a]
+                total += w ** bin(mask).count("1") * (1 - w) ** (2 - bin(mask).count("1")) * q(d)
+            return total
+
+        space = list(itertools.product(*[range(len(p)) for p in probs]))
+        best = sorted((m(c) for c in space), reverse=True)
+        got = top_k_swap(probs, 5, w, pairs)
+        np.testing.assert_allclose([g[1] for g in got], best[:5], rtol=1e-9)
+        np.testing.assert_allclose(sum(m(c) for c in space), 1.0)
+
+
+def test_top_k_swap_offers_the_other_section():
+    """A shot size the net puts in the initial setup also shows up in the final one at
+    rank 2 (weight w (1-w)^3 ~ 4% of the best), where the product of independent fields
+    puts it far down (it needs two unlikely fields at once)."""
+    from lenscraft.text.paraphrase import FIELD_VALUES
+    from lenscraft.text.translator import top_k_swap
+
+    probs = []
+    for f, vals in enumerate(FIELD_VALUES):
+        p = np.full(len(vals) + 1, 0.001)
+        p[0 if f == 1 else len(vals)] = 1.0  # initial shot size set, rest "not specified"
+        probs.append(p / p.sum())
+    plain = [c for c, _ in top_k_joint(probs, 10)]
+    swap = [c for c, _ in top_k_swap(probs, 10, 0.05)]
+    assert swap[0] == plain[0]
+    moved = list(plain[0])
+    moved[1], moved[7] = moved[7], moved[1]
+    assert swap[1] == tuple(moved) and tuple(moved) not in plain

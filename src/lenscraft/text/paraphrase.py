@@ -226,6 +226,12 @@ FAMILIES: dict[str, tuple[str, ...]] = {
     "post_markers": (),
     "verb_markers": (),
     "lead_markers": (),
+    "mixed_markers": (),
+    # issue #4: role nouns instead of markers ("for the opening", "end point")
+    "role_nouns": ("[For the opening, {S0}][; for the close, {S1}][; {MOVE}[ {SPEED}]].",
+                   "[{MOVE}[ {SPEED}]][ - starting point {S0}][, end point {S1}].",
+                   "[{S1} is the end point][ and {S0} the starting point][; {MOVING}[ {SPEED}]].",
+                   "[{MOVE}[ {SPEED}]][, with {S0} as the opening image][ and {S1} as the closing one]."),
     # --- test families (never seen in training)
     "end_after": ("[End on {S1}][ after starting on {S0}][, {MOVING}[ {SPEED}]].",
                   "[End up in {S1}][ after opening on {S0}][; {MOVE}[ {SPEED}] to get there]."),
@@ -242,22 +248,46 @@ FAMILIES: dict[str, tuple[str, ...]] = {
 # test still measures unseen wordings.
 _START_POST = ("to begin with", "initially", "at first", "at the outset", "at the top",
                "up front", "early on", "at the beginning", "to open", "to kick off",
-               "as the opener", "in the first frame", "to start off")
+               "as the opener", "in the first frame", "to start off",
+               # issue #4 additions
+               "at the opening", "from the outset", "on the first beat", "at the head of the shot",
+               "from the get-go", "in the opening frame", "right off the bat", "at the onset",
+               "before anything moves", "at the very top", "as the starting point",
+               "for openers")
 _END_POST = ("at the finish", "in the end", "by the finish", "at the close", "at the end",
              "as the closer", "by the last frame", "eventually", "in the final frame",
              "to finish", "to close", "by the close", "at the very end", "by the final frame",
-             "when it is over", "to end on")
+             "when it is over", "to end on",
+             # issue #4 additions
+             "at the conclusion", "by the conclusion", "at the tail", "on the final beat",
+             "by the time it stops", "once it settles", "as it closes", "as the payoff",
+             "at the finale", "when it comes to rest", "on arrival", "as the end point",
+             "to round it off", "once the move is done")
 _START_VERB = ("begin on", "start on", "open on", "kick off with", "lead with", "start from",
-               "begin with", "start out on", "set out from", "open up on", "come in on")
+               "begin with", "start out on", "set out from", "open up on", "come in on",
+               # issue #4 additions
+               "lead off with", "fade in on", "come up on", "launch from", "pick up on",
+               "establish", "start with", "begin from", "set up on", "get going on")
 _END_VERB = ("finish on", "end on", "close on", "settle on", "come to rest on", "land on",
              "finish up on", "end up on", "round off on", "arrive at", "conclude on",
              "resolve on", "end with", "finish with", "settle into", "hold on",
-             "finish up in", "close out on", "end in")
+             "finish up in", "close out on", "end in",
+             # issue #4 additions
+             "tie off on", "sign off on", "bow out on", "fade out on", "cap it off with",
+             "round out with", "leave off on", "top it off with", "culminate in",
+             "come out on", "finish off on", "taper into", "resolve into", "break off on",
+             "park on", "stop on", "rest on", "touch down on")
 _START_LEAD = ("At the outset,", "To begin,", "First off,", "Early on,", "In the first frame,",
-               "To open,", "Up front,", "At first,", "Initially,")
+               "To open,", "Up front,", "At first,", "Initially,",
+               # issue #4 additions
+               "From the outset,", "At the opening,", "On the first beat,", "Before it moves,",
+               "For openers,", "Right off the bat,")
 _END_LEAD = ("in the end,", "by the finish,", "at the close,", "finally,", "eventually,",
              "in the final frame,", "to finish,", "by the last frame,", "at the very end,",
-             "ultimately,")
+             "ultimately,",
+             # issue #4 additions
+             "at the conclusion,", "on the final beat,", "to conclude,", "once it settles,",
+             "in conclusion,", "to round it off,", "by the time it stops,", "as it closes,")
 
 
 def _marker_patterns() -> dict[str, tuple[str, ...]]:
@@ -285,6 +315,24 @@ def _marker_patterns() -> dict[str, tuple[str, ...]]:
                 f"[{{MOVE}}[ {{SPEED}}]. ][{sl} {{S0}}. ][{el.capitalize()} {{S1}}.]",
                 f"[{el.capitalize()} {{S1}}][; {sl[0].lower() + sl[1:]} {{S0}}][; {{MOVING}}[ {{SPEED}}]].",
             ]
+    # issue #4: start and end marked in *different* ways in one prompt (a verb for one
+    # setup, a trailing / leading marker for the other), so no pairing of marker kinds is
+    # tied to one clause order. Pairs are drawn from a fixed generator (same patterns
+    # every run).
+    mix = np.random.default_rng(4)
+    pats["mixed_markers"] = []
+    for _ in range(1500):
+        sm, em = _pick(mix, _START_POST), _pick(mix, _END_POST)
+        sv, ev = _pick(mix, _START_VERB), _pick(mix, _END_VERB)
+        sl, el = _pick(mix, _START_LEAD), _pick(mix, _END_LEAD)
+        pats["mixed_markers"] += [
+            f"[{{MOVE}}[ {{SPEED}}]][; {sv} {{S0}}][, {{S1}} {em}].",
+            f"[{{MOVE}}[ {{SPEED}}]][: {{S0}} {sm}][; {ev} {{S1}}].",
+            f"[{{S1}} {em}][; {sv} {{S0}}][; {{MOVE}}[ {{SPEED}}]].",
+            f"[{ev.capitalize()} {{S1}}][, {{S0}} {sm}][, {{MOVING}}[ {{SPEED}}]].",
+            f"[{sl} {{S0}}; ][{{MOVE}}[ {{SPEED}}]][, and {ev} {{S1}}].",
+            f"[{{MOVE}}[ {{SPEED}}]][ - {sv} {{S0}}][; {el} {{S1}}].",
+        ]
     return {k: tuple(v) for k, v in pats.items()}
 
 

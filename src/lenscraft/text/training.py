@@ -29,7 +29,6 @@ from lenscraft.text.translator import (
     TranslatorConfig,
     _build_net,
     classes_to_codes,
-    top_k_joint,
 )
 
 
@@ -193,7 +192,7 @@ def evaluate_translator(translator: Translator, corpus: Corpus, *, max_k: int = 
     truth = _classes(corpus.codes)
     rank = np.full(n, max_k + 1)
     for i in range(n):
-        cands = top_k_joint([p[i] for p in probs], max_k)
+        cands = translator.top_k([p[i] for p in probs], max_k)
         for r, (classes, _) in enumerate(cands):
             if classes == tuple(truth[i]):
                 rank[i] = r + 1

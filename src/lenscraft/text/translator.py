@@ -52,10 +52,13 @@ class TranslatorConfig:
     in_dim: int = 384
     d_model: int = 128
     n_heads: int = 4
-    n_layers: int = 2
+    n_layers: int = 3
     d_ff: int = 256
     dropout: float = 0.1
     max_len: int = MAX_TOKENS
+    #: joint ranking: probability that the net put one setup field (angle, size, view or
+    #: framing) in the wrong section, per field pair (``top_k_swap``; 0 = plain product)
+    swap_weight: float = 0.05
     field_keys: tuple[str, ...] = FIELD_KEYS
     field_sizes: tuple[int, ...] = tuple(len(v) + 1 for v in FIELD_VALUES)  # + not specified
 
@@ -136,6 +139,50 @@ def top_k_joint(probs: list[np.ndarray], k: int) -> list[tuple[tuple[int, ...], 
                     seen.add(nxt)
                     heapq.heappush(heap, (neg + logp[f][r] - logp[f][r + 1], nxt))
     return out
+
+
+#: (initial, final) field indices of the four setup-field pairs (FIELD_KEYS order)
+SETUP_PAIRS: tuple[tuple[int, int], ...] = tuple(
+    (FIELD_KEYS.index(f"initial.{f}"), FIELD_KEYS.index(f"final.{f}")) for f in V.SETUP_FIELDS)
+
+
+def top_k_swap(probs: list[np.ndarray], k: int, w: float,
+               pairs: tuple[tuple[int, int], ...] = SETUP_PAIRS) -> list[tuple[tuple[int, ...], float]]:
+    """The ``k`` most probable joint assignments under a mixture that allows the net to
+    have put setup fields in the wrong section (initial vs final):
+
+        m(c) = sum over subsets S of ``pairs`` of w^|S| (1 - w)^(n - |S|) q(swap_S(c))
+
+    where q is the product of the per-field distributions (``top_k_joint``) and swap_S
+    exchanges the initial and final value of each pair in S. m is a distribution (each
+    swap_S is a permutation of the assignments), and it puts "this setup is the final
+    one, not the initial one" at a rank near the top instead of dozens of ranks down,
+    which a product of independent fields cannot do. Searched over the 3k (at least 30)
+    best assignments of q and their swaps, so approximate where m and q rank very
+    differently; ``w = 0`` is exactly ``top_k_joint``.
+    """
+    if w <= 0.0:
+        return top_k_joint(probs, k)
+    base = np.array([c for c, _ in top_k_joint(probs, max(3 * k, 30))], np.int64)
+    n = len(pairs)
+    subsets = [[pairs[j] for j in range(n) if mask >> j & 1] for mask in range(1 << n)]
+    weights = np.array([w ** len(S) * (1 - w) ** (n - len(S)) for S in subsets])
+
+    def swapped(c: np.ndarray, S) -> np.ndarray:
+        c = c.copy()
+        for a, b in S:
+            c[:, [a, b]] = c[:, [b, a]]
+        return c
+
+    pool = np.unique(np.concatenate([swapped(base, S) for S in subsets]), axis=0)
+    logp = [np.log(np.maximum(p, 1e-300)) for p in probs]
+
+    def q(c: np.ndarray) -> np.ndarray:
+        return np.exp(sum(lp[c[:, f]] for f, lp in enumerate(logp)))
+
+    m = sum(wt * q(swapped(pool, S)) for S, wt in zip(subsets, weights))
+    order = np.lexsort((np.arange(len(pool)), -m))[:k]  # stable: ties keep pool order
+    return [(tuple(int(x) for x in pool[i]), float(m[i])) for i in order]
 
 
 def classes_to_codes(classes: tuple[int, ...]) -> tuple[int, ...]:
@@ -229,6 +276,10 @@ class Translator:
         return folder
 
     # --- inference
+    def top_k(self, probs: list[np.ndarray], k: int) -> list[tuple[tuple[int, ...], float]]:
+        """Best ``k`` joint candidates for one prompt's per-field distributions."""
+        return top_k_swap(probs, k, self.cfg.swap_weight)
+
     def field_probs(self, feats: np.ndarray, mask: np.ndarray) -> list[np.ndarray]:
         """Per-field distributions for a batch of token features: [(N, n_f)] float64."""
         import torch
@@ -267,7 +318,7 @@ class Translator:
         feats, mask = self.encoder.encode_tokens([text])
         probs = [p[0] for p in self.field_probs(feats, mask)]
         out = []
-        for classes, p in top_k_joint(probs, int(top_k)):
+        for classes, p in self.top_k(probs, int(top_k)):
             codes = classes_to_codes(classes)
             out.append(Candidate(shot=codes_to_shot(codes), probability=p, codes=codes))
         if all(c < 0 for c in out[0].codes):
