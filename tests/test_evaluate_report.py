@@ -62,3 +62,49 @@ def test_unknown_engine_is_an_input_error(tiny_world):
 
     with pytest.raises(InputError, match="unknown engine"):
         build_report(tiny_world / "data", tiny_world / "out2", engines=["gpt"], speed=False)
+
+
+def test_model_variants_are_reported_side_by_side(tiny_world):
+    """--model-variant LABEL=PATH adds an engine ``model@LABEL`` per extra checkpoint; one
+    that cannot be loaded is listed as missing, not filled in."""
+    pytest.importorskip("lightning")
+    from lenscraft.evaluate.report import build_report
+    from lenscraft.model.config import preset
+    from lenscraft.train.config import TrainConfig
+    from lenscraft.train.data import synthetic_rows
+    from lenscraft.train.fit import fit
+
+    from test_train import random_phrases
+
+    root = tiny_world
+    weights = fit(synthetic_rows(32, 30, 0), synthetic_rows(8, 30, 1), preset("tiny"),
+                  TrainConfig(max_steps=2, batch_size=8, val_every=2), random_phrases(), root / "tiny_model",
+                  accelerator="cpu", progress=False).weights
+    build_report(root / "data", root / "out3", samples=8, engines=["simulator"],
+                 judge_path=root / "judge.safetensors", speed=False,
+                 model_variants=[f"tiny={weights}", f"gone={root / 'no_such.safetensors'}"])
+    record = json.loads((root / "out3" / "report.json").read_text())
+    engines = {(r["engine"], r["subset"]) for r in record["main"]}
+    subsets = {s for _, s in engines}
+    assert subsets and all(("model@tiny", s) in engines for s in subsets)
+    assert "model@gone" in record["missing"] and not any(e == "model@gone" for e, _ in engines)
+    assert "model@tiny" in (root / "out3" / "report.md").read_text()
+
+
+@pytest.mark.parametrize("spec", [["nolabel"], ["=x.safetensors"], ["a=x", "a=y"], ["a,b=x"]])
+def test_bad_model_variant_is_an_input_error(spec):
+    from lenscraft.errors import InputError
+    from lenscraft.evaluate.report import parse_model_variants
+
+    with pytest.raises(InputError, match="--model-variant"):
+        parse_model_variants(spec)
+
+
+def test_model_variant_parsing():
+    from pathlib import Path
+
+    from lenscraft.evaluate.report import parse_model_variants
+
+    assert parse_model_variants(None) == {}
+    assert parse_model_variants(["600=/tmp/a.safetensors", " long = b.st "]) == {
+        "600": Path("/tmp/a.safetensors"), "long": Path("b.st")}

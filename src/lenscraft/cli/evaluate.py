@@ -65,6 +65,9 @@ def register(app: typer.Typer) -> None:
         seed: int = typer.Option(0, help="Sampling seed of the generators."),
         judge_weights: Path | None = typer.Option(None, "--judge", help="Judge weights (default: shipped)."),
         model_weights: Path | None = typer.Option(None, "--model-weights", help="LensCraft checkpoint."),
+        model_variant: list[str] | None = typer.Option(
+            None, "--model-variant",
+            help="Extra LensCraft checkpoint LABEL=PATH, reported as engine model@LABEL (repeatable)."),
         ablation: Path | None = typer.Option(None, "--ablation", help="Folder of ablation checkpoints."),
         speed: bool = typer.Option(True, "--speed/--no-speed", help="Measure the speed table."),
         ccd_steps: int | None = typer.Option(None, help="Time this many CCD steps and scale to 1000."),
@@ -82,7 +85,7 @@ def register(app: typer.Typer) -> None:
             engines=[e.strip() for e in engines.split(",") if e.strip()], seed=seed, progress=True,
             judge_path=judge_weights, model_weights=model_weights, ablation_dir=ablation, speed=speed,
             ccd_steps=ccd_steps, thirdparty=thirdparty, speed_json=speed_json,
-            ccd_sample_steps=ccd_sample_steps,
+            ccd_sample_steps=ccd_sample_steps, model_variants=model_variant,
         )
         typer.echo(str(path))
 

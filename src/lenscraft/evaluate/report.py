@@ -138,12 +138,34 @@ def run_baseline(kind: str, pairs: ShotPairs, seed: int, texts: Sequence[str] | 
     return _with_camera(pairs, *(np.concatenate([o[k] for o in outs]) for k in range(3)))
 
 
+def parse_model_variants(specs: Sequence[str] | dict | None) -> dict[str, Path]:
+    """``["LABEL=PATH", ...]`` (or a {label: path} dict) -> {label: Path}: extra LensCraft
+    checkpoints reported beside the main one as engines ``model@LABEL``."""
+    if not specs:
+        return {}
+    items = specs.items() if isinstance(specs, dict) else []
+    if not isinstance(specs, dict):
+        for spec in specs:
+            label, sep, path = str(spec).partition("=")
+            if not sep or not label.strip() or not path.strip():
+                raise InputError(f"--model-variant: expected LABEL=PATH, got {spec!r}")
+            items.append((label.strip(), path.strip()))
+    out: dict[str, Path] = {}
+    for label, path in items:
+        if "," in label or "@" in label or label in out:
+            raise InputError(f"--model-variant: label {label!r} is repeated or has ',' or '@'")
+        out[label] = Path(path)
+    return out
+
+
 def run_engine(name: str, pairs: ShotPairs, seed: int, mode: str = "prompt", model_weights=None,
-               ccd_sample_steps: int | None = None) -> ShotArrays:
+               ccd_sample_steps: int | None = None, model_variants: dict | None = None) -> ShotArrays:
     if name == "simulator":
         return run_simulator(pairs, seed)
     if name == "model":
         return run_model(pairs, seed, mode, model_weights)
+    if name.startswith("model@") and name[6:] in (model_variants or {}):
+        return run_model(pairs, seed, mode, model_variants[name[6:]])
     if name in ("et", "ccd"):
         return run_baseline(name, pairs, seed, steps=ccd_sample_steps if name == "ccd" else None)
     raise InputError(f"--engines: unknown engine {name!r}; allowed: {', '.join(ENGINES)}")
@@ -360,7 +382,7 @@ def _closest_point_of_rays(position: np.ndarray, rotation: np.ndarray) -> np.nda
 
 
 def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=None,
-             ccd_sample_steps: int | None = None):
+             ccd_sample_steps: int | None = None, model_variants: dict | None = None):
     """Each engine on each real shot: (panels for plot_plans, notes)."""
     panels, notes = [], []
     for name, cap, shots in real_shots(thirdparty):
@@ -370,7 +392,7 @@ def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=
             if eng == "simulator":
                 continue
             try:
-                if eng == "model":
+                if eng == "model" or eng.startswith("model@"):
                     from lenscraft.text.translator import translate
 
                     with warnings.catch_warnings():
@@ -378,7 +400,8 @@ def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=
                         shot = translate(cap, top_k=1)[0].shot
                     codes = {k: np.array([V.field_values(*k.split(".")).index(shot.get(*k.split(".")))
                                           if shot.get(*k.split(".")) else -1]) for k in FIELD_KEYS}
-                    cols.append(("model", run_model(ShotPairs(shots, [cap], [cap], codes), seed, "prompt", model_weights)))
+                    weights = model_weights if eng == "model" else (model_variants or {})[eng[6:]]
+                    cols.append((eng, run_model(ShotPairs(shots, [cap], [cap], codes), seed, "prompt", weights)))
                 else:
                     cols.append((eng, run_baseline(eng, pairs, seed,
                                                    steps=ccd_sample_steps if eng == "ccd" else None)))
@@ -394,15 +417,19 @@ def run_real(engines: Sequence[str], thirdparty: Path, seed: int, model_weights=
 def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] = ENGINES, seed: int = 0,
                  progress: bool = False, judge_path=None, model_weights=None, ablation_dir=None,
                  speed: bool = True, speed_batch: int = 128, ccd_steps: int | None = None,
-                 thirdparty=None, k: int = 3, speed_json=None, ccd_sample_steps: int | None = None) -> Path:
+                 thirdparty=None, k: int = 3, speed_json=None, ccd_sample_steps: int | None = None,
+                 model_variants=None) -> Path:
     """Write ``out_dir/report.md`` (+ report.json, plans.png, tsne.png, real.png); returns
-    the report path."""
+    the report path. ``model_variants`` ({label: checkpoint} or ["LABEL=PATH"]) adds one
+    engine ``model@LABEL`` per extra LensCraft checkpoint (prompt rows, plans, real data)."""
     from tqdm import tqdm
 
     from lenscraft.trajectory import write_text_atomic
 
+    variants = parse_model_variants(model_variants)
+    engines = list(engines) + [f"model@{label}" for label in variants if f"model@{label}" not in engines]
     for e in engines:
-        if e not in ENGINES:
+        if e not in ENGINES and not (e.startswith("model@") and e[6:] in variants):
             raise InputError(f"--engines: unknown engine {e!r}; allowed: {', '.join(ENGINES)}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -437,7 +464,7 @@ def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] =
                 continue
             t0 = time.perf_counter()
             try:
-                fake = run_engine(eng, pairs, seed, "prompt", model_weights, ccd_sample_steps)
+                fake = run_engine(eng, pairs, seed, "prompt", model_weights, ccd_sample_steps, variants)
             except EngineMissing as err:
                 missing[eng] = str(err).splitlines()[0]
                 continue
@@ -508,7 +535,7 @@ def build_report(data_dir, out_dir, samples: int = 512, engines: Sequence[str] =
                 figures["tsne_missing"] = f"scikit-learn not importable ({err})"
     real_notes = []
     if thirdparty is not None and Path(thirdparty).exists():
-        panels, real_notes = run_real(engines, Path(thirdparty), seed, model_weights, ccd_sample_steps)
+        panels, real_notes = run_real(engines, Path(thirdparty), seed, model_weights, ccd_sample_steps, variants)
         if panels:
             figures["real"] = plot_plans(out / "real.png", panels).name
     bar.update(1)
