@@ -104,7 +104,7 @@ def test_objective_decreases_on_a_fixed_batch():
         opt.step()
         losses.append(float(out["loss"].detach()))
     assert all(np.isfinite(losses)) and losses[-1] < 0.7 * losses[0]
-    assert set(out) == {"init", "rel", "speed", "clip", "cycle", "feat", "loss"}
+    assert set(out) == {"init", "rel", "speed", "clip", "cycle", "feat", "screen", "loss"}
 
 
 def test_missing_fields_are_left_out_of_clip_loss():
@@ -115,3 +115,82 @@ def test_missing_fields_are_left_out_of_clip_loss():
     torch.testing.assert_close(emb[0, 10], pt.mean[10])
     w = LossWeights()
     assert (w.rel, w.speed, w.clip, w.cycle) == (8.0, 20.0, 50.0, 5.0)
+
+
+def test_readout_reads_each_value_phrase_as_that_value_and_open_fields_as_open():
+    net = _net()
+    pt = _phrases()
+    net.set_value_table(pt.embeddings)
+    for f in range(net.cfg.n_high):
+        e = torch.from_numpy(pt.embeddings[f])[None]  # every value of field f as a batch of one
+        cond = torch.zeros(1, net.cfg.n_high, 384)
+        for v in range(e.shape[1]):
+            cond[0, f] = e[0, v]
+            got = net.readout(cond)[0, f]
+            torch.testing.assert_close(got, net.value_emb[f, v], atol=1e-4, rtol=1e-4)
+    present = torch.zeros(1, net.cfg.n_high, dtype=torch.bool)
+    torch.testing.assert_close(net.readout(cond, present)[0], net.open_emb)
+
+
+def test_value_table_must_match_the_vocabulary():
+    net = _net()
+    embs = _phrases().embeddings
+    bad = [embs[0][:-1]] + embs[1:]
+    try:
+        net.set_value_table(bad)
+    except ValueError as err:
+        assert "field 0" in str(err)
+    else:
+        raise AssertionError("a short value table was accepted")
+
+
+def test_time_encoding_is_progress_through_the_shot():
+    from lenscraft.model.network import time_encoding
+
+    for t in (2, 5, 30, 64):
+        enc = time_encoding(torch.ones(2, t, dtype=torch.bool))
+        assert enc.shape == (2, t, 17)
+        torch.testing.assert_close(enc[0, :, 0], torch.linspace(0, 1, t))
+    # padded frames leave the valid frames' progress as it was
+    valid = torch.ones(1, 10, dtype=torch.bool)
+    valid[0, 6:] = False
+    torch.testing.assert_close(time_encoding(valid)[0, :6], time_encoding(torch.ones(1, 6, dtype=torch.bool))[0])
+
+
+def test_bad_condition_and_train_settings_are_refused():
+    import pytest
+
+    from lenscraft.errors import InputError
+    from lenscraft.train.config import TrainConfig
+
+    with pytest.raises(InputError, match="condition"):
+        preset("tiny", condition="bag")
+    with pytest.raises(InputError, match="lr_schedule"):
+        TrainConfig(lr_schedule="step")
+    with pytest.raises(InputError, match="field_dropout"):
+        TrainConfig(field_dropout=1.0)
+
+
+def test_screen_positions_match_the_world_projection():
+    """L_screen's projection, on normalized canonical features, equals geometry.lens.project
+    on the world arrays for simulated shots."""
+    from lenscraft.geometry.lens import project
+    from lenscraft.model.losses import screen_positions, subject_points
+    from lenscraft.train.data import make_features, rows_from_simulator
+
+    rows = rows_from_simulator(40, seed=3)
+    fs, norm = make_features(rows, preset("tiny"))
+    t = norm.tensors()
+    pts = subject_points(fs.subject, fs.vbox, t)
+    ndc = screen_positions(fs.camera, pts, t, "6d").numpy()
+    from lenscraft.geometry.rotations import yaw_matrix
+
+    centre = rows["subject.center"]
+    h = rows["subject.size"][:, None, 1:2]
+    axis = centre[:, :, None, :] + np.stack([np.zeros_like(h), h, np.zeros_like(h)], -1) * np.array([-0.5, 0, 0.5])[:, None]
+    abox = centre + np.einsum("btij,bj->bti", yaw_matrix(rows["subject.yaw"]), rows["subject.abox_offset"])
+    world = np.concatenate([axis, abox[:, :, None]], 2)
+    ref, depth = project(world, rows["camera.position"], rows["camera.rotation"], rows["camera.focal_length_mm"])
+    ok = (depth > 1e-2) & (np.abs(ref) < 3).all(-1)
+    assert ok[..., 3].mean() > 0.9  # the ABox (what the shot frames) is nearly always in view
+    np.testing.assert_allclose(ndc[ok], ref[ok], atol=1e-3)

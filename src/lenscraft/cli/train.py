@@ -19,6 +19,8 @@ def register(app: typer.Typer) -> None:
         simulate_n: int = typer.Option(50_000, "--simulate-n", help="Shots to simulate with --data simulate."),
         frame: str = typer.Option(None, "--frame", help="canonical | world (ablation)."),
         rotation: str = typer.Option(None, "--rotation", help="6d | euler (ablation)."),
+        condition: str = typer.Option(None, "--condition",
+                                      help="readout | linear: how the decoder reads the text (ablation)."),
         precision: str = typer.Option("32-true", "--precision", help="32-true | bf16-mixed | 16-mixed."),
         no_teacher: bool = typer.Option(False, "--no-teacher", help="Ablation: no teacher forcing."),
         weights: str = typer.Option(None, "--weights",
@@ -29,6 +31,12 @@ def register(app: typer.Typer) -> None:
                                            help="Steps over which teacher/mask/noise schedules run (default: max steps)."),
         val_every: int = typer.Option(200, "--val-every", help="Optimizer steps between validations."),
         seed: int = typer.Option(0, "--seed", help="Seed of the data draw and the initialization."),
+        lr_schedule: str = typer.Option("constant", "--lr-schedule",
+                                        help="constant (paper) | cosine (2% warm-up, decay to 5% of --lr)."),
+        field_dropout: float = typer.Option(0.0, "--field-dropout",
+                                            help="Chance each asked field is hidden from the decoder per step (not in the paper)."),
+        screen_weight: float = typer.Option(0.0, "--screen-weight",
+                                            help="L_screen: subject points on screen (not in the paper; 0 = off)."),
         feat_weight: float = typer.Option(0.0, "--feat-weight",
                                           help="Extra MSE on camera features (not in the paper; 0 = off)."),
     ) -> None:
@@ -38,7 +46,8 @@ def register(app: typer.Typer) -> None:
 
         extra = {"precision": precision, "teacher_forcing": not no_teacher, "lr": lr,
                  "schedule_steps": schedule_steps, "val_every": val_every, "seed": seed,
-                 "w_feat": feat_weight}
+                 "w_feat": feat_weight, "lr_schedule": lr_schedule, "field_dropout": field_dropout,
+                 "w_screen": screen_weight}
         if weights:
             try:
                 w = [float(x) for x in weights.split(",")]
@@ -48,6 +57,7 @@ def register(app: typer.Typer) -> None:
                 raise InputError(f"--weights: expected 5 comma-separated numbers, got {weights!r}")
             extra.update(zip(("w_init", "alpha", "beta", "gamma", "lam"), w))
         result = run(data, config, out=out, devices=devices, max_steps=max_steps, batch_size=batch_size,
-                     simulate_n=simulate_n, frame=frame, rotation=rotation, accelerator=accelerator, **extra)
+                     simulate_n=simulate_n, frame=frame, rotation=rotation, condition=condition,
+                     accelerator=accelerator, **extra)
         typer.echo(f"trained {result.steps} steps in {result.seconds:.0f} s "
                    f"({result.shots_per_second:.0f} shots/s); weights: {result.weights}")

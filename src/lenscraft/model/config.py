@@ -18,6 +18,7 @@ from lenscraft.language.vocabulary import HIGH_LEVEL_FIELDS, field_key
 
 FRAMES = ("canonical", "world")
 ROTATIONS = ("6d", "euler")
+CONDITIONS = ("readout", "linear")
 
 #: Dotted names of the 10 high-level fields in token order ("initial.camera_angle", ...).
 HIGH_FIELD_KEYS: tuple[str, ...] = tuple(field_key(s, f) for s, f in HIGH_LEVEL_FIELDS)
@@ -40,6 +41,11 @@ class ModelConfig:
     low_fields: names of the low-level instruction fields that get a token each, in order.
     frame: "canonical" or "world" coordinates of camera and subject.
     rotation: "6d" or "euler" rotation features of the camera.
+    condition: how the decoder reads its 10 text-space condition tokens: "linear" (the
+        paper's: one linear projection to the model width) or "readout" (ours: the linear
+        projection plus a learned embedding of the field's values, weighted by a sharp
+        softmax over the token's cosine to each value's phrase; docs/model.md "Condition
+        readout").
     """
 
     name: str = "small"
@@ -54,6 +60,7 @@ class ModelConfig:
     low_fields: tuple[str, ...] = ()
     frame: str = "canonical"
     rotation: str = "6d"
+    condition: str = "readout"
 
     def __post_init__(self):
         if self.frame not in FRAMES:
@@ -61,6 +68,10 @@ class ModelConfig:
         if self.rotation not in ROTATIONS:
             raise InputError(
                 f"model config rotation: got {self.rotation!r}; allowed: {', '.join(ROTATIONS)}"
+            )
+        if self.condition not in CONDITIONS:
+            raise InputError(
+                f"model config condition: got {self.condition!r}; allowed: {', '.join(CONDITIONS)}"
             )
         if self.d_model % self.n_heads:
             raise InputError(f"model config: d_model {self.d_model} not divisible by n_heads {self.n_heads}")

@@ -7,6 +7,15 @@ frame-to-frame offsets; L_clip: 1 - cos(encoder token, phrase embedding) over th
 high- and low-level fields; L_cycle: 1 - cos(high-level tokens, tokens of the re-encoded
 output). The paper sums over frames; we average (over valid frames and present fields), so
 that the weights do not depend on the number of frames.
+
+L_screen (ours, weight ``screen``, 0 = the paper's five losses): where the subject lands on
+screen. Four points of the subject (bottom, centre and top of its VBox's vertical axis, and
+the centre of its attention box) are
+projected through the predicted and the true camera of every frame; the loss is the mean
+distance of the two projections in NDC units. It measures what the viewer sees (framing,
+apparent size, screen motion), which the pose discrepancy weighs only weakly: a subject put
+on the left third instead of the centre is a ~8 degree rotation, 1 - cos = 0.01
+(docs/training.md).
 """
 
 from __future__ import annotations
@@ -16,6 +25,7 @@ from dataclasses import dataclass
 import torch
 import torch.nn.functional as F
 
+from lenscraft.geometry.lens import DEFAULT_FOCAL_MM, DEFAULT_SENSOR_MM
 from lenscraft.model.discrepancy import discrepancy, features_to_pose, relative
 from lenscraft.model.network import LensCraftNet
 from lenscraft.model.phrases import PhraseTable
@@ -30,6 +40,7 @@ class LossWeights:
     clip: float = 50.0  # γ
     cycle: float = 5.0  # λ
     feat: float = 0.0  # not in the paper: MSE of normalized camera features (docs/training.md)
+    screen: float = 0.0  # not in the paper: L_screen, subject points on screen (docs/training.md)
 
 
 def _masked_mean(x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
@@ -48,6 +59,47 @@ def pose_losses(pred: torch.Tensor, target: torch.Tensor, frame_valid: torch.Ten
     return init, _masked_mean(rel, frame_valid[:, 1:]), _masked_mean(speed, both)
 
 
+#: Projections are clamped to this many NDC units (a point near the camera plane).
+NDC_CLAMP = 3.0
+
+
+def subject_points(subject: torch.Tensor, vbox: torch.Tensor, norm: dict) -> torch.Tensor:
+    """Normalized subject (B, T, 5) and VBox (B, 9) features -> (B, T, 4, 3) canonical
+    points: bottom, centre and top of the subject's vertical axis, and the centre of its
+    attention box (ABox: the face of a person, what a close-up frames)."""
+    centre = subject[..., :3] * norm["subject_std"][:3] + norm["subject_mean"][:3]
+    box = vbox * norm["vbox_std"] + norm["vbox_mean"]  # size (3), ABox offset (3), ABox size (3)
+    up = torch.zeros(centre.shape[:2] + (3, 3), dtype=centre.dtype, device=centre.device)
+    up[..., 1] = torch.tensor([-0.5, 0.0, 0.5], dtype=centre.dtype, device=centre.device)
+    axis = centre[..., None, :] + up * box[:, None, None, 1:2]
+    # ABox offset is in the subject's own frame: turn it by the heading (yaw_matrix convention)
+    sin, cos = subject[..., 3], subject[..., 4]  # heading channels are not normalized
+    ox, oy, oz = box[:, None, 3], box[:, None, 4], box[:, None, 5]
+    abox = centre + torch.stack([cos * ox + sin * oz, oy.expand_as(cos), -sin * ox + cos * oz], -1)
+    return torch.cat([axis, abox[..., None, :]], dim=-2)
+
+
+def screen_positions(camera: torch.Tensor, points: torch.Tensor, norm: dict, rotation: str) -> torch.Tensor:
+    """NDC (B, T, P, 2) of canonical points (B, T, P, 3) seen by cameras with normalized
+    features (B, T, C); the camera looks down -Z (geometry/lens.py ``project``)."""
+    p, m, logf = features_to_pose(camera.float(), rotation)
+    p = p * norm["camera_std"][:3] + norm["camera_mean"][:3]
+    focal = DEFAULT_FOCAL_MM * torch.exp(logf * norm["camera_std"][-1] + norm["camera_mean"][-1])
+    local = torch.einsum("btji,btpj->btpi", m, points - p[..., None, :])  # camera_from_canonical
+    depth = (-local[..., 2]).clamp(min=1e-2)
+    half = torch.tensor([DEFAULT_SENSOR_MM[0] / 2, DEFAULT_SENSOR_MM[1] / 2], device=camera.device)
+    ndc = local[..., :2] / depth[..., None] * focal[..., None, None] / half
+    return ndc.clamp(-NDC_CLAMP, NDC_CLAMP)
+
+
+def screen_loss(pred, target, subject, vbox, frame_valid, norm: dict, rotation: str) -> torch.Tensor:
+    """L_screen: mean NDC distance between the subject points seen by pred and by target."""
+    pts = subject_points(subject.float(), vbox.float(), norm)
+    d = torch.linalg.norm(screen_positions(pred, pts, norm, rotation)
+                          - screen_positions(target, pts, norm, rotation), dim=-1).mean(-1)  # (B, T)
+    return _masked_mean(d, frame_valid)
+
+
 def cosine_loss(a: torch.Tensor, b: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
     """Mean of 1 - cos over the last axis (…, E), restricted to ``mask`` (…) if given."""
     d = 1.0 - F.cosine_similarity(a.float(), b.float(), dim=-1)
@@ -56,13 +108,15 @@ def cosine_loss(a: torch.Tensor, b: torch.Tensor, mask: torch.Tensor | None = No
 
 def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: float,
               mask_ratio: float, noise: float, weights: LossWeights = LossWeights(),
-              generator=None) -> dict[str, torch.Tensor]:
+              generator=None, norm: dict | None = None) -> dict[str, torch.Tensor]:
     """One training forward pass. ``batch``: camera (B, T, C), subject (B, T, 5), vbox (B, 9),
     frame_valid (B, T) bool, codes (B, F) long (-1 missing): the resolved fields, targets of
     the encoder; asked (B, 10) long, optional: the high-level fields as the description gave
     them (missing -> the field's mean embedding), the decoder's text. ``teacher`` is the
     teacher-forcing ratio: the decoder gets ``teacher * text + (1 - teacher) * encoder token``
-    (both unit vectors in text space). Returns every loss and their weighted sum under "loss"."""
+    (both unit vectors in text space). ``norm``: the feature normalization as tensors
+    (``Normalization.tensors()``), needed by L_screen. Returns every loss and their weighted
+    sum under "loss"."""
     cfg = net.cfg
     camera, valid = batch["camera"], batch["frame_valid"]
     visible = sample_visible(valid, mask_ratio, generator)
@@ -72,16 +126,25 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
     clip = cosine_loss(tokens, text, present)
     high = F.normalize(tokens[:, : cfg.n_high].float(), dim=-1)
     asked = batch.get("asked")
-    given = text[:, : cfg.n_high] if asked is None else phrases.targets(asked)[0]
+    if asked is None:
+        given, given_present = text[:, : cfg.n_high], present[:, : cfg.n_high]
+    else:
+        given, given_present = phrases.targets(asked)
     cond = teacher * given + (1.0 - teacher) * high
-    pred = net.decode(cond, batch["subject"], batch["vbox"], valid)
+    pred = net.decode(cond, batch["subject"], batch["vbox"], valid, given_present)
     init, rel, speed = pose_losses(pred, camera, valid, cfg.rotation)
     out = {"init": init, "rel": rel, "speed": speed, "clip": clip,
            "feat": _masked_mean(((pred.float() - camera.float()) ** 2).mean(-1), valid)}
+    if weights.screen > 0:
+        if norm is None:
+            raise ValueError("L_screen needs the feature normalization (norm=...)")
+        out["screen"] = screen_loss(pred, camera, batch["subject"], batch["vbox"], valid, norm, cfg.rotation)
+    else:
+        out["screen"] = torch.zeros((), device=camera.device)
     if weights.cycle > 0:
         re = net.encode(pred, batch["subject"], batch["vbox"], valid, valid)[:, : cfg.n_high]
         out["cycle"] = cosine_loss(re, high.detach())
     else:
         out["cycle"] = torch.zeros((), device=camera.device)
-    out["loss"] = sum(getattr(weights, k) * out[k] for k in ("init", "rel", "speed", "clip", "cycle", "feat"))
+    out["loss"] = sum(getattr(weights, k) * out[k] for k in ("init", "rel", "speed", "clip", "cycle", "feat", "screen"))
     return out

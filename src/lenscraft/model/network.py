@@ -12,8 +12,23 @@ cross-attention, plus the subject; its tokens are::
 
     [T subject frames] [1 VBox] [T camera queries]
 
-and the last T outputs are the camera features. Every token gets a token-type embedding
-(``TokenType``); frame tokens get a learned time embedding. Padding (frames beyond a
+and the last T outputs are the camera features.
+
+Condition readout (``cfg.condition == "readout"``): MiniLM embeds the values of one field
+very close together (cosine up to 0.98 between framing values, 0.99 between movement
+types; docs/model.md), so one linear projection separates them only slowly. Each condition
+token is therefore also read as a distribution over its field's values (softmax of
+``READOUT_SCALE`` x cosine to each value's phrase, the phrases held in the ``value_table``
+buffer) that weights a learned embedding per value; a field the description leaves open
+(``present`` False) gets a learned "open" embedding instead. The token stays in text
+space, so encoder tokens (a source, keyframes) feed the same path. Every token gets a token-type embedding
+(``TokenType``); frame tokens get a time encoding of their progress through the shot,
+``u = t / (n_valid - 1)`` in [0, 1]: ``[u, sin(pi k u), cos(pi k u)]`` for k = 1..8 through
+a linear layer (``time_encoding``). A learned per-frame embedding at nanoGPT's 0.02 init
+made every camera query nearly the same vector, so the decoder learnt almost no motion in
+600 steps (docs/model.md "Time encoding"); a smooth basis of unit amplitude makes a camera
+move a low-frequency function of u from the first step, and a shot of another length is the
+same curve sampled more or less densely. Padding (frames beyond a
 sequence's length) is one key-padding mask built from the layout, so it lands on exactly the
 padded subject and camera tokens (the public code's was shifted by one; see
 tests/test_model_network.py).
@@ -29,8 +44,28 @@ import torch
 import torch.nn as nn
 import torch.nn.functional as F
 
+from lenscraft.language.vocabulary import HIGH_LEVEL_FIELDS, field_values
 from lenscraft.model.config import ModelConfig
 from lenscraft.model.representation import SUBJECT_DIM, VBOX_DIM
+
+
+#: Inverse temperature of the condition readout: cosines 0.99 vs 1.0 give odds ~150:1.
+READOUT_SCALE = 500.0
+
+
+#: Frequencies of the time encoding.
+TIME_FREQS = 8
+
+
+def time_encoding(frame_valid: torch.Tensor) -> torch.Tensor:
+    """(B, T) bool -> (B, T, 1 + 2 TIME_FREQS) features of each frame's progress
+    u = t / (n_valid - 1) (frames past the valid ones get u > 1; they are masked anyway)."""
+    b, t = frame_valid.shape
+    n = frame_valid.sum(1, keepdim=True).clamp(min=2).to(torch.float32)
+    u = torch.arange(t, device=frame_valid.device, dtype=torch.float32)[None] / (n - 1)  # (B, T)
+    k = torch.arange(1, TIME_FREQS + 1, device=frame_valid.device, dtype=torch.float32)
+    a = torch.pi * u[..., None] * k  # (B, T, K)
+    return torch.cat([u[..., None], torch.sin(a), torch.cos(a)], dim=-1)
 
 
 class TokenType(enum.IntEnum):
@@ -117,7 +152,7 @@ class LensCraftNet(nn.Module):
         self.cfg = cfg
         d = cfg.d_model
         self.type_emb = nn.Embedding(len(TokenType), d)
-        self.time_emb = nn.Embedding(cfg.max_frames, d)
+        self.time_in = nn.Linear(1 + 2 * TIME_FREQS, d)
         self.field_query = nn.Parameter(0.02 * torch.randn(cfg.n_fields, d))
         self.subject_in = nn.Linear(SUBJECT_DIM, d)
         self.vbox_in = nn.Linear(VBOX_DIM, d)
@@ -128,18 +163,24 @@ class LensCraftNet(nn.Module):
         self.token_head = nn.Linear(d, cfg.text_dim)  # model width -> text space
         self.cond_in = nn.Linear(cfg.text_dim, d)  # text space -> model width (decoder)
         self.cond_field = nn.Parameter(0.02 * torch.randn(cfg.n_high, d))
+        if cfg.condition == "readout":
+            sizes = [len(field_values(s, f)) for s, f in HIGH_LEVEL_FIELDS]
+            vmax = max(sizes)
+            # Filled from the phrase table by set_value_table; saved with the weights.
+            self.register_buffer("value_table", torch.zeros(cfg.n_high, vmax, cfg.text_dim))
+            self.register_buffer("value_valid", torch.arange(vmax)[None] < torch.tensor(sizes)[:, None])
+            self.value_emb = nn.Parameter(0.02 * torch.randn(cfg.n_high, vmax, d))
+            self.open_emb = nn.Parameter(0.02 * torch.randn(cfg.n_high, d))
         self.camera_query = nn.Parameter(0.02 * torch.randn(d))
         self.decoder = nn.ModuleList(Block(cfg, cross=True) for _ in range(cfg.n_dec_layers))
         self.dec_ln = nn.LayerNorm(d)
         self.camera_out = nn.Linear(d, cfg.camera_dim)
         # Small embeddings (as nanoGPT's 0.02): torch's N(0, 1) default would drown the
         # inputs and the text condition under constant type vectors of norm ~sqrt(d).
-        for emb in (self.type_emb, self.time_emb):
-            nn.init.normal_(emb.weight, std=0.02)
+        nn.init.normal_(self.type_emb.weight, std=0.02)
 
-    def _subject_tokens(self, subject, vbox):
-        t = subject.shape[1]
-        pos = self.time_emb.weight[:t]
+    def _subject_tokens(self, subject, vbox, frame_valid):
+        pos = self.time_in(time_encoding(frame_valid)).to(subject.dtype)  # (B, T, D)
         s = self.subject_in(subject) + pos + self.type_emb.weight[TokenType.SUBJECT]
         v = self.vbox_in(vbox)[:, None] + self.type_emb.weight[TokenType.VBOX]
         return s, v, pos
@@ -152,7 +193,7 @@ class LensCraftNet(nn.Module):
         if t > self.cfg.max_frames:
             raise ValueError(f"{t} frames > max_frames {self.cfg.max_frames}")
         cfg = self.cfg
-        s, v, pos = self._subject_tokens(subject, vbox)
+        s, v, pos = self._subject_tokens(subject, vbox, frame_valid)
         cam = torch.where(camera_visible[..., None], self.camera_in(camera), self.mask_token)
         cam = cam + pos + self.type_emb.weight[TokenType.CAMERA]
         types = torch.full((cfg.n_fields,), int(TokenType.LOW), device=camera.device)
@@ -164,14 +205,41 @@ class LensCraftNet(nn.Module):
             x = block(x, pad)
         return self.token_head(self.enc_ln(x[:, : cfg.n_fields]))
 
-    def decode(self, condition, subject, vbox, frame_valid):
-        """condition (B, 10, E) high-level embeddings in text space; subject, vbox, frame_valid
-        as in ``encode``. Returns camera features (B, T, C)."""
+    def set_value_table(self, embeddings) -> None:
+        """The phrase embeddings of the high-level field values, [(V_f, E)] in field order
+        (``PhraseTable.embeddings[:10]``), into the readout buffers."""
+        if self.cfg.condition != "readout":
+            return
+        self.value_table.zero_()
+        for f, e in enumerate(embeddings[: self.cfg.n_high]):
+            e = torch.as_tensor(e, dtype=self.value_table.dtype)
+            if len(e) != int(self.value_valid[f].sum()):
+                raise ValueError(f"value table: field {f} has {len(e)} phrases, the vocabulary {int(self.value_valid[f].sum())}")
+            self.value_table[f, : len(e)] = e
+
+    def readout(self, condition, present=None):
+        """(B, 10, E) text-space tokens -> (B, 10, D): the learned embedding of the values
+        each token is nearest to (soft), or the field's "open" embedding where ``present``
+        (B, 10) bool is False."""
+        sims = torch.einsum("bfe,fve->bfv", F.normalize(condition.float(), dim=-1), self.value_table)
+        p = torch.softmax((READOUT_SCALE * sims).masked_fill(~self.value_valid, float("-inf")), dim=-1)
+        val = torch.einsum("bfv,fvd->bfd", p.to(self.value_emb.dtype), self.value_emb)
+        if present is not None:
+            val = torch.where(present[..., None], val, self.open_emb)
+        return val
+
+    def decode(self, condition, subject, vbox, frame_valid, present=None):
+        """condition (B, 10, E) high-level embeddings in text space; present (B, 10) bool,
+        optional: False where the description leaves the field open (its condition is then
+        the field's mean embedding); subject, vbox, frame_valid as in ``encode``. Returns
+        camera features (B, T, C)."""
         b, t, _ = subject.shape
-        s, v, pos = self._subject_tokens(subject, vbox)
-        cam = (self.camera_query + pos + self.type_emb.weight[TokenType.CAMERA_QUERY]).expand(b, -1, -1)
+        s, v, pos = self._subject_tokens(subject, vbox, frame_valid)
+        cam = self.camera_query + pos + self.type_emb.weight[TokenType.CAMERA_QUERY]
         x = torch.cat([s, v, cam], dim=1)  # (B, 2T + 1, D), see decoder_layout
         mem = self.cond_in(condition) + self.cond_field + self.type_emb.weight[TokenType.CONDITION]
+        if self.cfg.condition == "readout":
+            mem = mem + self.readout(condition, present)
         pad = padding_mask(frame_valid, decoder_layout(t))
         for block in self.decoder:
             x = block(x, pad, mem)

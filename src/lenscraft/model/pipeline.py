@@ -71,12 +71,13 @@ def sample(model: ckpt_io.Checkpoint, asked: np.ndarray, subject: dict, camera: 
     outs = []
     for s in range(0, b, batch_size):
         sl = slice(s, s + batch_size)
-        cond, _ = model.phrases.targets(asked_t[sl])
+        cond, present = model.phrases.targets(asked_t[sl])
         open_ = (asked_t[sl] < 0) & vis[sl].any(1, keepdim=True)
         if open_.any():  # fields the prompt leaves open: read them from the known frames
             tokens = net.encode(cam[sl], sub[sl], vbox[sl], vis[sl], valid[sl])[:, : cfg.n_high]
             cond = torch.where(open_[..., None], torch.nn.functional.normalize(tokens, dim=-1), cond)
-        outs.append(net.decode(cond, sub[sl], vbox[sl], valid[sl]).numpy())
+            present = present | open_
+        outs.append(net.decode(cond, sub[sl], vbox[sl], valid[sl], present).numpy())
     feats = np.concatenate(outs) * norm.camera_std + norm.camera_mean
     pos, rot, focal = camera_from_features(frame, feats, cfg.rotation)
     return {"position": pos, "rotation": rot, "focal_length_mm": focal}

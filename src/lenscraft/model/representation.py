@@ -141,7 +141,10 @@ def subject_features(frame: CanonicalFrame, center, yaw, size, abox_offset, abox
 @dataclass
 class Normalization:
     """Per-channel mean and std of the features, from the training data (saved with the
-    checkpoint). Rotation and heading channels are left as they are (mean 0, std 1)."""
+    checkpoint). Rotation, heading and log-focal channels are left as they are (mean 0,
+    std 1): most shots keep the default lens, so the log-focal std is small (0.18) and
+    dividing by it made a 2x zoom weigh 4 units in the losses, more than any camera move
+    (docs/training.md)."""
 
     camera_mean: np.ndarray  # (C,)
     camera_std: np.ndarray
@@ -160,7 +163,7 @@ class Normalization:
             return mean, std
 
         c = camera.shape[-1]
-        cm, cs = stats(camera, list(range(3, c - 1)))
+        cm, cs = stats(camera, list(range(3, c)))
         sm, ss = stats(subject, [3, 4])
         vm, vs = stats(vbox, [])
         return cls(cm, cs, sm, ss, vm, vs)
@@ -170,6 +173,12 @@ class Normalization:
         z = np.zeros
         o = np.ones
         return cls(z(camera_dim), o(camera_dim), z(SUBJECT_DIM), o(SUBJECT_DIM), z(VBOX_DIM), o(VBOX_DIM))
+
+    def tensors(self, device=None) -> dict:
+        """The statistics as float32 torch tensors (for losses that need world units)."""
+        import torch
+
+        return {k: torch.as_tensor(np.asarray(v), dtype=torch.float32, device=device) for k, v in self.__dict__.items()}
 
     def to_dict(self) -> dict[str, list[float]]:
         return {k: np.asarray(v, float).tolist() for k, v in self.__dict__.items()}

@@ -17,9 +17,12 @@ class LinearSchedule:
     end: float
     n_steps: int
 
+    def fraction(self, step: int) -> float:
+        """How far through the schedule ``step`` is, in [0, 1]."""
+        return min(max(step / max(self.n_steps, 1), 0.0), 1.0)
+
     def __call__(self, step: int) -> float:
-        frac = min(max(step / max(self.n_steps, 1), 0.0), 1.0)
-        return self.start + (self.end - self.start) * frac
+        return self.start + (self.end - self.start) * self.fraction(step)
 
 
 def sample_visible(frame_valid: torch.Tensor, mask_ratio: float, generator=None) -> torch.Tensor:

@@ -79,6 +79,7 @@ def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: Tra
     module = LensCraftModule(model_cfg.to_dict(), train_cfg.to_dict(), phrases.fields,
                              [list(v) for v in phrases.values], norm.to_dict(), phrases.encoder_id)
     module.phrase_flat.copy_(phrases.flat)
+    module.net.set_value_table(phrases.embeddings)
     loader = torch.utils.data.DataLoader(train_fs, batch_size=train_cfg.batch_size, shuffle=True,
                                          drop_last=len(train_fs) > train_cfg.batch_size)
     val_loader = torch.utils.data.DataLoader(val_fs, batch_size=max(train_cfg.batch_size, 256))

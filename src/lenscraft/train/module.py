@@ -4,6 +4,8 @@ checkpoints, resume, early stop, DDP)."""
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import time
 
 import lightning as L
@@ -36,7 +38,7 @@ class LensCraftModule(L.LightningModule):
         self.teacher = LinearSchedule(t.teacher_start, t.teacher_end, n)
         self.mask = LinearSchedule(t.mask_start, t.mask_end, n)
         self.noise = LinearSchedule(t.noise_start, t.noise_end, n)
-        self.weights = LossWeights(t.w_init, t.alpha, t.beta, t.gamma, t.lam, t.w_feat)
+        self.weights = LossWeights(t.w_init, t.alpha, t.beta, t.gamma, t.lam, t.w_feat, t.w_screen)
 
     def phrases(self) -> PhraseTable:
         h = self.hparams
@@ -48,6 +50,7 @@ class LensCraftModule(L.LightningModule):
 
     def on_fit_start(self):
         self._phrases = self.phrases()
+        self._norm = self.normalization.tensors(self.device)
 
     def _schedule(self):
         step = self.global_step
@@ -56,8 +59,14 @@ class LensCraftModule(L.LightningModule):
 
     def training_step(self, batch, batch_idx):
         teacher, mask, noise = self._schedule()
+        if self.tcfg.field_dropout > 0:  # hide asked fields from the decoder (open fields)
+            hide = torch.rand(batch["asked"].shape, device=self.device) < self.tcfg.field_dropout
+            batch = dict(batch, asked=batch["asked"].masked_fill(hide, -1))
+        weights = self.weights
+        if weights.screen > 0:  # ramped in with the schedules: pose first, then the screen
+            weights = dataclasses.replace(weights, screen=weights.screen * self.mask.fraction(self.global_step))
         out = objective(self.net, self._phrases, batch, teacher=teacher, mask_ratio=mask,
-                        noise=noise, weights=self.weights)
+                        noise=noise, weights=weights, norm=self._norm)
         self.log_dict({f"train/{k}": v for k, v in out.items()}, prog_bar=False, sync_dist=False)
         self.log("loss", out["loss"], prog_bar=True)
         self.log_dict({"sched/teacher": teacher, "sched/mask": mask, "sched/noise": noise})
@@ -68,14 +77,32 @@ class LensCraftModule(L.LightningModule):
         # decoder gets the text embeddings only.
         if not hasattr(self, "_phrases"):
             self._phrases = self.phrases()
+            self._norm = self.normalization.tensors(self.device)
         out = objective(self.net, self._phrases, batch, teacher=1.0, mask_ratio=1.0, noise=0.0,
-                        weights=self.weights)
+                        weights=self.weights, norm=self._norm)
         self.log_dict({f"val/{k}": v for k, v in out.items()}, sync_dist=True)
-        self.log("val_loss", out["loss"], prog_bar=True, sync_dist=True)
+        # The generation part only: with every frame masked, L_clip asks the encoder to guess
+        # the description from the subject alone, which says nothing of the generator.
+        w = self.weights
+        gen = (w.init * out["init"] + w.rel * out["rel"] + w.speed * out["speed"] + w.feat * out["feat"]
+               + w.screen * out["screen"])
+        self.log("val_loss", gen, prog_bar=True, sync_dist=True)
 
     def configure_optimizers(self):
         t = self.tcfg
-        return torch.optim.AdamW(self.net.parameters(), lr=t.lr, betas=t.betas, weight_decay=t.weight_decay)
+        opt = torch.optim.AdamW(self.net.parameters(), lr=t.lr, betas=t.betas, weight_decay=t.weight_decay)
+        if t.lr_schedule == "constant":
+            return opt
+        warm = max(1, int(0.02 * t.max_steps))
+
+        def factor(step: int) -> float:
+            if step < warm:
+                return (step + 1) / warm
+            frac = min(1.0, (step - warm) / max(1, t.max_steps - warm))
+            return 0.05 + 0.95 * 0.5 * (1.0 + math.cos(math.pi * frac))
+
+        sched = torch.optim.lr_scheduler.LambdaLR(opt, factor)
+        return {"optimizer": opt, "lr_scheduler": {"scheduler": sched, "interval": "step"}}
 
 
 class Throughput(L.Callback):

@@ -4,6 +4,7 @@
     python -m lenscraft.train.report keyframes [--weights W] [--n 500]
     python -m lenscraft.train.report source    [--weights W] [--n 500]
     python -m lenscraft.train.report ablation  [--steps 300] [--n-train 10000]
+    python -m lenscraft.train.report confusion [--weights W] [--n 1000]
 
 Test shots are drawn by the dataset sampler and the simulator with seed 2 (training used
 seeds 0 and 1: independent draws). Adherence is read by the inspector (interface (I),
@@ -68,6 +69,40 @@ def adherence(weights=None, n: int = 1000) -> dict:
             "fields": {k: {"model": round(m[k], 3), "simulator": round(s[k], 3)} for k in REPORT_FIELDS}}
 
 
+def confusion(weights=None, n: int = 1000, fields=("movement.type", "initial.subject_framing")) -> dict:
+    """Per asked value of ``fields``: how often the inspector reads it back from the model's
+    prompt-only shot and from the simulator's, and the model's three most common readings."""
+    import collections
+
+    from lenscraft.evaluate.adherence import read_shots
+
+    model = load_model(weights)
+    rows = rows_from_simulator(n, TEST_SEED)
+    asked = asked_codes(rows)
+    got_m = read_shots(_shots(sample(model, asked, _subject(rows)), rows))
+    got_s = read_shots(_shots(_camera(rows), rows))
+    out = {}
+    for key in fields:
+        i = HIGH_FIELD_KEYS.index(key)
+        section, name = key.split(".")
+        reading = {"type": "movement_type", "speed": "movement_speed"}.get(name, name)
+        pick = (lambda r: r[reading]) if section == "movement" else (
+            lambda r: r[reading][:, 0] if section == "initial" else r[reading][:, -1])
+        m_read, s_read = np.asarray(pick(got_m)), np.asarray(pick(got_s))
+        values = model.phrases.values[i]
+        table = {}
+        for v, value in enumerate(values):
+            sel = asked[:, i] == v
+            if not sel.any():
+                continue
+            common = collections.Counter(values[g] if g >= 0 else "unreadable" for g in m_read[sel])
+            table[value] = {"n": int(sel.sum()), "model": round(float(np.mean(m_read[sel] == v)), 3),
+                            "simulator": round(float(np.mean(s_read[sel] == v)), 3),
+                            "model_reads": common.most_common(3)}
+        out[key] = table
+    return out
+
+
 def _pose_errors(pred: dict, gt: dict, rows: dict, mask: np.ndarray) -> dict:
     """Mean position error / camera-subject distance and rotation error (deg) where mask (B, T)."""
     from lenscraft.geometry.rotations import rotation_angle_between
@@ -124,8 +159,13 @@ def source(weights=None, n: int = 500) -> dict:
                                        "follows_source": round(follow_source[k], 3)} for k in REPORT_FIELDS}}
 
 
+#: The shipped small run's training settings (docs/training.md), the base of every ablation.
+SHIPPED_RECIPE = {"lr": 1e-3, "lr_schedule": "cosine", "field_dropout": 0.1, "w_screen": 5.0}
+
 ABLATIONS = {
     "full": {},
+    "no_screen": {"w_screen": 0.0},
+    "linear_condition": {"condition": "linear"},
     "no_clip": {"gamma": 0.0},
     "no_init": {"w_init": 0.0},
     "no_rel": {"alpha": 0.0},
@@ -138,9 +178,10 @@ ABLATIONS = {
 
 
 def ablation(steps: int = 300, n_train: int = 10_000, n_test: int = 300, out: str = "runs/ablation",
-             only: list[str] | None = None, lr: float = 5e-4, batch_size: int = 64) -> dict:
-    """Train the ``small`` config once per variant (same data, seed, steps) and read
-    prompt-only adherence on test shots."""
+             only: list[str] | None = None, batch_size: int = 64) -> dict:
+    """Train the ``small`` config once per variant (same data, seed, steps, the shipped
+    recipe ``SHIPPED_RECIPE`` with the variant's change) and read prompt-only adherence on
+    test shots."""
     from pathlib import Path
 
     from lenscraft.model.config import preset
@@ -155,10 +196,11 @@ def ablation(steps: int = 300, n_train: int = 10_000, n_test: int = 300, out: st
     for name, change in ABLATIONS.items():
         if only and name not in only:
             continue
-        rep = {k: change.pop(k) for k in ("frame", "rotation") if k in change}
+        change = dict(change)
+        rep = {k: change.pop(k) for k in ("frame", "rotation", "condition") if k in change}
         mcfg = preset("small", low_fields=tuple(low), **rep)
-        tcfg = TrainConfig(max_steps=steps, val_every=max(steps // 2, 1), lr=lr, batch_size=batch_size, **change)
-        change.update(rep)
+        tcfg = TrainConfig(max_steps=steps, val_every=max(steps // 2, 1), batch_size=batch_size,
+                           schedule_steps=min(400, steps), **{**SHIPPED_RECIPE, **change})
         res = fit(train_rows, val_rows, mcfg, tcfg, phrases, Path(out) / name, accelerator="cpu",
                   progress=False, resume=False, info={"ablation": name})
         a = adherence(res.weights, n_test)["fields"]
@@ -216,7 +258,7 @@ def curves(run_dir: str, png: str) -> dict:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m lenscraft.train.report")
-    p.add_argument("what", choices=["adherence", "keyframes", "source", "ablation", "curves"])
+    p.add_argument("what", choices=["adherence", "keyframes", "source", "ablation", "curves", "confusion"])
     p.add_argument("--run", default="runs/small")
     p.add_argument("--png", default="docs/img/training_small.png")
     p.add_argument("--weights", default=None)
@@ -231,8 +273,8 @@ def main(argv=None) -> int:
     elif a.what == "ablation":
         res = ablation(a.steps, a.n_train, a.n or 300, only=a.only, batch_size=a.batch_size)
     else:
-        fn = {"adherence": adherence, "keyframes": keyframes, "source": source}[a.what]
-        res = fn(a.weights, a.n or (1000 if a.what == "adherence" else 500))
+        fn = {"adherence": adherence, "keyframes": keyframes, "source": source, "confusion": confusion}[a.what]
+        res = fn(a.weights, a.n or (1000 if a.what in ("adherence", "confusion") else 500))
     json.dump(res, sys.stdout, indent=1)
     sys.stdout.write("\n")
     return 0

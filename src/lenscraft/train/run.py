@@ -36,7 +36,8 @@ def load_rows(data: str, split: str, simulate_n: int, seed: int) -> dict:
 
 def run(data: str, config: str = "small", *, out: str | Path = "runs/model", devices: int = 1,
         max_steps: int = 10_000, batch_size: int = 128, simulate_n: int = 50_000,
-        frame: str | None = None, rotation: str | None = None, progress: bool = True,
+        frame: str | None = None, rotation: str | None = None, condition: str | None = None,
+        progress: bool = True,
         accelerator: str = "auto", **train_overrides) -> FitResult:
     """Train a model; ``train_overrides`` are TrainConfig fields (alpha, teacher_forcing, ...)."""
     low = low_level_fields()
@@ -45,6 +46,8 @@ def run(data: str, config: str = "small", *, out: str | Path = "runs/model", dev
         changes["frame"] = frame
     if rotation:
         changes["rotation"] = rotation
+    if condition:
+        changes["condition"] = condition
     mcfg = preset(config, **changes)
     tcfg = TrainConfig(max_steps=max_steps, batch_size=batch_size, **train_overrides)
     seed = tcfg.seed
