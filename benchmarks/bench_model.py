@@ -70,6 +70,18 @@ def bench_generation(name, b, t, repeats):
                 fn()
             out[label] = {"seconds": round(mean, 4), "sd": round(sd, 4),
                           "gflops_per_sample": round(fc.get_total_flops() / b / 1e9, 4)}
+        # CPU bf16 autocast (AMX-BF16 where the CPU has it): time, and how far the output moves
+        ref = decode().float()
+
+        def decode_bf16():
+            with torch.autocast("cpu", dtype=torch.bfloat16):
+                return decode()
+
+        mean, sd = _time(decode_bf16, repeats)
+        diff = (decode_bf16().float() - ref).abs()
+        out["prompt_only_bf16"] = {"seconds": round(mean, 4), "sd": round(sd, 4),
+                                   "max_abs_diff_normalized_features": round(float(diff.max()), 4),
+                                   "mean_abs_diff_normalized_features": round(float(diff.mean()), 5)}
     return out
 
 
