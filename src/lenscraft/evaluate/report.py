@@ -256,9 +256,11 @@ def plot_plans(path: Path, panels: list[tuple[str, list[tuple[str, ShotArrays]]]
     n_cols = max(len(p[1]) for p in panels)
     fig, axes = plt.subplots(n_rows, n_cols, figsize=(2.6 * n_cols, 2.6 * n_rows + 0.4), squeeze=False)
     for i, (prompt, cols) in enumerate(panels):
-        # one frame per row, from the first column (the reference) and the subject
+        # one frame per row, holding every column's cameras and the subject (a camera far off
+        # is shown far off, not cut from the panel)
         ref = cols[0][1]
-        pts = np.r_[ref.position[0][:, [0, 2]], ref.subject_center[0][:, [0, 2]]]
+        pts = np.concatenate([ref.subject_center[0][:, [0, 2]]] + [c[1].position[0][:, [0, 2]] for c in cols])
+        pts = pts[np.isfinite(pts).all(1)]
         half = 0.65 * max(np.ptp(pts, axis=0).max(), 2.0 * float(ref.subject_size[0].max()))
         mid = 0.5 * (pts.min(0) + pts.max(0))
         for j in range(n_cols):
