@@ -267,11 +267,12 @@ def main(argv=None) -> int:
     p.add_argument("--n-train", type=int, default=10_000)
     p.add_argument("--only", nargs="*", default=None)
     p.add_argument("--batch-size", type=int, default=64)
+    p.add_argument("--out", default="runs/ablation", help="ablation: where the variants' runs go")
     a = p.parse_args(argv)
     if a.what == "curves":
         res = curves(a.run, a.png)
     elif a.what == "ablation":
-        res = ablation(a.steps, a.n_train, a.n or 300, only=a.only, batch_size=a.batch_size)
+        res = ablation(a.steps, a.n_train, a.n or 300, out=a.out, only=a.only, batch_size=a.batch_size)
     else:
         fn = {"adherence": adherence, "keyframes": keyframes, "source": source, "confusion": confusion}[a.what]
         res = fn(a.weights, a.n or (1000 if a.what in ("adherence", "confusion") else 500))
