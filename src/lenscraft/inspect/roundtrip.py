@@ -124,13 +124,19 @@ def run(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float = 30.0) -
     subjects = sample_subjects(class_index, motion_index, frames, fps, rng)
     camera = simulate(instruction, subjects, frames, fps, rng)
 
+    reading, blind = _read_back(camera, subjects, asked, fps)
+    return RoundTrip(asked, moving, subjects, camera, reading, blind, dict(rejected), instruction)
+
+
+def _read_back(camera, subjects, asked: dict, fps: float):
+    """The inspector's readings of the simulated shots: told the asked first and last shot
+    sizes (where two sizes fit the frame equally), and blind."""
+    shots, frames = camera.position.shape[:2]
     prefer = np.full((shots, frames), -1)
     prefer[:, 0] = asked["initial.shot_size"]
     prefer[:, -1] = asked["final.shot_size"]
     args = (camera.position, camera.rotation, camera.focal_length_mm, camera.sensor_mm, fps, subjects)
-    reading = inspect_batch(*args, prefer_shot_size=prefer)
-    blind = inspect_batch(*args)
-    return RoundTrip(asked, moving, subjects, camera, reading, blind, dict(rejected), instruction)
+    return inspect_batch(*args, prefer_shot_size=prefer), inspect_batch(*args)
 
 
 def run_uniform(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float = 30.0) -> RoundTrip:
@@ -148,12 +154,7 @@ def run_uniform(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float =
     instruction = draw.compiled.instruction
     subjects = sample_subjects(draw.class_index, draw.motion_index, frames, fps, rng)
     camera = simulate(instruction, subjects, frames, fps, rng)
-    prefer = np.full((shots, frames), -1)
-    prefer[:, 0] = asked["initial.shot_size"]
-    prefer[:, -1] = asked["final.shot_size"]
-    args = (camera.position, camera.rotation, camera.focal_length_mm, camera.sensor_mm, fps, subjects)
-    reading = inspect_batch(*args, prefer_shot_size=prefer)
-    blind = inspect_batch(*args)
+    reading, blind = _read_back(camera, subjects, asked, fps)
     return RoundTrip(asked, np.asarray(draw.moving), subjects, camera, reading, blind,
                      dict(draw.rejections), instruction)
 

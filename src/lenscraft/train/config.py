@@ -58,6 +58,8 @@ class TrainConfig:
             raise InputError("train config: batch_size and max_steps must be >= 1")
         if self.lr_schedule not in ("constant", "cosine"):
             raise InputError(f"train config lr_schedule: got {self.lr_schedule!r}; allowed: constant, cosine")
+        if self.w_screen < 0 or self.w_feat < 0:
+            raise InputError(f"train config: loss weights must be >= 0 (w_screen {self.w_screen}, w_feat {self.w_feat})")
         if not 0.0 <= self.field_dropout < 1.0:
             raise InputError(f"train config field_dropout: got {self.field_dropout}; expected 0 <= p < 1")
 
