@@ -104,7 +104,7 @@ def test_objective_decreases_on_a_fixed_batch():
         opt.step()
         losses.append(float(out["loss"].detach()))
     assert all(np.isfinite(losses)) and losses[-1] < 0.7 * losses[0]
-    assert set(out) == {"init", "rel", "speed", "clip", "cycle", "feat", "screen", "loss"}
+    assert set(out) == {"init", "rel", "speed", "clip", "cycle", "feat", "screen", "motion", "loss"}
 
 
 def test_missing_fields_are_left_out_of_clip_loss():
@@ -194,3 +194,41 @@ def test_screen_positions_match_the_world_projection():
     ok = (depth > 1e-2) & (np.abs(ref) < 3).all(-1)
     assert ok[..., 3].mean() > 0.9  # the ABox (what the shot frames) is nearly always in view
     np.testing.assert_allclose(ndc[ok], ref[ok], atol=1e-3)
+
+
+def test_motion_loss_reads_turns_in_radians_and_drift_in_camera_distances():
+    """L_motion of a prediction that adds a known turn (about a random body axis, growing
+    over the shot) or a known drift (a fraction of the frame-0 camera-subject distance) to
+    simulated shots is that angle / that fraction, averaged over frames 1..T-1."""
+    from scipy.spatial.transform import Rotation
+
+    from lenscraft.model.discrepancy import features_to_pose
+    from lenscraft.model.losses import motion_loss
+    from lenscraft.train.data import make_features, rows_from_simulator
+
+    rows = rows_from_simulator(24, seed=5)
+    fs, norm = make_features(rows, preset("tiny"))
+    t = norm.tensors()
+    cam, sub, valid = fs.camera, fs.subject, fs.frame_valid
+    assert float(motion_loss(cam, cam, sub, valid, t, "6d")) < 1e-5
+    g = np.random.default_rng(0)
+    b, n = cam.shape[:2]
+    u = torch.linspace(0, 1, n)
+    for _ in range(5):
+        theta = g.uniform(0.02, 0.6)
+        axis = Rotation.random(random_state=g).apply([0, 0, 1])
+        turn = torch.tensor(Rotation.from_rotvec(np.outer(u.numpy() * theta, axis)).as_matrix(), dtype=torch.float32)
+        p, m, f = features_to_pose(cam, "6d")
+        m2 = m @ turn  # body-frame turn: R_0^T R_t gains exactly `turn`
+        pred = torch.cat([p, m2[..., :, 0], m2[..., :, 1], f[..., None]], -1)
+        want = float((2 * torch.sin(theta * u[1:] / 2)).mean())
+        assert abs(float(motion_loss(pred, cam, sub, valid, t, "6d")) - want) < 1e-3 * max(1, want / 0.01)
+        frac = g.uniform(0.01, 0.3)
+        pos = p * t["camera_std"][:3] + t["camera_mean"][:3]
+        centre0 = sub[:, 0, :3] * t["subject_std"][:3] + t["subject_mean"][:3]
+        d0 = torch.linalg.norm(pos[:, 0] - centre0, dim=-1)
+        direction = torch.nn.functional.normalize(torch.tensor(g.normal(size=(b, 3)), dtype=torch.float32), dim=-1)
+        drift = (frac * d0[:, None, None] * u[None, :, None] * direction[:, None]) / t["camera_std"][:3]
+        pred = torch.cat([p + drift, cam[..., 3:]], -1)
+        want = float(frac * u[1:].mean())
+        assert abs(float(motion_loss(pred, cam, sub, valid, t, "6d")) - want) < 1e-3

@@ -89,6 +89,27 @@ def test_checkpoint_for_other_settings_is_refused(trained, tmp_path):
         checkpoint.load(tmp_path / "missing.safetensors")
 
 
+def test_fine_tune_starts_from_the_given_weights_and_their_normalization(trained, tmp_path):
+    """--init-weights: with lr 0 the exported network is the one it started from, its
+    normalization is the checkpoint's (not refitted on the new data), and a checkpoint for
+    another config is refused before training."""
+    _, res = trained
+    start = checkpoint.load(res.weights)
+    out = fit(synthetic_rows(48, 8, 7), synthetic_rows(16, 8, 8), preset("tiny"),
+              TrainConfig(max_steps=2, batch_size=16, val_every=2, lr=0.0), random_phrases(), tmp_path / "ft",
+              accelerator="cpu", progress=False, init_weights=res.weights)
+    tuned = checkpoint.load(out.weights)
+    for k, v in start.net.state_dict().items():
+        torch.testing.assert_close(tuned.net.state_dict()[k], v)
+    np.testing.assert_allclose(tuned.normalization.camera_std, start.normalization.camera_std)
+    assert tuned.info["init_weights"] == str(res.weights) and tuned.info["steps"] == 2
+    with pytest.raises(InputError, match="other model settings"):
+        fit(synthetic_rows(48, 8, 7), synthetic_rows(16, 8, 8), preset("tiny", d_model=64),
+            TrainConfig(max_steps=2, batch_size=16), random_phrases(), tmp_path / "bad",
+            accelerator="cpu", progress=False, init_weights=res.weights)
+    assert not (tmp_path / "bad" / "model.safetensors").exists()
+
+
 def test_features_are_normalized_and_keep_codes():
     rows = synthetic_rows(50, 6, 3)
     fs, norm = make_features(rows, preset("tiny"))
@@ -101,3 +122,5 @@ def test_cli_train_rejects_bad_arguments(tmp_path, capsys):
     assert main(["train", "--data", str(tmp_path / "nope"), "--config", "small"]) == 2
     assert main(["train", "--data", "simulate", "--config", "huge"]) == 2
     assert main(["train", "--data", "simulate", "--weights", "1,2"]) == 2
+    assert main(["train", "--data", "simulate", "--motion-weight", "-1"]) == 2
+    assert main(["train", "--data", "simulate", "--init-weights", str(tmp_path / "none.safetensors")]) == 2

@@ -37,6 +37,10 @@ def register(app: typer.Typer) -> None:
                                             help="Chance each asked field is hidden from the decoder per step (not in the paper)."),
         screen_weight: float = typer.Option(0.0, "--screen-weight",
                                             help="L_screen: subject points on screen (not in the paper; 0 = off)."),
+        motion_weight: float = typer.Option(0.0, "--motion-weight",
+                                            help="L_motion: change since frame 0 in the inspector's units (not in the paper; 0 = off)."),
+        init_weights: Path = typer.Option(None, "--init-weights",
+                                          help="Fine-tune: start from this model.safetensors (same config; schedules restart)."),
         feat_weight: float = typer.Option(0.0, "--feat-weight",
                                           help="Extra MSE on camera features (not in the paper; 0 = off)."),
     ) -> None:
@@ -47,7 +51,7 @@ def register(app: typer.Typer) -> None:
         extra = {"precision": precision, "teacher_forcing": not no_teacher, "lr": lr,
                  "schedule_steps": schedule_steps, "val_every": val_every, "seed": seed,
                  "w_feat": feat_weight, "lr_schedule": lr_schedule, "field_dropout": field_dropout,
-                 "w_screen": screen_weight}
+                 "w_screen": screen_weight, "w_motion": motion_weight}
         if weights:
             try:
                 w = [float(x) for x in weights.split(",")]
@@ -58,6 +62,6 @@ def register(app: typer.Typer) -> None:
             extra.update(zip(("w_init", "alpha", "beta", "gamma", "lam"), w))
         result = run(data, config, out=out, devices=devices, max_steps=max_steps, batch_size=batch_size,
                      simulate_n=simulate_n, frame=frame, rotation=rotation, condition=condition,
-                     accelerator=accelerator, **extra)
+                     accelerator=accelerator, init_weights=init_weights, **extra)
         typer.echo(f"trained {result.steps} steps in {result.seconds:.0f} s "
                    f"({result.shots_per_second:.0f} shots/s); weights: {result.weights}")

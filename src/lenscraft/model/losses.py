@@ -16,6 +16,16 @@ distance of the two projections in NDC units. It measures what the viewer sees (
 apparent size, screen motion), which the pose discrepancy weighs only weakly: a subject put
 on the left third instead of the centre is a ~8 degree rotation, 1 - cos = 0.01
 (docs/training.md).
+
+L_motion (ours, weight ``motion``, 0 = off): the camera's change since frame 0 in the units
+the inspector reads a movement in: the position offset error over the camera-subject
+distance at frame 0, plus the angle of the rotation-offset error in radians, plus the
+log-focal offset error. The paper's discrepancy is nearly blind to the small moves that
+tell a pan from an arc or a static shot from a drift: its rotation term grows with the
+square of the angle (0.1 rad costs 0.008), and positions are z-scored (std ~1.4 subject
+sizes), so a camera that should stand still and drifts 3% of a 2-size distance costs 0.04
+(docs/training.md "L_motion"). This term is linear near zero, so it pulls a standing
+camera to a stop and a turn to its angle.
 """
 
 from __future__ import annotations
@@ -41,6 +51,7 @@ class LossWeights:
     cycle: float = 5.0  # λ
     feat: float = 0.0  # not in the paper: MSE of normalized camera features (docs/training.md)
     screen: float = 0.0  # not in the paper: L_screen, subject points on screen (docs/training.md)
+    motion: float = 0.0  # not in the paper: L_motion, change since frame 0 in inspector units
 
 
 def _masked_mean(x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
@@ -100,6 +111,26 @@ def screen_loss(pred, target, subject, vbox, frame_valid, norm: dict, rotation: 
     return _masked_mean(d, frame_valid)
 
 
+def motion_loss(pred, target, subject, frame_valid, norm: dict, rotation: str) -> torch.Tensor:
+    """L_motion: error of each frame's change since frame 0, (position offset / camera-subject
+    distance at frame 0) + (rotation offset angle, radians) + |log-focal offset|, averaged
+    over frames 1..T-1 that are valid."""
+    p, m, f = features_to_pose(pred.float(), rotation)
+    q, n, g = features_to_pose(target.float(), rotation)
+    std, mean = norm["camera_std"], norm["camera_mean"]
+    p, q = p * std[:3] + mean[:3], q * std[:3] + mean[:3]  # canonical units (subject sizes)
+    centre0 = subject[:, 0, :3].float() * norm["subject_std"][:3] + norm["subject_mean"][:3]
+    d0 = torch.linalg.norm(q[:, 0] - centre0, dim=-1).clamp(min=1e-2)  # (B,)
+    dp = (p[:, 1:] - p[:, :1]) - (q[:, 1:] - q[:, :1])
+    move = torch.sqrt((dp ** 2).sum(-1) + 1e-12) / d0[:, None]
+    rel_p = m[:, :1].transpose(-1, -2) @ m[:, 1:]
+    rel_q = n[:, :1].transpose(-1, -2) @ n[:, 1:]
+    # ||A - B||_F^2 = 8 sin^2(angle / 2): its square root over 2 is the angle near zero
+    turn = torch.sqrt(((rel_p - rel_q) ** 2).sum((-1, -2)) / 2.0 + 1e-12)
+    zoom = (((f[:, 1:] - f[:, :1]) - (g[:, 1:] - g[:, :1])) * std[-1]).abs()
+    return _masked_mean(move + turn + zoom, frame_valid[:, 1:])
+
+
 def cosine_loss(a: torch.Tensor, b: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
     """Mean of 1 - cos over the last axis (…, E), restricted to ``mask`` (…) if given."""
     d = 1.0 - F.cosine_similarity(a.float(), b.float(), dim=-1)
@@ -141,10 +172,16 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
         out["screen"] = screen_loss(pred, camera, batch["subject"], batch["vbox"], valid, norm, cfg.rotation)
     else:
         out["screen"] = torch.zeros((), device=camera.device)
+    if weights.motion > 0:
+        if norm is None:
+            raise ValueError("L_motion needs the feature normalization (norm=...)")
+        out["motion"] = motion_loss(pred, camera, batch["subject"], valid, norm, cfg.rotation)
+    else:
+        out["motion"] = torch.zeros((), device=camera.device)
     if weights.cycle > 0:
         re = net.encode(pred, batch["subject"], batch["vbox"], valid, valid)[:, : cfg.n_high]
         out["cycle"] = cosine_loss(re, high.detach())
     else:
         out["cycle"] = torch.zeros((), device=camera.device)
-    out["loss"] = sum(getattr(weights, k) * out[k] for k in ("init", "rel", "speed", "clip", "cycle", "feat", "screen"))
+    out["loss"] = sum(getattr(weights, k) * out[k] for k in ("init", "rel", "speed", "clip", "cycle", "feat", "screen", "motion"))
     return out

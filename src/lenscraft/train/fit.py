@@ -63,9 +63,14 @@ def _strategy(accelerator: str, devices: int):
 
 def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: TrainConfig,
         phrases: PhraseTable, out_dir: str | Path, *, devices: int = 1, accelerator: str = "auto",
-        progress: bool = True, resume: bool = True, info: dict | None = None) -> FitResult:
+        progress: bool = True, resume: bool = True, info: dict | None = None,
+        init_weights: str | Path | None = None) -> FitResult:
     """Train on ``train_rows``, validate on ``val_rows`` (dicts of world arrays, see
-    ``train/data.py``), export the best weights to ``out_dir/model.safetensors``."""
+    ``train/data.py``), export the best weights to ``out_dir/model.safetensors``.
+
+    ``init_weights``: a LensCraft safetensors checkpoint to start from (fine-tuning): its
+    network weights and its feature normalization are used; its config must be
+    ``model_cfg``. The optimizer and the schedules start afresh (step 0)."""
     import lightning as L
     from lightning.pytorch.loggers import CSVLogger
 
@@ -74,12 +79,19 @@ def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: Tra
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     L.seed_everything(train_cfg.seed, workers=True, verbose=False)
-    train_fs, norm = make_features(train_rows, model_cfg)
+    start_from = None
+    if init_weights is not None:
+        start_from = checked_init_weights(init_weights, model_cfg, phrases)
+        info = dict(info or {}, init_weights=str(init_weights),
+                    init_steps=start_from.info.get("steps"))
+    train_fs, norm = make_features(train_rows, model_cfg, None if start_from is None else start_from.normalization)
     val_fs, _ = make_features(val_rows, model_cfg, norm)
     module = LensCraftModule(model_cfg.to_dict(), train_cfg.to_dict(), phrases.fields,
                              [list(v) for v in phrases.values], norm.to_dict(), phrases.encoder_id)
     module.phrase_flat.copy_(phrases.flat)
     module.net.set_value_table(phrases.embeddings)
+    if start_from is not None:
+        module.net.load_state_dict(start_from.net.state_dict())
     loader = torch.utils.data.DataLoader(train_fs, batch_size=train_cfg.batch_size, shuffle=True,
                                          drop_last=len(train_fs) > train_cfg.batch_size)
     val_loader = torch.utils.data.DataLoader(val_fs, batch_size=max(train_cfg.batch_size, 256))
@@ -117,6 +129,23 @@ def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: Tra
     summary = {k: str(v) if isinstance(v, Path) else v for k, v in result.__dict__.items()}
     write_text_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     return result
+
+
+def checked_init_weights(path, model_cfg: ModelConfig, phrases: PhraseTable):
+    """The checkpoint to fine-tune from, checked against this run's settings."""
+    from lenscraft.errors import InputError
+
+    ck = ckpt_io.load(path)
+    have, want = ck.net.cfg.to_dict(), model_cfg.to_dict()
+    if have != want:
+        diff = sorted(k for k in set(have) | set(want) if have.get(k) != want.get(k))
+        raise InputError(f"--init-weights: {path} was made for other model settings ({', '.join(diff)}: "
+                         f"{[have.get(k) for k in diff]} there, {[want.get(k) for k in diff]} here); "
+                         "pass the --config/--frame/--rotation/--condition it was trained with")
+    if ck.phrases.fields != phrases.fields or ck.phrases.encoder_id != phrases.encoder_id:
+        raise InputError(f"--init-weights: {path} was trained with another phrase table or text encoder "
+                         f"({ck.phrases.encoder_id!r}, here {phrases.encoder_id!r})")
+    return ck
 
 
 def export(lightning_ckpt: str | Path, path: str | Path, info: dict | None = None) -> Path:

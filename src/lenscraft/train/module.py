@@ -38,7 +38,8 @@ class LensCraftModule(L.LightningModule):
         self.teacher = LinearSchedule(t.teacher_start, t.teacher_end, n)
         self.mask = LinearSchedule(t.mask_start, t.mask_end, n)
         self.noise = LinearSchedule(t.noise_start, t.noise_end, n)
-        self.weights = LossWeights(t.w_init, t.alpha, t.beta, t.gamma, t.lam, t.w_feat, t.w_screen)
+        self.weights = LossWeights(t.w_init, t.alpha, t.beta, t.gamma, t.lam, t.w_feat, t.w_screen,
+                                   t.w_motion)
 
     def phrases(self) -> PhraseTable:
         h = self.hparams
@@ -85,7 +86,7 @@ class LensCraftModule(L.LightningModule):
         # the description from the subject alone, which says nothing of the generator.
         w = self.weights
         gen = (w.init * out["init"] + w.rel * out["rel"] + w.speed * out["speed"] + w.feat * out["feat"]
-               + w.screen * out["screen"])
+               + w.screen * out["screen"] + w.motion * out["motion"])
         self.log("val_loss", gen, prog_bar=True, sync_dist=True)
 
     def configure_optimizers(self):

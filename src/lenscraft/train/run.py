@@ -8,7 +8,7 @@ from pathlib import Path
 from lenscraft.errors import InputError
 from lenscraft.model.config import preset
 from lenscraft.train.config import TrainConfig
-from lenscraft.train.fit import FitResult, fit, phrase_table
+from lenscraft.train.fit import FitResult, checked_init_weights, fit, phrase_table
 
 
 def low_level_fields() -> dict[str, tuple]:
@@ -38,7 +38,7 @@ def run(data: str, config: str = "small", *, out: str | Path = "runs/model", dev
         max_steps: int = 10_000, batch_size: int = 128, simulate_n: int = 50_000,
         frame: str | None = None, rotation: str | None = None, condition: str | None = None,
         progress: bool = True,
-        accelerator: str = "auto", **train_overrides) -> FitResult:
+        accelerator: str = "auto", init_weights: str | Path | None = None, **train_overrides) -> FitResult:
     """Train a model; ``train_overrides`` are TrainConfig fields (alpha, teacher_forcing, ...)."""
     low = low_level_fields()
     changes = {"low_fields": tuple(low)}
@@ -51,8 +51,10 @@ def run(data: str, config: str = "small", *, out: str | Path = "runs/model", dev
     mcfg = preset(config, **changes)
     tcfg = TrainConfig(max_steps=max_steps, batch_size=batch_size, **train_overrides)
     seed = tcfg.seed
+    phrases = phrase_table(low)
+    if init_weights is not None:  # refuse a checkpoint for other settings before the data work
+        checked_init_weights(init_weights, mcfg, phrases)
     train_rows = load_rows(data, "train", simulate_n, seed)
     val_rows = load_rows(data, "val", simulate_n, seed)
-    phrases = phrase_table(low)
     return fit(train_rows, val_rows, mcfg, tcfg, phrases, out, devices=devices, accelerator=accelerator,
-               progress=progress, info={"data": str(data), "config": config})
+               progress=progress, info={"data": str(data), "config": config}, init_weights=init_weights)
