@@ -232,3 +232,23 @@ def test_motion_loss_reads_turns_in_radians_and_drift_in_camera_distances():
         pred = torch.cat([p + drift, cam[..., 3:]], -1)
         want = float(frac * u[1:].mean())
         assert abs(float(motion_loss(pred, cam, sub, valid, t, "6d")) - want) < 1e-3
+
+
+def test_motion_gate_starts_as_the_identity_and_closed_holds_frame_zero():
+    """A gated net with the plain net's weights generates the same shot (zero-initialized
+    gates are 1); with a gate shut, that part of the pose stays at its frame-0 value in every
+    frame while the others still move."""
+    plain = _net()
+    gated = _net(motion_gate=True)
+    missing, unexpected = gated.load_state_dict(plain.state_dict(), strict=False)
+    assert not unexpected and sorted(missing) == ["gate.bias", "gate.weight"]
+    _, sub, vbox = _inputs(plain.cfg, b=4, t=12)
+    cond = torch.nn.functional.normalize(torch.randn(4, 10, 384), dim=-1)
+    valid = torch.ones(4, 12, dtype=torch.bool)
+    with torch.no_grad():
+        torch.testing.assert_close(gated.decode(cond, sub, vbox, valid), plain.decode(cond, sub, vbox, valid))
+        gated.gate.bias.copy_(torch.tensor([-40.0, 0.0, -40.0]))  # position and focal shut
+        out = gated.decode(cond, sub, vbox, valid)
+    still = out[..., [0, 1, 2, 9]]
+    torch.testing.assert_close(still, still[:, :1].expand_as(still), atol=1e-6, rtol=0)
+    assert (out[:, 1:, 3:9] - out[:, :1, 3:9]).abs().max() > 1e-3  # rotation still moves

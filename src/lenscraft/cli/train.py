@@ -21,6 +21,8 @@ def register(app: typer.Typer) -> None:
         rotation: str = typer.Option(None, "--rotation", help="6d | euler (ablation)."),
         condition: str = typer.Option(None, "--condition",
                                       help="readout | linear: how the decoder reads the text (ablation)."),
+        motion_gate: bool = typer.Option(False, "--motion-gate",
+                                         help="Per-shot gates on the offsets from frame 0 (not in the paper; docs/model.md)."),
         precision: str = typer.Option("32-true", "--precision", help="32-true | bf16-mixed | 16-mixed."),
         no_teacher: bool = typer.Option(False, "--no-teacher", help="Ablation: no teacher forcing."),
         weights: str = typer.Option(None, "--weights",
@@ -62,6 +64,6 @@ def register(app: typer.Typer) -> None:
             extra.update(zip(("w_init", "alpha", "beta", "gamma", "lam"), w))
         result = run(data, config, out=out, devices=devices, max_steps=max_steps, batch_size=batch_size,
                      simulate_n=simulate_n, frame=frame, rotation=rotation, condition=condition,
-                     accelerator=accelerator, init_weights=init_weights, **extra)
+                     motion_gate=motion_gate, accelerator=accelerator, init_weights=init_weights, **extra)
         typer.echo(f"trained {result.steps} steps in {result.seconds:.0f} s "
                    f"({result.shots_per_second:.0f} shots/s); weights: {result.weights}")

@@ -46,6 +46,9 @@ class ModelConfig:
         projection plus a learned embedding of the field's values, weighted by a sharp
         softmax over the token's cosine to each value's phrase; docs/model.md "Condition
         readout").
+    motion_gate: ours, off by default: three per-shot gates read from the condition scale
+        every frame's position, rotation and focal offset from frame 0 (docs/model.md
+        "Motion gate"), so that "the camera does not travel / turn / zoom" is one decision.
     """
 
     name: str = "small"
@@ -61,6 +64,7 @@ class ModelConfig:
     frame: str = "canonical"
     rotation: str = "6d"
     condition: str = "readout"
+    motion_gate: bool = False
 
     def __post_init__(self):
         if self.frame not in FRAMES:

@@ -175,6 +175,12 @@ class LensCraftNet(nn.Module):
         self.decoder = nn.ModuleList(Block(cfg, cross=True) for _ in range(cfg.n_dec_layers))
         self.dec_ln = nn.LayerNorm(d)
         self.camera_out = nn.Linear(d, cfg.camera_dim)
+        if cfg.motion_gate:
+            # zero init: every gate starts at 1, the identity (a checkpoint fine-tuned with
+            # the gate added starts from its own output)
+            self.gate = nn.Linear(cfg.n_high * d, 3)
+            nn.init.zeros_(self.gate.weight)
+            nn.init.zeros_(self.gate.bias)
         # Small embeddings (as nanoGPT's 0.02): torch's N(0, 1) default would drown the
         # inputs and the text condition under constant type vectors of norm ~sqrt(d).
         nn.init.normal_(self.type_emb.weight, std=0.02)
@@ -243,7 +249,19 @@ class LensCraftNet(nn.Module):
         pad = padding_mask(frame_valid, decoder_layout(t))
         for block in self.decoder:
             x = block(x, pad, mem)
-        return self.camera_out(self.dec_ln(x[:, decoder_layout(t)["camera"]]))
+        out = self.camera_out(self.dec_ln(x[:, decoder_layout(t)["camera"]]))
+        return self.gate_motion(out, mem) if self.cfg.motion_gate else out
+
+    def gate_motion(self, out, mem):
+        """Scale each frame's offset from frame 0 (B, T, C) by three per-shot gates in (0, 2)
+        read from the condition memory (B, 10, D): position, rotation features, log focal.
+        A gate near 0 holds that part of the pose at its frame-0 value exactly (a static or
+        panning camera does not drift; a trucking one does not turn)."""
+        g = 2.0 * torch.sigmoid(self.gate(mem.flatten(1))).to(out.dtype)  # (B, 3)
+        r = self.cfg.rot_dim
+        scale = torch.cat([g[:, :1].expand(-1, 3), g[:, 1:2].expand(-1, r), g[:, 2:3]], dim=-1)  # (B, C)
+        first = out[:, :1]
+        return first + scale[:, None] * (out - first)
 
     def num_parameters(self) -> int:
         return sum(p.numel() for p in self.parameters())

@@ -18,6 +18,7 @@ import torch
 
 from lenscraft.model import checkpoint as ckpt_io
 from lenscraft.model.config import ModelConfig
+from lenscraft.model.network import LensCraftNet
 from lenscraft.model.phrases import PhraseTable
 from lenscraft.train.config import TrainConfig
 from lenscraft.train.data import make_features
@@ -137,6 +138,14 @@ def checked_init_weights(path, model_cfg: ModelConfig, phrases: PhraseTable):
 
     ck = ckpt_io.load(path)
     have, want = ck.net.cfg.to_dict(), model_cfg.to_dict()
+    # the one change a fine-tune may make: add the motion gate (it starts as the identity)
+    if have != want and dict(have, motion_gate=want["motion_gate"]) == want and want["motion_gate"]:
+        net = LensCraftNet(model_cfg)
+        missing, unexpected = net.load_state_dict(ck.net.state_dict(), strict=False)
+        if unexpected or not all(k.startswith("gate.") for k in missing):
+            raise InputError(f"--init-weights: {path} does not fit this network ({missing}, {unexpected})")
+        ck.net = net
+        have = want
     if have != want:
         diff = sorted(k for k in set(have) | set(want) if have.get(k) != want.get(k))
         raise InputError(f"--init-weights: {path} was made for other model settings ({', '.join(diff)}: "

@@ -37,7 +37,7 @@ def load_rows(data: str, split: str, simulate_n: int, seed: int) -> dict:
 def run(data: str, config: str = "small", *, out: str | Path = "runs/model", devices: int = 1,
         max_steps: int = 10_000, batch_size: int = 128, simulate_n: int = 50_000,
         frame: str | None = None, rotation: str | None = None, condition: str | None = None,
-        progress: bool = True,
+        motion_gate: bool = False, progress: bool = True,
         accelerator: str = "auto", init_weights: str | Path | None = None, **train_overrides) -> FitResult:
     """Train a model; ``train_overrides`` are TrainConfig fields (alpha, teacher_forcing, ...)."""
     low = low_level_fields()
@@ -48,6 +48,8 @@ def run(data: str, config: str = "small", *, out: str | Path = "runs/model", dev
         changes["rotation"] = rotation
     if condition:
         changes["condition"] = condition
+    if motion_gate:
+        changes["motion_gate"] = True
     mcfg = preset(config, **changes)
     tcfg = TrainConfig(max_steps=max_steps, batch_size=batch_size, **train_overrides)
     seed = tcfg.seed
