@@ -291,38 +291,34 @@ class ShotPairs:
 
 def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0, batch: int = 2048,
                    progress: Callable[[int], None] | None = None) -> ShotPairs:
-    """Shots made directly through the simulator (interface S): random SCDs (each field
-    unspecified with probability 0.3), half moving subjects of every class; the caption
+    """Shots made directly through the simulator (interface S), their descriptions drawn by
+    the dataset's own sampler (``dataset.sampling.sample_shots``) with the judge's seed: the
+    same distribution as the data the judge will score, never the same draws. The caption
     names the fields that were asked for, with the values the simulator really filmed
-    (``resolved_codes``), so it reads like a partial prompt and is true."""
+    (``resolved_codes``), so it reads like a partial prompt and is true.
+
+    The sampler films an unstated initial field or speed with a uniform value ("not said" =
+    "any value"). Session 2 drew its own descriptions here and compiled unstated fields to
+    the compiler's defaults, so the judge learnt "not said = default": re-simulations that
+    fill defaults then outscored the test split's own trajectories by 6 points of alignment,
+    18 when the shot size was left out (docs/evaluation.md "Judge data")."""
     try:
-        from lenscraft.simulate import compile_codes, simulate
+        from lenscraft.dataset.sampling import sample_shots
+        from lenscraft.simulate import simulate
         from lenscraft.subject import sample_subjects
     except ImportError as err:
         raise MissingDependencyError(
-            "training data needs the simulator (lenscraft.simulate, lenscraft.subject.sample_subjects)"
+            "training data needs the dataset sampler and the simulator (lenscraft.dataset, "
+            "lenscraft.simulate, lenscraft.subject.sample_subjects)"
         ) from err
-    from lenscraft.language import vocabulary as V
     from lenscraft.language.captions import captions_for
-    from lenscraft.subject.classes import SUBJECT_CLASSES
 
     rng = np.random.default_rng(seed)
-    n_classes = len(list(SUBJECT_CLASSES))
-    moving_motions = [i for i, m in enumerate(V.SUBJECT_MOTIONS) if m != "static"]
-    static_motion = V.SUBJECT_MOTIONS.index("static")
     parts, caps, keys, asked, movers, extras = [], [], [], [], [], []
     while len(caps) < samples:
-        b = batch
-        codes = {}
-        for section, fld in V.HIGH_LEVEL_FIELDS:
-            c = rng.integers(0, len(V.field_values(section, fld)), b)
-            c[rng.random(b) < 0.3] = -1
-            codes[V.field_key(section, fld)] = c
-        moving = rng.random(b) < 0.5
-        compiled = compile_codes(codes, moving, rng)
-        cls_idx = rng.integers(0, n_classes, b)
-        motion = np.where(moving, rng.choice(moving_motions, b), static_motion)
-        subjects = sample_subjects(cls_idx, motion, frames, fps, rng)
+        draw = sample_shots(batch, rng)
+        compiled, codes = draw.compiled, draw.codes
+        subjects = sample_subjects(draw.class_index, draw.motion_index, frames, fps, rng)
         cam = simulate(compiled.instruction, subjects, frames, fps, rng)
         shots = ShotArrays(cam.position, cam.rotation, cam.focal_length_mm, subjects.center,
                            subjects.size, subjects.yaw, subjects.abox_offset, subjects.abox_size,
@@ -333,12 +329,13 @@ def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0,
         if not len(idx):
             continue
         shots = shots[idx]
-        resolved = {k: np.where(codes[k][idx] >= 0, np.asarray(v)[idx], -1)
-                    for k, v in compiled.resolved_codes.items()}
+        resolved = {k: np.where(np.asarray(codes[k])[idx] >= 0, np.asarray(v)[idx], -1)
+                    for k, v in compiled.resolved_codes.items() if k in codes}
         parts.append(shots)
-        asked.append({k: codes[k][idx] for k in codes})
-        extras.append({"class_index": cls_idx[idx], "motion_index": motion[idx]})
-        movers.append(moving[idx])
+        asked.append({k: np.asarray(codes[k])[idx] for k in codes})
+        extras.append({"class_index": np.asarray(draw.class_index)[idx],
+                       "motion_index": np.asarray(draw.motion_index)[idx]})
+        movers.append(np.asarray(draw.moving, bool)[idx])
         for shot in shots_from_codes(resolved):
             caps.append(captions_for(shot, rng))
             keys.append(json.dumps(shot.to_dict(), sort_keys=True))
