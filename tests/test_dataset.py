@@ -394,3 +394,22 @@ def test_inspector_round_trip_on_every_row(data2k):
     rates = out["rates"]
     low = {k: v for k, v in rates.items() if v < (0.95 if k == "movement.type" else 0.98)}
     assert not low, f"read back below the core issue's rates: {low} (all: {rates})"
+
+
+def test_fill_open_fields_fills_only_unstated_initial_fields_and_speed():
+    """The sampler's convention for an asked description: stated fields are kept, an
+    unstated initial field or speed gets a uniform value, finals and the movement stay."""
+    from lenscraft.dataset.sampling import FIELD_KEYS, FIELD_VALUES, fill_open_fields
+
+    rng = np.random.default_rng(0)
+    n = 4000
+    asked = {k: np.where(rng.random(n) < 0.5, -1, rng.integers(0, len(FIELD_VALUES[k]), n)) for k in FIELD_KEYS}
+    filled = fill_open_fields(asked, np.random.default_rng(1))
+    for k in FIELD_KEYS:
+        stated = asked[k] >= 0
+        np.testing.assert_array_equal(filled[k][stated], asked[k][stated])
+        if k.startswith("final.") or k == "movement.type":
+            np.testing.assert_array_equal(filled[k], asked[k])
+        else:
+            got = np.bincount(filled[k][~stated], minlength=len(FIELD_VALUES[k])) / (~stated).sum()
+            assert (filled[k] >= 0).all() and np.abs(got - 1 / len(FIELD_VALUES[k])).max() < 0.04, k

@@ -119,3 +119,18 @@ def test_missing_weights_is_an_input_error(tmp_path):
 
     with pytest.raises(InputError, match="judge train"):
         load_judge(tmp_path / "none.safetensors")
+
+
+def test_judge_pairs_film_unstated_fields_with_any_value():
+    """The judge learns the data's convention: a shot size the caption leaves out was
+    filmed with any size (the dataset sampler's rule), not always the compiler's default."""
+    from lenscraft.evaluate.judge import simulate_pairs
+    from lenscraft.evaluate.adherence import read_shots
+    from lenscraft.language import vocabulary as V
+
+    pairs = simulate_pairs(600, 11, batch=300)
+    open_ = pairs.codes["initial.shot_size"] < 0
+    assert open_.sum() >= 30
+    sizes = np.asarray(read_shots(pairs.shots[np.flatnonzero(open_)])["shot_size"])[:, 0]
+    share = np.bincount(sizes[sizes >= 0], minlength=len(V.SHOT_SIZES)) / max(1, (sizes >= 0).sum())
+    assert share.max() < 0.5 and (share > 0).sum() >= 5

@@ -170,6 +170,21 @@ def draw_subjects(moving: np.ndarray, rng: np.random.Generator) -> tuple[np.ndar
     return class_index, motion_index
 
 
+def fill_open_fields(asked: dict[str, np.ndarray], rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """What this sampler hands the compiler for an asked description: an unstated (-1)
+    initial field or speed gets a uniform value ("not said" = "any value", as
+    ``_draw_description`` films it); final fields and the movement stay as asked (an open
+    final field is the compiler's to derive from the movement)."""
+    out = {}
+    for key, codes in asked.items():
+        codes = np.asarray(codes, np.int64).copy()
+        if key in FIELD_VALUES and not key.startswith("final.") and key != MOVEMENT_KEY:
+            open_ = codes < 0
+            codes[open_] = rng.integers(0, len(FIELD_VALUES[key]), size=int(open_.sum()))
+        out[key] = codes
+    return out
+
+
 def _draw_description(movement, moving, rng, compile_codes) -> tuple[dict, dict]:
     """(asked codes, codes given to the compiler) for rows of a given movement (B,) and
     subject flag (B,).

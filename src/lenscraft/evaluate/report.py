@@ -50,8 +50,12 @@ def _with_camera(pairs: ShotPairs, position, rotation, focal) -> ShotArrays:
 
 def run_simulator(pairs: ShotPairs, seed: int) -> ShotArrays:
     """Re-film the asked descriptions with the simulator and a fresh seed: what an ideal
-    generator that samples the open fields anew would score."""
+    generator that samples the open fields anew would score. Unstated initial fields and
+    speed get a uniform value, as the dataset sampler films them
+    (``dataset.sampling.fill_open_fields``); compiling them as -1 would pin them to the
+    compiler's defaults instead."""
     try:
+        from lenscraft.dataset.sampling import fill_open_fields
         from lenscraft.simulate import compile_codes, simulate
         from lenscraft.subject import SubjectBatch
     except ImportError as err:
@@ -59,7 +63,7 @@ def run_simulator(pairs: ShotPairs, seed: int) -> ShotArrays:
     s = pairs.shots
     rng = np.random.default_rng(seed + 1)
     moving = np.asarray(pairs.moving if pairs.moving is not None else np.zeros(len(pairs), bool))
-    compiled = compile_codes({k: np.asarray(v) for k, v in pairs.codes.items()}, moving, rng)
+    compiled = compile_codes(fill_open_fields(pairs.codes, rng), moving, rng)
     subj = SubjectBatch(s.subject_center, s.subject_size, s.subject_yaw, s.abox_offset, s.abox_size,
                         pairs.extra.get("class_index", np.zeros(len(pairs), int)),
                         pairs.extra.get("motion_index", np.zeros(len(pairs), int)))
