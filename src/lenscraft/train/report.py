@@ -69,7 +69,8 @@ def adherence(weights=None, n: int = 1000) -> dict:
             "fields": {k: {"model": round(m[k], 3), "simulator": round(s[k], 3)} for k in REPORT_FIELDS}}
 
 
-def confusion(weights=None, n: int = 1000, fields=("movement.type", "initial.subject_framing")) -> dict:
+def confusion(weights=None, n: int = 1000,
+              fields=("movement.type", "initial.subject_framing", "initial.shot_size")) -> dict:
     """Per asked value of ``fields``: how often the inspector reads it back from the model's
     prompt-only shot and from the simulator's, and the model's three most common readings."""
     import collections
