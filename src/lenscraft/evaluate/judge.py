@@ -36,7 +36,7 @@ from lenscraft.evaluate.features import N_FEATURES, ShotArrays, canonical_featur
 #: used nowhere else.
 JUDGE_SEED = 7919
 WEIGHTS_DIR = Path(__file__).resolve().parents[1] / "weights"
-DEFAULT_WEIGHTS = WEIGHTS_DIR / "judge_v1.safetensors"
+DEFAULT_WEIGHTS = WEIGHTS_DIR / "judge_v2.safetensors"
 
 
 @dataclass(frozen=True)
