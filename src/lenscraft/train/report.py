@@ -242,7 +242,7 @@ def curves(run_dir: str, png: str) -> dict:
     va = series("val_loss")
     axes[0].plot(va[:, 0], va[:, 1], "o-", label="val loss (prompt only)")
     axes[0].set_yscale("log"), axes[0].set_xlabel("optimizer step"), axes[0].legend()
-    for key in ("init", "rel", "speed", "clip", "cycle"):
+    for key in ("init", "rel", "speed", "clip", "cycle", "screen", "motion"):
         v = series(f"val/{key}")
         if len(v):
             axes[1].plot(v[:, 0], v[:, 1], "o-", label=f"val L_{key}")
