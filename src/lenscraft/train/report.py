@@ -100,6 +100,10 @@ def confusion(weights=None, n: int = 1000,
             table[value] = {"n": int(sel.sum()), "model": round(float(np.mean(m_read[sel] == v)), 3),
                             "simulator": round(float(np.mean(s_read[sel] == v)), 3),
                             "model_reads": common.most_common(3)}
+            if section == "movement":  # how far the camera travels (the "standing still" test: < 2%)
+                table[value]["travel_over_distance_median"] = {
+                    "model": round(float(np.median(got_m["camera_excursion"][sel])), 4),
+                    "simulator": round(float(np.median(got_s["camera_excursion"][sel])), 4)}
         out[key] = table
     return out
 
