@@ -53,6 +53,16 @@ class LossWeights:
     screen: float = 0.0  # not in the paper: L_screen, subject points on screen (docs/training.md)
     motion: float = 0.0  # not in the paper: L_motion, change since frame 0 in inspector units
 
+    def total(self, losses: dict, terms=None) -> torch.Tensor:
+        """Weighted sum of ``losses`` over ``terms`` (default: every term)."""
+        return sum(getattr(self, k) * losses[k] for k in (terms or ALL_TERMS))
+
+
+#: Every loss term, and those that judge the generated camera (validation: L_clip and
+#: L_cycle there only ask the encoder to read a fully masked track).
+ALL_TERMS = ("init", "rel", "speed", "clip", "cycle", "feat", "screen", "motion")
+GENERATION_TERMS = ("init", "rel", "speed", "feat", "screen", "motion")
+
 
 def _masked_mean(x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
     mask = mask.to(x.dtype)
@@ -183,5 +193,5 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
         out["cycle"] = cosine_loss(re, high.detach())
     else:
         out["cycle"] = torch.zeros((), device=camera.device)
-    out["loss"] = sum(getattr(weights, k) * out[k] for k in ("init", "rel", "speed", "clip", "cycle", "feat", "screen", "motion"))
+    out["loss"] = weights.total(out)
     return out

@@ -13,7 +13,7 @@ import numpy as np
 import torch
 
 from lenscraft.model.config import ModelConfig
-from lenscraft.model.losses import LossWeights, objective
+from lenscraft.model.losses import GENERATION_TERMS, LossWeights, objective
 from lenscraft.model.network import LensCraftNet
 from lenscraft.model.phrases import PhraseTable
 from lenscraft.model.representation import Normalization
@@ -84,10 +84,7 @@ class LensCraftModule(L.LightningModule):
         self.log_dict({f"val/{k}": v for k, v in out.items()}, sync_dist=True)
         # The generation part only: with every frame masked, L_clip asks the encoder to guess
         # the description from the subject alone, which says nothing of the generator.
-        w = self.weights
-        gen = (w.init * out["init"] + w.rel * out["rel"] + w.speed * out["speed"] + w.feat * out["feat"]
-               + w.screen * out["screen"] + w.motion * out["motion"])
-        self.log("val_loss", gen, prog_bar=True, sync_dist=True)
+        self.log("val_loss", self.weights.total(out, GENERATION_TERMS), prog_bar=True, sync_dist=True)
 
     def configure_optimizers(self):
         t = self.tcfg
