@@ -107,7 +107,7 @@ def test_fine_tune_starts_from_the_given_weights_and_their_normalization(trained
         fit(synthetic_rows(48, 8, 7), synthetic_rows(16, 8, 8), preset("tiny", d_model=64),
             TrainConfig(max_steps=2, batch_size=16), random_phrases(), tmp_path / "bad",
             accelerator="cpu", progress=False, init_weights=res.weights)
-    assert not (tmp_path / "bad" / "model.safetensors").exists()
+    assert not (tmp_path / "bad").exists()
     # adding the motion gate is the one config change a fine-tune may make
     gated = fit(synthetic_rows(48, 8, 7), synthetic_rows(16, 8, 8), preset("tiny", motion_gate=True),
                 TrainConfig(max_steps=2, batch_size=16, val_every=2, lr=0.0), random_phrases(), tmp_path / "gate",

@@ -77,14 +77,14 @@ def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: Tra
 
     from lenscraft.train.module import LensCraftModule, Throughput
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    L.seed_everything(train_cfg.seed, workers=True, verbose=False)
     start_from = None
-    if init_weights is not None:
+    if init_weights is not None:  # checked before anything is written
         start_from = checked_init_weights(init_weights, model_cfg, phrases)
         info = dict(info or {}, init_weights=str(init_weights),
                     init_steps=start_from.info.get("steps"))
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    L.seed_everything(train_cfg.seed, workers=True, verbose=False)
     train_fs, norm = make_features(train_rows, model_cfg, None if start_from is None else start_from.normalization)
     val_fs, _ = make_features(val_rows, model_cfg, norm)
     module = LensCraftModule(model_cfg.to_dict(), train_cfg.to_dict(), phrases.fields,
