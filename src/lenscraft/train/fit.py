@@ -150,7 +150,7 @@ def checked_init_weights(path, model_cfg: ModelConfig, phrases: PhraseTable):
         diff = sorted(k for k in set(have) | set(want) if have.get(k) != want.get(k))
         raise InputError(f"--init-weights: {path} was made for other model settings ({', '.join(diff)}: "
                          f"{[have.get(k) for k in diff]} there, {[want.get(k) for k in diff]} here); "
-                         "pass the --config/--frame/--rotation/--condition it was trained with")
+                         "pass the --config/--frame/--rotation/--condition/--motion-gate it was trained with")
     if ck.phrases.fields != phrases.fields or ck.phrases.encoder_id != phrases.encoder_id:
         raise InputError(f"--init-weights: {path} was trained with another phrase table or text encoder "
                          f"({ck.phrases.encoder_id!r}, here {phrases.encoder_id!r})")
