@@ -104,7 +104,7 @@ def test_objective_decreases_on_a_fixed_batch():
         opt.step()
         losses.append(float(out["loss"].detach()))
     assert all(np.isfinite(losses)) and losses[-1] < 0.7 * losses[0]
-    assert set(out) == {"init", "rel", "speed", "clip", "cycle", "feat", "screen", "motion", "loss"}
+    assert set(out) == {"init", "rel", "speed", "clip", "cycle", "feat", "screen", "motion", "size", "loss"}
 
 
 def test_missing_fields_are_left_out_of_clip_loss():
@@ -194,6 +194,36 @@ def test_screen_positions_match_the_world_projection():
     ok = (depth > 1e-2) & (np.abs(ref) < 3).all(-1)
     assert ok[..., 3].mean() > 0.9  # the ABox (what the shot frames) is nearly always in view
     np.testing.assert_allclose(ndc[ok], ref[ok], atol=1e-3)
+
+
+def test_size_loss_occupancy_matches_the_inspector_and_reads_a_zoom_as_its_log():
+    """L_size's ROI occupancies, on normalized canonical features, are the inspector's
+    (occupancy ratio / scale of every shot size) on the world arrays of simulated shots;
+    a prediction that only changes the focal length by a factor s costs |log s|."""
+    from lenscraft.inspect.frames import SHOT_SCALE
+    from lenscraft.model.losses import roi_corners, roi_occupancy, size_loss
+    from lenscraft.train import report as R
+    from lenscraft.evaluate.adherence import read_shots
+    from lenscraft.train.data import make_features, rows_from_simulator
+
+    rows = rows_from_simulator(40, seed=4)
+    fs, norm = make_features(rows, preset("tiny"))
+    t = norm.tensors()
+    occ, whole = roi_occupancy(fs.camera, roi_corners(fs.subject, fs.vbox, t), t, "6d")
+    ref = read_shots(R._shots(R._camera(rows), rows))["occupancy_ratio"] / SHOT_SCALE
+    occ, whole = occ.numpy(), whole.numpy()
+    assert whole[:, 0].mean() > 0.5  # most sizes' ROIs are seen whole at frame 0
+    np.testing.assert_allclose(occ[whole], ref[whole], rtol=2e-3)
+    cam, valid = fs.camera, fs.frame_valid
+    assert float(size_loss(cam, cam, fs.subject, fs.vbox, valid, t, "6d")) < 1e-6
+    for s in (0.8, 0.97, 1.05, 1.3):
+        zoomed = cam.clone()
+        zoomed[..., -1] += np.log(s) / t["camera_std"][-1]
+        got = float(size_loss(zoomed, cam, fs.subject, fs.vbox, valid, t, "6d"))
+        if s < 1:  # zooming out keeps every ROI the true camera saw whole inside the clamp
+            assert abs(got - abs(np.log(s))) < 1e-4 * abs(np.log(s)) + 1e-6, (s, got)
+        else:  # the clamp at +-NDC_CLAMP caps the growth of ROIs that leave the frame
+            assert 0.9 * np.log(s) < got <= np.log(s) + 1e-6, (s, got)
 
 
 def test_motion_loss_reads_turns_in_radians_and_drift_in_camera_distances():

@@ -41,6 +41,8 @@ def register(app: typer.Typer) -> None:
                                             help="L_screen: subject points on screen (not in the paper; 0 = off)."),
         motion_weight: float = typer.Option(0.0, "--motion-weight",
                                             help="L_motion: change since frame 0 in the inspector's units (not in the paper; 0 = off)."),
+        size_weight: float = typer.Option(0.0, "--size-weight",
+                                          help="L_size: log apparent size of every shot size's ROI (not in the paper; 0 = off)."),
         init_weights: Path = typer.Option(None, "--init-weights",
                                           help="Fine-tune: start from this model.safetensors (same config; schedules restart)."),
         feat_weight: float = typer.Option(0.0, "--feat-weight",
@@ -53,7 +55,7 @@ def register(app: typer.Typer) -> None:
         extra = {"precision": precision, "teacher_forcing": not no_teacher, "lr": lr,
                  "schedule_steps": schedule_steps, "val_every": val_every, "seed": seed,
                  "w_feat": feat_weight, "lr_schedule": lr_schedule, "field_dropout": field_dropout,
-                 "w_screen": screen_weight, "w_motion": motion_weight}
+                 "w_screen": screen_weight, "w_motion": motion_weight, "w_size": size_weight}
         if weights:
             try:
                 w = [float(x) for x in weights.split(",")]

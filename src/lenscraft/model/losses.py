@@ -26,6 +26,16 @@ square of the angle (0.1 rad costs 0.008), and positions are z-scored (std ~1.4 
 sizes), so a camera that should stand still and drifts 3% of a 2-size distance costs 0.04
 (docs/training.md "L_motion"). This term is linear near zero, so it pulls a standing
 camera to a stop and a turn to its angle.
+
+L_size (ours, weight ``size``, 0 = off): the apparent size the inspector reads a shot size
+from. For every shot size's region of interest (a box between the ABox and the VBox,
+``language.meaning.SHOT_ROI``) and every frame, |log occupancy through the predicted camera
+- log occupancy through the true one|, averaged over the (frame, size) pairs the true
+camera sees whole. Sizes are told apart by ratios (a medium close-up and a medium shot of
+a subject whose ABox is nearly its VBox differ by a few percent), so the error is taken
+in log, linear near zero, and at every distance alike: the pose discrepancy weighs a 10%
+distance error of a close-up 0.05 subject sizes, and L_screen's points leave the frame
+(clamped) in a close-up (docs/training.md "L_size").
 """
 
 from __future__ import annotations
@@ -52,6 +62,7 @@ class LossWeights:
     feat: float = 0.0  # not in the paper: MSE of normalized camera features (docs/training.md)
     screen: float = 0.0  # not in the paper: L_screen, subject points on screen (docs/training.md)
     motion: float = 0.0  # not in the paper: L_motion, change since frame 0 in inspector units
+    size: float = 0.0  # not in the paper: L_size, log occupancy of every shot size's ROI
 
     def total(self, losses: dict, terms=None) -> torch.Tensor:
         """Weighted sum of ``losses`` over ``terms`` (default: every term)."""
@@ -60,8 +71,8 @@ class LossWeights:
 
 #: Every loss term, and those that judge the generated camera (validation: L_clip and
 #: L_cycle there only ask the encoder to read a fully masked track).
-ALL_TERMS = ("init", "rel", "speed", "clip", "cycle", "feat", "screen", "motion")
-GENERATION_TERMS = ("init", "rel", "speed", "feat", "screen", "motion")
+ALL_TERMS = ("init", "rel", "speed", "clip", "cycle", "feat", "screen", "motion", "size")
+GENERATION_TERMS = ("init", "rel", "speed", "feat", "screen", "motion", "size")
 
 
 def _masked_mean(x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
@@ -100,17 +111,24 @@ def subject_points(subject: torch.Tensor, vbox: torch.Tensor, norm: dict) -> tor
     return torch.cat([axis, abox[..., None, :]], dim=-2)
 
 
-def screen_positions(camera: torch.Tensor, points: torch.Tensor, norm: dict, rotation: str) -> torch.Tensor:
-    """NDC (B, T, P, 2) of canonical points (B, T, P, 3) seen by cameras with normalized
-    features (B, T, C); the camera looks down -Z (geometry/lens.py ``project``)."""
+def _camera_view(camera: torch.Tensor, points: torch.Tensor, norm: dict, rotation: str):
+    """Unclamped NDC (B, T, P, 2) and depth (B, T, P) of canonical points (B, T, P, 3) seen
+    by cameras with normalized features (B, T, C); the camera looks down -Z
+    (geometry/lens.py ``project``). Depth is clamped at 1e-2 for the division only."""
     p, m, logf = features_to_pose(camera.float(), rotation)
     p = p * norm["camera_std"][:3] + norm["camera_mean"][:3]
     focal = DEFAULT_FOCAL_MM * torch.exp(logf * norm["camera_std"][-1] + norm["camera_mean"][-1])
     local = torch.einsum("btji,btpj->btpi", m, points - p[..., None, :])  # camera_from_canonical
-    depth = (-local[..., 2]).clamp(min=1e-2)
+    depth = -local[..., 2]
     half = torch.tensor([DEFAULT_SENSOR_MM[0] / 2, DEFAULT_SENSOR_MM[1] / 2], device=camera.device)
-    ndc = local[..., :2] / depth[..., None] * focal[..., None, None] / half
-    return ndc.clamp(-NDC_CLAMP, NDC_CLAMP)
+    ndc = local[..., :2] / depth.clamp(min=1e-2)[..., None] * focal[..., None, None] / half
+    return ndc, depth
+
+
+def screen_positions(camera: torch.Tensor, points: torch.Tensor, norm: dict, rotation: str) -> torch.Tensor:
+    """NDC (B, T, P, 2) of canonical points (B, T, P, 3) seen by cameras with normalized
+    features (B, T, C), clamped to +-NDC_CLAMP; the camera looks down -Z."""
+    return _camera_view(camera, points, norm, rotation)[0].clamp(-NDC_CLAMP, NDC_CLAMP)
 
 
 def screen_loss(pred, target, subject, vbox, frame_valid, norm: dict, rotation: str) -> torch.Tensor:
@@ -139,6 +157,53 @@ def motion_loss(pred, target, subject, frame_valid, norm: dict, rotation: str) -
     turn = torch.sqrt(((rel_p - rel_q) ** 2).sum((-1, -2)) / 2.0 + 1e-12)
     zoom = (((f[:, 1:] - f[:, :1]) - (g[:, 1:] - g[:, :1])) * std[-1]).abs()
     return _masked_mean(move + turn + zoom, frame_valid[:, 1:])
+
+
+def roi_corners(subject: torch.Tensor, vbox: torch.Tensor, norm: dict) -> torch.Tensor:
+    """(B, T, K, 8, 3) canonical corners of every shot size's region of interest
+    (K = len(SHOT_SIZES); ``language.meaning.SHOT_ROI``: offset (1 - f) ABox offset, size
+    (1 - f) ABox size + f VBox size), turned by the subject's heading, as the inspector
+    builds them (inspect/frames.py ``SubjectArrays.roi``)."""
+    from lenscraft.language.meaning import SHOT_ROI
+
+    f = torch.tensor([v[0] for v in SHOT_ROI.values()], dtype=torch.float32, device=subject.device)
+    centre = subject[..., :3].float() * norm["subject_std"][:3] + norm["subject_mean"][:3]  # (B, T, 3)
+    box = vbox.float() * norm["vbox_std"] + norm["vbox_mean"]
+    size, abox_offset, abox_size = box[:, :3], box[:, 3:6], box[:, 6:9]
+    offset = (1.0 - f)[None, :, None] * abox_offset[:, None]  # (B, K, 3) subject frame
+    half = ((1.0 - f)[None, :, None] * abox_size[:, None] + f[None, :, None] * size[:, None]) / 2
+    signs = torch.tensor([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)],
+                         dtype=torch.float32, device=subject.device)  # (8, 3)
+    local = offset[:, :, None] + signs * half[:, :, None]  # (B, K, 8, 3)
+    sin, cos = subject[..., 3].float(), subject[..., 4].float()  # (B, T), heading channels
+    sin, cos = sin[:, :, None, None], cos[:, :, None, None]
+    x, y, z = local[:, None, ..., 0], local[:, None, ..., 1], local[:, None, ..., 2]
+    turned = torch.stack([cos * x + sin * z, y.expand_as(cos * x), -sin * x + cos * z], -1)
+    return centre[:, :, None, None, :] + turned  # (B, T, K, 8, 3)
+
+
+def roi_occupancy(camera: torch.Tensor, corners: torch.Tensor, norm: dict, rotation: str):
+    """Occupancy (B, T, K) of ROI corners (B, T, K, 8, 3) through cameras (B, T, C): the
+    larger of the projected box's width and height as a fraction of the frame
+    (geometry/lens.py ``occupancy``), with NDC clamped to +-NDC_CLAMP; and (B, T, K) True
+    where the ROI is seen whole (every corner in front and inside the clamp)."""
+    b, t, k = corners.shape[:3]
+    ndc, depth = _camera_view(camera, corners.reshape(b, t, k * 8, 3), norm, rotation)
+    ndc, depth = ndc.reshape(b, t, k, 8, 2), depth.reshape(b, t, k, 8)
+    whole = (depth > 1e-2).all(-1) & (ndc.abs() < NDC_CLAMP).all(-1).all(-1)
+    ndc = ndc.clamp(-NDC_CLAMP, NDC_CLAMP)
+    ext = ndc.amax(-2) - ndc.amin(-2)  # (B, T, K, 2)
+    return ext.amax(-1) / 2.0, whole
+
+
+def size_loss(pred, target, subject, vbox, frame_valid, norm: dict, rotation: str) -> torch.Tensor:
+    """L_size: mean |log occupancy (pred) - log occupancy (target)| of every shot size's ROI,
+    over the valid frames' ROIs that the target camera sees whole."""
+    corners = roi_corners(subject, vbox, norm)
+    occ_p, _ = roi_occupancy(pred, corners, norm, rotation)
+    occ_t, whole = roi_occupancy(target, corners, norm, rotation)
+    err = (torch.log(occ_p.clamp(min=1e-4)) - torch.log(occ_t.clamp(min=1e-4))).abs()
+    return _masked_mean(err, whole & frame_valid[..., None])
 
 
 def cosine_loss(a: torch.Tensor, b: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
@@ -188,6 +253,12 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
         out["motion"] = motion_loss(pred, camera, batch["subject"], valid, norm, cfg.rotation)
     else:
         out["motion"] = torch.zeros((), device=camera.device)
+    if weights.size > 0:
+        if norm is None:
+            raise ValueError("L_size needs the feature normalization (norm=...)")
+        out["size"] = size_loss(pred, camera, batch["subject"], batch["vbox"], valid, norm, cfg.rotation)
+    else:
+        out["size"] = torch.zeros((), device=camera.device)
     if weights.cycle > 0:
         re = net.encode(pred, batch["subject"], batch["vbox"], valid, valid)[:, : cfg.n_high]
         out["cycle"] = cosine_loss(re, high.detach())

@@ -39,6 +39,7 @@ class TrainConfig:
     # ramped from 0 with the schedules: before the camera distance is learnt, a camera far
     # away (every point at the centre) is L_screen's easy way down (docs/training.md)
     w_motion: float = 0.0  # L_motion, change since frame 0 in the inspector's units (0 = off)
+    w_size: float = 0.0  # L_size, log occupancy of every shot size's ROI (0 = off)
     teacher_start: float = 0.7
     teacher_end: float = 1.0
     teacher_forcing: bool = True  # False: the decoder always gets the encoder's tokens (ablation)
@@ -59,9 +60,9 @@ class TrainConfig:
             raise InputError("train config: batch_size and max_steps must be >= 1")
         if self.lr_schedule not in ("constant", "cosine"):
             raise InputError(f"train config lr_schedule: got {self.lr_schedule!r}; allowed: constant, cosine")
-        if min(self.w_screen, self.w_feat, self.w_motion) < 0:
+        if min(self.w_screen, self.w_feat, self.w_motion, self.w_size) < 0:
             raise InputError(f"train config: loss weights must be >= 0 (w_screen {self.w_screen}, "
-                             f"w_feat {self.w_feat}, w_motion {self.w_motion})")
+                             f"w_feat {self.w_feat}, w_motion {self.w_motion}, w_size {self.w_size})")
         if not 0.0 <= self.field_dropout < 1.0:
             raise InputError(f"train config field_dropout: got {self.field_dropout}; expected 0 <= p < 1")
 

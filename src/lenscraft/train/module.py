@@ -39,7 +39,7 @@ class LensCraftModule(L.LightningModule):
         self.mask = LinearSchedule(t.mask_start, t.mask_end, n)
         self.noise = LinearSchedule(t.noise_start, t.noise_end, n)
         self.weights = LossWeights(t.w_init, t.alpha, t.beta, t.gamma, t.lam, t.w_feat, t.w_screen,
-                                   t.w_motion)
+                                   t.w_motion, t.w_size)
 
     def phrases(self) -> PhraseTable:
         h = self.hparams
