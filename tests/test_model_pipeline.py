@@ -107,3 +107,22 @@ def test_bad_subject_source_and_sizes_are_refused(weights):
         generate(SHOT, _subject(), 10, 30.0, source=src, weights=weights)
     with pytest.raises(InputError, match="fps"):
         generate(SHOT, _subject(), 10, float("nan"), weights=weights)
+
+
+def test_report_adherence_reads_an_independent_draw_and_refuses_the_training_seeds(weights, capsys):
+    """`python -m lenscraft.train.report adherence --seed S` reads S's draw (the simulator's
+    own share is a property of the draw, in [0, 1] per field); seeds 0 and 1, which drew the
+    training shots, are a usage error (exit 2) naming the default."""
+    from lenscraft.train import report as R
+
+    res = R.adherence(weights, 12, seed=5)
+    assert res["n"] == 12 and set(res["fields"]) == set(R.REPORT_FIELDS)
+    for v in res["fields"].values():
+        assert 0.0 <= v["simulator"] <= 1.0 and 0.0 <= v["model"] <= 1.0
+    for seed in ("0", "1"):
+        with pytest.raises(SystemExit) as e:
+            R.main(["adherence", "--weights", str(weights), "--n", "4", "--seed", seed])
+        assert e.value.code == 2
+        assert "training shots" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="training shots"):
+        R.adherence(weights, 4, seed=0)

@@ -1,6 +1,6 @@
 """Measurements of a trained model for docs/results.md, each a function and a subcommand:
 
-    python -m lenscraft.train.report adherence [--weights W] [--n 1000]
+    python -m lenscraft.train.report adherence [--weights W] [--n 1000] [--seed 2]
     python -m lenscraft.train.report keyframes [--weights W] [--n 500]
     python -m lenscraft.train.report source    [--weights W] [--n 500]
     python -m lenscraft.train.report ablation  [--steps 300] [--n-train 10000]
@@ -27,6 +27,7 @@ from lenscraft.model.pipeline import load_model, sample
 from lenscraft.train.data import asked_codes, rows_from_simulator
 
 TEST_SEED = 2
+TRAIN_SEEDS = (0, 1)  # `--data simulate`: training and validation draws
 REPORT_FIELDS = ("initial.shot_size", "initial.camera_angle", "initial.subject_view",
                  "initial.subject_framing", "movement.type", "movement.speed")
 
@@ -55,10 +56,13 @@ def _read(camera: dict, rows: dict, codes: dict) -> dict:
     return field_adherence(read_shots(_shots(camera, rows)), codes)
 
 
-def adherence(weights=None, n: int = 1000) -> dict:
-    """Per-field share of asked fields the inspector reads back, model vs simulator."""
+def adherence(weights=None, n: int = 1000, seed: int = TEST_SEED) -> dict:
+    """Per-field share of asked fields the inspector reads back, model vs simulator, on
+    ``n`` shots drawn with ``seed`` (another seed than the report's: an independent draw)."""
+    if seed in TRAIN_SEEDS:
+        raise ValueError(f"seed {seed} drew the training shots; use another (the report's: {TEST_SEED})")
     model = load_model(weights)
-    rows = rows_from_simulator(n, TEST_SEED)
+    rows = rows_from_simulator(n, seed)
     asked = asked_codes(rows)
     t0 = time.perf_counter()
     out = sample(model, asked, _subject(rows))
@@ -273,14 +277,21 @@ def main(argv=None) -> int:
     p.add_argument("--only", nargs="*", default=None)
     p.add_argument("--batch-size", type=int, default=64)
     p.add_argument("--out", default="runs/ablation", help="ablation: where the variants' runs go")
+    p.add_argument("--seed", type=int, default=TEST_SEED,
+                   help=f"adherence: seed of the test draw (default {TEST_SEED}; not 0 or 1, the training draws)")
     a = p.parse_args(argv)
+    if a.seed in TRAIN_SEEDS:
+        p.error(f"--seed {a.seed} drew the training shots; use another (default {TEST_SEED})")
+    if a.seed != TEST_SEED and a.what != "adherence":
+        p.error("--seed applies to adherence only")
     if a.what == "curves":
         res = curves(a.run, a.png)
     elif a.what == "ablation":
         res = ablation(a.steps, a.n_train, a.n or 300, out=a.out, only=a.only, batch_size=a.batch_size)
     else:
         fn = {"adherence": adherence, "keyframes": keyframes, "source": source, "confusion": confusion}[a.what]
-        res = fn(a.weights, a.n or (1000 if a.what in ("adherence", "confusion") else 500))
+        kw = {"seed": a.seed} if a.what == "adherence" else {}
+        res = fn(a.weights, a.n or (1000 if a.what in ("adherence", "confusion") else 500), **kw)
     json.dump(res, sys.stdout, indent=1)
     sys.stdout.write("\n")
     return 0
