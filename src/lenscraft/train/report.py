@@ -250,11 +250,11 @@ def curves(run_dir: str, png: str) -> dict:
     va = series("val_loss")
     axes[0].plot(va[:, 0], va[:, 1], "o-", label="val loss (prompt only)")
     axes[0].set_yscale("log"), axes[0].set_xlabel("optimizer step"), axes[0].legend()
-    for key in ("init", "rel", "speed", "clip", "cycle", "screen", "motion"):
+    for key in ("init", "rel", "speed", "clip", "cycle", "screen", "motion", "size"):
         v = series(f"val/{key}")
         if len(v):
             axes[1].plot(v[:, 0], v[:, 1], "o-", label=f"val L_{key}")
-    axes[1].set_yscale("log"), axes[1].set_xlabel("optimizer step"), axes[1].legend()
+    axes[1].set_yscale("log"), axes[1].set_xlabel("optimizer step"), axes[1].legend(fontsize="small", ncol=2)
     fig.suptitle(f"LensCraft training: {run_dir}")
     fig.tight_layout()
     import io
