@@ -35,7 +35,7 @@ camera sees whole. Sizes are told apart by ratios (a medium close-up and a mediu
 a subject whose ABox is nearly its VBox differ by a few percent), so the error is taken
 in log, linear near zero, and at every distance alike: the pose discrepancy weighs a 10%
 distance error of a close-up 0.05 subject sizes, and L_screen's points leave the frame
-(clamped) in a close-up (docs/training.md "L_size").
+(clamped) in a close-up (docs/training.md "Why L_size").
 """
 
 from __future__ import annotations
@@ -46,6 +46,7 @@ import torch
 import torch.nn.functional as F
 
 from lenscraft.geometry.lens import DEFAULT_FOCAL_MM, DEFAULT_SENSOR_MM
+from lenscraft.language.meaning import SHOT_ROI
 from lenscraft.model.discrepancy import discrepancy, features_to_pose, relative
 from lenscraft.model.network import LensCraftNet
 from lenscraft.model.phrases import PhraseTable
@@ -164,8 +165,6 @@ def roi_corners(subject: torch.Tensor, vbox: torch.Tensor, norm: dict) -> torch.
     (K = len(SHOT_SIZES); ``language.meaning.SHOT_ROI``: offset (1 - f) ABox offset, size
     (1 - f) ABox size + f VBox size), turned by the subject's heading, as the inspector
     builds them (inspect/frames.py ``SubjectArrays.roi``)."""
-    from lenscraft.language.meaning import SHOT_ROI
-
     f = torch.tensor([v[0] for v in SHOT_ROI.values()], dtype=torch.float32, device=subject.device)
     centre = subject[..., :3].float() * norm["subject_std"][:3] + norm["subject_mean"][:3]  # (B, T, 3)
     box = vbox.float() * norm["vbox_std"] + norm["vbox_mean"]
