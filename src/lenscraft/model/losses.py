@@ -240,24 +240,20 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
     init, rel, speed = pose_losses(pred, camera, valid, cfg.rotation)
     out = {"init": init, "rel": rel, "speed": speed, "clip": clip,
            "feat": _masked_mean(((pred.float() - camera.float()) ** 2).mean(-1), valid)}
-    if weights.screen > 0:
-        if norm is None:
-            raise ValueError("L_screen needs the feature normalization (norm=...)")
-        out["screen"] = screen_loss(pred, camera, batch["subject"], batch["vbox"], valid, norm, cfg.rotation)
-    else:
-        out["screen"] = torch.zeros((), device=camera.device)
-    if weights.motion > 0:
-        if norm is None:
-            raise ValueError("L_motion needs the feature normalization (norm=...)")
-        out["motion"] = motion_loss(pred, camera, batch["subject"], valid, norm, cfg.rotation)
-    else:
-        out["motion"] = torch.zeros((), device=camera.device)
-    if weights.size > 0:
-        if norm is None:
-            raise ValueError("L_size needs the feature normalization (norm=...)")
-        out["size"] = size_loss(pred, camera, batch["subject"], batch["vbox"], valid, norm, cfg.rotation)
-    else:
-        out["size"] = torch.zeros((), device=camera.device)
+    # ours, off by default; each needs the feature normalization, computed only when weighted
+    subject, vbox, rot = batch["subject"], batch["vbox"], cfg.rotation
+    camera_terms = {
+        "screen": lambda: screen_loss(pred, camera, subject, vbox, valid, norm, rot),
+        "motion": lambda: motion_loss(pred, camera, subject, valid, norm, rot),
+        "size": lambda: size_loss(pred, camera, subject, vbox, valid, norm, rot),
+    }
+    for name, term in camera_terms.items():
+        if getattr(weights, name) > 0:
+            if norm is None:
+                raise ValueError(f"L_{name} needs the feature normalization (norm=...)")
+            out[name] = term()
+        else:
+            out[name] = torch.zeros((), device=camera.device)
     if weights.cycle > 0:
         re = net.encode(pred, batch["subject"], batch["vbox"], valid, valid)[:, : cfg.n_high]
         out["cycle"] = cosine_loss(re, high.detach())
