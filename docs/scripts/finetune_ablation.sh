@@ -14,13 +14,16 @@ shift || true
 variants=("$@")
 [ ${#variants[@]} -gt 0 ] || variants=(full no_init no_rel no_speed no_clip no_cycle no_teacher)
 init=$(python -c "from lenscraft.model.checkpoint import DEFAULT_WEIGHTS; print(DEFAULT_WEIGHTS)")
+declare -A extra=(
+  [full]="" [no_init]="--weights 0,8,20,50,5" [no_rel]="--weights 1,0,20,50,5"
+  [no_speed]="--weights 1,8,0,50,5" [no_clip]="--weights 1,8,20,0,5"
+  [no_cycle]="--weights 1,8,20,50,0" [no_teacher]="--no-teacher"
+)
+for v in "${variants[@]}"; do  # check every name before any training starts
+  [ -v "extra[$v]" ] || { echo "unknown variant $v (full no_init no_rel no_speed no_clip no_cycle no_teacher)" >&2; exit 2; }
+done
 for v in "${variants[@]}"; do
-  case $v in
-    full) x=();; no_init) x=(--weights 0,8,20,50,5);; no_rel) x=(--weights 1,0,20,50,5);;
-    no_speed) x=(--weights 1,8,0,50,5);; no_clip) x=(--weights 1,8,20,0,5);;
-    no_cycle) x=(--weights 1,8,20,50,0);; no_teacher) x=(--no-teacher);;
-    *) echo "unknown variant $v (full no_init no_rel no_speed no_clip no_cycle no_teacher)" >&2; exit 2;;
-  esac
+  read -r -a x <<< "${extra[$v]}"
   OMP_NUM_THREADS=1 lenscraft train --data simulate --simulate-n 50000 --config small --motion-gate \
     --max-steps 600 --schedule-steps 50 --lr 2e-4 --val-every 200 --lr-schedule cosine \
     --field-dropout 0.1 --screen-weight 5 --motion-weight 20 --size-weight 10 \
