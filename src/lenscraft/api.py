@@ -71,6 +71,8 @@ def shoot(
             raise InputError(f"frames: {frames} asked, but the subject track has {subject.n_frames} frames")
         frames = subject.n_frames
     frames = spec.frames if frames is None else frames
+    if frames is None:  # TODO(v2): the duration the moves take at their pace (DESIGN.md §6)
+        frames = 30
     fps = spec.fps if fps is None else fps
     if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)):
         raise InputError(f"frames: expected a whole number of frames (>= 2), got {frames!r}")

@@ -169,3 +169,105 @@ SPEED_EASING: dict[str, str] = {
     "constant": "linear",
 }
 assert set(SPEED_EASING) == set(V.MOVEMENT_SPEEDS)
+
+
+# --- shot language v2: pace, amount, duration, style (DESIGN.md §6) ----------------------
+#
+# Pace is the *mean* speed of a move over its segment (so amount / pace = duration, and
+# ``movement.speed`` only shapes the profile around that mean). Translations scale with
+# the subject: a pace is so many subject lengths a second, the length being the VBox's
+# largest extent (``subject_length``), so a slow dolly past an ant moves millimetres a
+# second and past a building metres. Turns of the camera (pan, tilt, roll) do not scale:
+# what judders is the image's angular speed. Orbits are angles round the subject, so they
+# do not scale either.
+#
+# Where the normal paces come from:
+# - dolly / truck / pedestal, 0.34 subject lengths/s = 0.6 m/s filming a 1.75 m person:
+#   a dolly grip pushes at a slow walk (a brisk walk is ~1.4 m/s); camera-operator
+#   guides put a "normal" push-in on a person at 0.3-1 m/s. With the default
+#   smoothStartStop profile (peak = pi/2 x mean) the peak is 0.94 m/s; fast (x2) peaks at
+#   1.9 m/s, the speed of a dolly chasing a walking actor.
+# - pan / tilt, 15 deg/s: the 24 fps judder tables (RED's and ARRI's "pan speed" guides)
+#   put the strobing limit for a ~35 mm lens at an object crossing the frame in about 5-7
+#   s, i.e. 7-20 deg/s of horizontal view; 15 deg/s is mid-range. Peak at normal <= 30
+#   deg/s (slowToFast, the steepest default profile, peaks at 2 x mean).
+# - arc 10 deg/s: a circular track round a person at 3 m driven at the dolly's 0.5 m/s.
+# - crane 8 deg/s: a jib arm of ~3 m rising at ~0.4 m/s at its tip.
+# - roll 8 deg/s: dutch moves are slow reveals in practice.
+# - zoom: the focal length doubles in 3 s (log rate ln 2 / 3 per s), a servo zoom's
+#   normal rocker speed on broadcast lenses (a full 10x range in ~10 s).
+#: pace -> multiplier of the normal pace
+PACE_FACTOR: dict[str, float] = {"slow": 0.5, "normal": 1.0, "fast": 2.0}
+assert tuple(PACE_FACTOR) == V.PACES
+#: axis -> normal pace: subject lengths/s (translations), deg/s (turns and orbits), or
+#: natural-log focal ratio per second (focal)
+NORMAL_PACE: dict[str, float] = {
+    "forward": 0.34, "lateral": 0.34, "vertical": 0.34,
+    "azimuth": 10.0, "elevation": 8.0, "yaw": 15.0, "pitch": 15.0, "roll": 8.0,
+    "focal": float(np.log(2.0) / 3.0),
+}
+#: the length translations scale with, for a subject of that VBox size (w, h, d) (..., 3)
+REFERENCE_LENGTH_M = 1.75  # a standing person: the scale the pace sources quote
+
+
+def subject_length(size) -> np.ndarray:
+    """The length (metres) translation paces scale with: the VBox's largest extent."""
+    return np.asarray(size, float).max(-1)
+
+
+def pace_speed(axis: str, pace: str, size=(0.5, REFERENCE_LENGTH_M, 0.3)) -> np.ndarray:
+    """Mean speed of a move on ``axis`` at ``pace`` around a subject of VBox ``size``:
+    m/s for translations, deg/s for turns and orbits, log focal ratio per second for zoom."""
+    v = NORMAL_PACE[axis] * PACE_FACTOR[pace]
+    if V.AXIS_UNIT[axis] == "distance":
+        return v * subject_length(size)
+    return np.asarray(v, float)
+
+
+#: Amount words per axis kind, strictly increasing. Translations are a fraction of the
+#: camera-to-subject distance at the segment's start (a "small push in" closes a quarter
+#: of the gap; "large" 80% of it); turns are degrees (pan/tilt: a slight reframe is 10
+#: deg, a large pan 60; "full" a whole turn); orbits degrees round the subject (the v1
+#: compiler's arc step is 45 = medium); roll degrees (v1's dutch scales 10..45); zoom the
+#: focal ratio (v1's dolly-zoom ratios 1.3..2.2).
+AMOUNT: dict[str, dict[str, float]] = {
+    "distance_ratio": {"slight": 0.1, "small": 0.25, "medium": 0.5, "large": 0.8},
+    "angle_deg": {"slight": 10.0, "small": 20.0, "medium": 35.0, "large": 60.0, "full": 360.0},
+    "orbit_deg": {"slight": 15.0, "small": 30.0, "medium": 45.0, "large": 90.0, "full": 360.0},
+    "elevation_deg": {"slight": 8.0, "small": 15.0, "medium": 25.0, "large": 40.0},
+    "roll_deg": {"slight": 5.0, "small": 10.0, "medium": 20.0, "large": 30.0},
+    "zoom_ratio": {"slight": 1.15, "small": 1.3, "medium": 1.6, "large": 2.2},
+}
+for _table in AMOUNT.values():
+    assert list(_table.values()) == sorted(_table.values()) and set(_table) <= set(V.AMOUNT_WORDS)
+#: axis -> the row of ``AMOUNT`` its words read from
+AXIS_AMOUNT: dict[str, str] = {
+    "forward": "distance_ratio", "lateral": "distance_ratio", "vertical": "distance_ratio",
+    "azimuth": "orbit_deg", "elevation": "elevation_deg", "yaw": "angle_deg",
+    "pitch": "angle_deg", "roll": "roll_deg", "focal": "zoom_ratio",
+}
+#: what a segment moves when neither an amount, a duration nor a final setup says
+DEFAULT_AMOUNT = "medium"
+#: a hold (static) or a ride (follow / track) has no amount: its duration when none is given
+HOLD_S = 2.0
+RIDE_S = 4.0
+#: limits of a description (bad input beyond them, DESIGN.md §6)
+MAX_SEGMENTS = 64
+MAX_TOTAL_S = 600.0
+MAX_ANGLE_DEG = 720.0
+
+#: Camera styles: a seeded noise layer over the planned path. ``rot`` is the RMS angular
+#: amplitude as a fraction of the vertical field of view (so a close-up shakes as much on
+#: screen as a wide shot), ``pos`` the RMS position amplitude as a fraction of the
+#: camera-to-subject distance, ``band_hz`` the frequency band of the noise.
+#: Steadicam: a slow float (an operator's body sway through the arm, ~0.3-1 Hz);
+#: hand-held: breathing and steps (1-4 Hz, Cinemachine's "Handheld_normal" profiles sit
+#: at ~1-3 Hz); shaky: a running operator or found footage (3-10 Hz, 4x the hand-held
+#: amplitude).
+STYLE: dict[str, dict] = {
+    "locked": {"rot": 0.0, "pos": 0.0, "band_hz": (0.0, 0.0)},
+    "steadicam": {"rot": 0.004, "pos": 0.002, "band_hz": (0.3, 1.0)},
+    "handheld": {"rot": 0.012, "pos": 0.004, "band_hz": (1.0, 4.0)},
+    "shaky": {"rot": 0.04, "pos": 0.01, "band_hz": (3.0, 10.0)},
+}
+assert tuple(STYLE) == V.STYLES

@@ -87,6 +87,60 @@ MOVEMENT_TYPES: Final = (
 
 MOVEMENT_SPEEDS: Final = ("slowToFast", "fastToSlow", "constant", "smoothStartStop")
 
+# --- shot language v2 (DESIGN.md §6) ------------------------------------------------------
+
+#: How fast a move goes (its mean speed over the segment), in physical units scaled to the
+#: subject (``meaning.PACE``). ``movement.speed`` stays the *profile* over the segment.
+PACES: Final = ("slow", "normal", "fast")
+#: How far a move goes, per axis (``meaning.AMOUNT``): strictly increasing; ``full`` is a
+#: whole turn (arcs, pans).
+AMOUNT_WORDS: Final = ("slight", "small", "medium", "large", "full")
+#: The numeric amounts a movement may give instead of a word, and the axes each applies to.
+AMOUNT_KEYS: Final = ("angle_deg", "distance_m", "distance_ratio", "zoom_ratio")
+#: Camera styles: a seeded noise layer over the planned path (``meaning.STYLE``).
+STYLES: Final = ("locked", "steadicam", "handheld", "shaky")
+
+#: The axes a movement name drives: one name per axis in a compound move. Signs: forward +
+#: towards the subject, lateral + to the camera's own right, vertical + up, azimuth + round
+#: the subject to the camera's own right, elevation + up round the subject, yaw + to the
+#: camera's left (positive yaw about +Y), pitch + up, roll + up vector leaning left, focal +
+#: longer lens. ``ride`` = carried by the moving subject (follow, track).
+MOVEMENT_AXES: Final = ("forward", "lateral", "vertical", "azimuth", "elevation", "yaw",
+                        "pitch", "roll", "focal", "ride")
+#: movement name -> ((axis, sign), ...); static drives nothing and stands alone.
+MOVEMENT_AXIS: Final[dict[str, tuple[tuple[str, int], ...]]] = {
+    "static": (),
+    "follow": (("ride", +1),),
+    "track": (("ride", +1),),
+    "dollyIn": (("forward", +1),),
+    "dollyOut": (("forward", -1),),
+    "panLeft": (("yaw", +1),),
+    "panRight": (("yaw", -1),),
+    "tiltUp": (("pitch", +1),),
+    "tiltDown": (("pitch", -1),),
+    "truckLeft": (("lateral", -1),),
+    "truckRight": (("lateral", +1),),
+    "pedestalUp": (("vertical", +1),),
+    "pedestalDown": (("vertical", -1),),
+    "arcLeft": (("azimuth", -1),),
+    "arcRight": (("azimuth", +1),),
+    "craneUp": (("elevation", +1),),
+    "craneDown": (("elevation", -1),),
+    # the focal length keeps the subject's size: it is driven by the forward axis
+    "dollyOutZoomIn": (("forward", -1), ("focal", +1)),
+    "dollyInZoomOut": (("forward", +1), ("focal", -1)),
+    "dutchLeft": (("roll", +1),),
+    "dutchRight": (("roll", -1),),
+    "zoomIn": (("focal", +1),),
+    "zoomOut": (("focal", -1),),
+}
+#: the kind of quantity each axis moves by, so a numeric amount knows where it applies
+AXIS_UNIT: Final[dict[str, str]] = {
+    "forward": "distance", "lateral": "distance", "vertical": "distance",
+    "azimuth": "angle", "elevation": "angle", "yaw": "angle", "pitch": "angle",
+    "roll": "angle", "focal": "zoom", "ride": "none",
+}
+
 # --- low-level values ------------------------------------------------------------------
 
 _EASING_FAMILIES: Final = (
@@ -208,7 +262,44 @@ _ALIASES: Final[dict[str, dict[str, str]]] = {
         "vertigo": "dollyOutZoomIn", "dollyzoom": "dollyOutZoomIn",
         "reversedollyzoom": "dollyInZoomOut", "dutch": "dutchLeft", "rollleft": "dutchLeft",
         "rollright": "dutchRight", "tracking": "track", "following": "follow",
-        "zoom": "zoomIn",
+        "zoom": "zoomIn", "hold": "static", "holds": "static", "stay": "static",
+        "remainstatic": "static", "pushout": "dollyOut", "pushforward": "dollyIn",
+        "whippan": "panLeft", "whippanleft": "panLeft", "whippanright": "panRight",
+        "swishpan": "panLeft", "circle": "arcLeft", "circleleft": "arcLeft",
+        "circleright": "arcRight", "orbitaround": "arcLeft",
+        "dronerise": "pedestalUp", "droneup": "pedestalUp", "dronedown": "pedestalDown",
+        "rise": "pedestalUp", "raise": "pedestalUp", "lower": "pedestalDown",
+        "sink": "pedestalDown", "boom": "craneUp", "jib": "craneUp",
+        "craneshot": "craneUp", "truckingleft": "truckLeft", "truckingright": "truckRight",
+        "crableft": "truckLeft", "crabright": "truckRight", "slideleft": "truckLeft",
+        "slideright": "truckRight", "yawleft": "panLeft", "yawright": "panRight",
+        "pitchup": "tiltUp", "pitchdown": "tiltDown",
+        "dutchangle": "dutchLeft", "canted": "dutchLeft",
+        "vertigoeffect": "dollyOutZoomIn", "zolly": "dollyOutZoomIn",
+        "trombone": "dollyOutZoomIn", "hitchcockzoom": "dollyOutZoomIn",
+        "zoomin": "zoomIn", "zoomout": "zoomOut", "trackingshot": "track",
+        "followshot": "follow", "boomupward": "craneUp",
+    },
+    "pace": {
+        "slowly": "slow", "gentle": "slow", "gently": "slow", "gradual": "slow",
+        "gradually": "slow", "leisurely": "slow", "medium": "normal", "moderate": "normal",
+        "moderately": "normal", "regular": "normal", "quick": "fast", "quickly": "fast",
+        "rapid": "fast", "rapidly": "fast", "swift": "fast", "swiftly": "fast",
+        "whip": "fast", "brisk": "fast", "briskly": "fast",
+    },
+    "amount": {
+        "tiny": "slight", "slightly": "slight", "subtle": "slight", "little": "small",
+        "bit": "small", "abit": "small", "moderate": "medium", "some": "medium",
+        "big": "large", "wide": "large", "long": "large", "lot": "large", "alot": "large",
+        "complete": "full", "whole": "full", "360": "full", "fullcircle": "full",
+    },
+    "style": {
+        "static": "locked", "lockedoff": "locked", "tripod": "locked", "none": "locked",
+        "smooth": "steadicam", "gimbal": "steadicam", "stabilized": "steadicam",
+        "stabilised": "steadicam", "floating": "steadicam", "handheldcamera": "handheld",
+        "documentary": "handheld", "shoulder": "handheld", "shouldermounted": "handheld",
+        "shake": "shaky", "shaking": "shaky", "jittery": "shaky", "unsteady": "shaky",
+        "wobbly": "shaky", "foundfootage": "shaky",
     },
     "speed": {
         "accelerate": "slowToFast", "accelerating": "slowToFast", "easein": "slowToFast",
@@ -218,8 +309,12 @@ _ALIASES: Final[dict[str, dict[str, str]]] = {
     },
 }
 
+#: v2 fields normalized like the v1 ones (``normalize("pace", "slowly") == "slow"``)
+V2_FIELDS: Final[dict[str, tuple[str, ...]]] = {
+    "pace": PACES, "amount": AMOUNT_WORDS, "style": STYLES,
+}
 _LOOKUP: Final[dict[str, dict[str, str]]] = {}
-for _field, _values in {**SETUP_FIELDS, **MOVEMENT_FIELDS}.items():
+for _field, _values in {**SETUP_FIELDS, **MOVEMENT_FIELDS, **V2_FIELDS}.items():
     table = {_fold(v): v for v in _values}
     table.update(_ALIASES.get(_field, {}))
     _LOOKUP[_field] = table
@@ -227,7 +322,8 @@ for _field, _values in {**SETUP_FIELDS, **MOVEMENT_FIELDS}.items():
 
 def normalize(field: str, value: str) -> str:
     """Canonical spelling of ``value`` for ``field`` (``camera_angle``, ``shot_size``,
-    ``subject_view``, ``subject_framing``, ``type`` or ``speed``).
+    ``subject_view``, ``subject_framing``, ``type``, ``speed``, ``pace``, ``amount`` or
+    ``style``).
 
     >>> normalize("shot_size", "CU")
     'closeUp'
@@ -242,7 +338,7 @@ def normalize(field: str, value: str) -> str:
         raise InputError(f"{field}: expected a string, got {value!r}")
     hit = _LOOKUP[field].get(_fold(value))
     if hit is None:
-        allowed = ", ".join({**SETUP_FIELDS, **MOVEMENT_FIELDS}[field])
+        allowed = ", ".join({**SETUP_FIELDS, **MOVEMENT_FIELDS, **V2_FIELDS}[field])
         raise InputError(f"{field}: unknown value {value!r}; allowed values: {allowed}")
     return hit
 
