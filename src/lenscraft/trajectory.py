@@ -165,6 +165,16 @@ class Trajectory:
     def duration(self) -> float:
         return (self.n_frames - 1) / self.fps
 
+    @property
+    def segments(self) -> list[dict[str, Any]]:
+        """The shot's segments (DESIGN.md §6): ``[{"first": i, "last": j, "cut": bool}, ...]``,
+        frames i..j inclusive, every frame in exactly one segment, in order. A file without
+        a ``segments`` key is one segment over every frame."""
+        table = self.extra.get("segments")
+        if table is None:
+            return [{"first": 0, "last": self.n_frames - 1, "cut": False}]
+        return check_segments(table, self.n_frames)
+
     # --- file ---------------------------------------------------------------------
 
     def to_dict(self) -> dict[str, Any]:
@@ -275,6 +285,29 @@ class Trajectory:
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
+
+
+def check_segments(table: Any, n_frames: int) -> list[dict[str, Any]]:
+    """Validate a segment table against ``n_frames``; ``InputError`` naming the entry."""
+    if not isinstance(table, list) or not table:
+        raise InputError("trajectory: segments must be a non-empty list of {first, last, cut}")
+    out, expect = [], 0
+    for k, seg in enumerate(table):
+        if not isinstance(seg, dict) or not {"first", "last"} <= set(seg):
+            raise InputError(f"trajectory: segments[{k}] must be an object with first and last")
+        first, last, cut = seg["first"], seg["last"], seg.get("cut", False)
+        if any(isinstance(v, bool) or not isinstance(v, int) for v in (first, last)):
+            raise InputError(f"trajectory: segments[{k}].first/last must be whole frame numbers")
+        if first != expect or last < first:
+            raise InputError(f"trajectory: segments[{k}] covers frames {first}..{last}; expected it "
+                             f"to start at frame {expect} and end at or after it")
+        if not isinstance(cut, bool):
+            raise InputError(f"trajectory: segments[{k}].cut must be true or false")
+        out.append({"first": first, "last": last, "cut": cut})
+        expect = last + 1
+    if expect != n_frames:
+        raise InputError(f"trajectory: segments end at frame {expect - 1}, the camera has {n_frames} frames")
+    return out
 
 
 def write_text_atomic(path: str | Path, text: str | bytes) -> Path:
