@@ -37,7 +37,10 @@ def _root(
 
 # Each name is a module of this package with a register(app) function. A missing module
 # (a part not built yet) is skipped so that the rest of the command still works.
-_GROUPS = ("core", "shoot", "inspect", "formats", "view", "text", "dataset", "train", "evaluate")
+_GROUPS = (
+    "core", "shoot", "inspect", "formats", "view", "text", "dataset", "train", "evaluate",
+    "serve", "addon",
+)
 for _name in _GROUPS:
     try:
         _mod = importlib.import_module(f"lenscraft.cli.{_name}")
