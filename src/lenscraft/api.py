@@ -53,7 +53,10 @@ def shoot(
     subject: a ``SubjectSpec`` (or its dict: class, size, motion, attention_box, ...), a
         per-frame ``SubjectTrack``, a class name, or None (the spec's subject, else a
         standing 1.75 m human).
-    frames, fps: default the spec's, else 30 frames at 30 fps (a track fixes the frames).
+    frames, fps: default the spec's; without frames the shot lasts as long as its moves
+        take at their pace (``shot_frames``; ``frames=30`` gives the paper's one-second
+        shots, and the learned engines default to it); fps defaults to 30. A track fixes
+        the frames.
     engine: "simulator" (default), "model", "et" or "ccd".
     keyframes: [{"frame": i, "position"?: [3], "rotation"?: [x, y, z, w],
         "focal_length_mm"?: f}, ...]; the simulator bends its path smoothly through them.
@@ -71,20 +74,33 @@ def shoot(
             raise InputError(f"frames: {frames} asked, but the subject track has {subject.n_frames} frames")
         frames = subject.n_frames
     frames = spec.frames if frames is None else frames
-    if frames is None:  # TODO(v2): the duration the moves take at their pace (DESIGN.md §6)
-        frames = 30
     fps = spec.fps if fps is None else fps
-    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)):
+    if frames is not None and (isinstance(frames, bool) or not isinstance(frames, (int, np.integer))):
         raise InputError(f"frames: expected a whole number of frames (>= 2), got {frames!r}")
     if not isinstance(fps, (int, float, np.floating, np.integer)) or not (math.isfinite(fps) and fps > 0):
         raise InputError(f"fps: must be a positive number, got {fps!r}")
-    frames, fps = int(frames), float(fps)
-    track = _as_track(spec.subject if subject is None else subject, frames, fps, seed)
+    if frames is not None and frames < 2:
+        raise InputError(f"frames: a shot needs at least 2 frames, got {frames}")
+    fps = float(fps)
+    if engine not in ENGINES:
+        raise InputError(f"engine: unknown engine {engine!r}; engines: {', '.join(ENGINES)}")
+    subject_in = spec.subject if subject is None else subject
     translation = None
     if readings is not None:
-        spec, translation = _first_fileable(readings, track, prompt)
-    if frames < 2:
-        raise InputError(f"frames: a shot needs at least 2 frames, got {frames}")
+        # the reading is chosen on a two-frame track: only whether the subject moves matters
+        probe = subject_in if isinstance(subject_in, SubjectTrack) else _as_track(subject_in, 2, fps, seed)
+        spec, translation = _first_fileable(readings, probe, prompt)
+        if subject is None:
+            subject_in = spec.subject
+    if engine != "simulator" and spec.shot().is_v2:
+        raise InputError(
+            f"engine: the {engine!r} engine films v1 descriptions only (one movement, at its "
+            "trained length); this shot uses shot language v2 (segments, a compound move, "
+            "pace, amount, duration or style). Film it with --engine simulator")
+    if frames is None:
+        frames = shot_frames(spec.shot(), subject_in, fps, seed) if engine == "simulator" else 30
+    frames = int(frames)
+    track = _as_track(subject_in, frames, fps, seed)
     keyframes = _check_keyframes(keyframes, frames)
     if engine not in ENGINES:
         raise InputError(f"engine: unknown engine {engine!r}; engines: {', '.join(ENGINES)}")
@@ -110,15 +126,19 @@ def _as_spec(shot) -> Spec:
     if isinstance(shot, Spec):
         return shot
     if isinstance(shot, Shot):
-        return Spec(initial=shot.initial, movement=shot.movement, final=shot.final)
+        return _spec_of(shot)
     if isinstance(shot, (str, Path)):
         return load_spec(shot)
     if isinstance(shot, dict):
         if _SCENE_KEYS & set(shot):
             return parse_spec(shot)
-        s = parse_shot(shot)
-        return Spec(initial=s.initial, movement=s.movement, final=s.final)
+        return _spec_of(parse_shot(shot))
     raise InputError(f"shot: expected a Shot, Spec, dict or spec file path, got {type(shot).__name__}")
+
+
+def _spec_of(shot: Shot) -> Spec:
+    return Spec(initial=shot.initial, movement=shot.movement, final=shot.final,
+                segments=shot.segments, style=shot.style, duration_s=shot.duration_s)
 
 
 #: How many of the translator's readings of a prompt are tried, most probable first, before
@@ -270,13 +290,142 @@ def _simulator_engine(shot: Shot | None, subject: SubjectTrack, n_frames: int, f
         raise InputError(f"subject: the track has {subject.n_frames} frames, the shot {n_frames}")
     shot = Shot() if shot is None else shot
     batch = SubjectBatch.from_tracks([subject])
-    instruction = compile_shot(shot, bool(batch.moving[0]))
-    cam = simulate(instruction, batch, n_frames, fps, np.random.default_rng(seed))
-    traj = cam.trajectory(0, fps=fps, subject=subject, shot=shot.to_dict(), engine="simulator")
-    traj.extra["instruction"] = instruction.model_dump()
+    if needs_sequence(shot):
+        traj = _film_sequence(shot, batch, subject, n_frames, fps, seed)
+    else:
+        instruction = compile_shot(shot, bool(batch.moving[0]))
+        cam = simulate(instruction, batch, n_frames, fps, np.random.default_rng(seed))
+        if shot.style not in (None, "locked"):
+            cam = _styled(cam, batch, shot.style, fps, seed)
+        traj = cam.trajectory(0, fps=fps, subject=subject, shot=shot.to_dict(), engine="simulator")
+        traj.extra["instruction"] = instruction.model_dump()
+        traj.extra["segments"] = [{"first": 0, "last": n_frames - 1, "cut": False}]
+        resolved = shot.to_dict()
+        resolved["duration_s"] = (n_frames - 1) / fps
+        traj.extra["shot_resolved"] = resolved
     if keyframes:
         traj = apply_keyframes(traj, keyframes)
     return traj
+
+
+def needs_sequence(shot: Shot) -> bool:
+    """Shots the v2 sequence simulator films (``simulate.sequence``): segments, a compound
+    move or an explicit amount. Every other shot — v1, with or without pace, duration or
+    style — is filmed by the paper's simulator (``simulate.simulator``), which ends on its
+    final setup exactly."""
+    return (shot.segments is not None or isinstance(shot.movement.type, tuple)
+            or shot.movement.amount is not None)
+
+
+def _styled(cam, batch, style: str, fps: float, seed: int):
+    """A v1 camera batch with the style layer on top (``simulate.style``)."""
+    from lenscraft.geometry.rotations import quat_to_matrix
+    from lenscraft.language import vocabulary as V
+    from lenscraft.simulate.framing import matrix_to_quat_fast
+    from lenscraft.simulate.style import add_style
+
+    codes = np.full(cam.position.shape[:2], V.STYLES.index(style))
+    pivot = batch.center  # the subject's centre: the distance the position noise scales with
+    pos, rot = add_style(cam.position, quat_to_matrix(cam.rotation), cam.focal_length_mm, codes,
+                         pivot, fps, np.random.default_rng(seed + 1))
+    cam.position, cam.rotation = pos, matrix_to_quat_fast(rot)
+    return cam
+
+
+def _film_sequence(shot: Shot, batch, subject: SubjectTrack, n_frames: int, fps: float, seed: int):
+    from lenscraft.simulate import sequence as S
+
+    moving = np.asarray(batch.moving)
+    seq = S.from_shots([shot], moving, fps, frames=[n_frames])
+    amount, duration, reason = S.resolve(seq, batch, fps)
+    if reason[0]:
+        raise InputError(reason[0])
+    _check_spans(seq, duration, fps)
+    out = S.render(seq, batch, fps, amount, duration, np.random.default_rng(seed))
+    traj = Trajectory(out.position[0], out.rotation[0], out.focal_length_mm[0], fps,
+                      subject=subject, shot=shot.to_dict(), engine="simulator")
+    traj.extra["segments"] = [{"first": int(a), "last": int(b), "cut": bool(c)}
+                              for a, b, c in zip(out.first, out.last, seq.cut)]
+    traj.extra["shot_resolved"] = S.resolved_shot(shot, seq, amount, duration, batch, 0)
+    return traj
+
+
+def _check_spans(seq, duration, fps: float) -> None:
+    from lenscraft.simulate import sequence as S
+
+    _, _, first, last, _ = S.frame_spans(seq, duration, fps)
+    short = np.flatnonzero(last < first)
+    if len(short):
+        k = int(seq.k[short[0]])
+        raise InputError(f"segments[{k}]: {duration[short[0]]:.3g} s is shorter than one frame at "
+                         f"{fps:g} fps; make it longer or raise the fps")
+
+
+def shot_frames(shot: Shot, subject, fps: float, seed: int = 0) -> int:
+    """How many frames a shot takes at its pace: round(fps x duration) + 1 (DESIGN.md §6).
+    The duration is the shot's ``duration_s`` when given, else the segments' own (amount ÷
+    pace, ``simulate.sequence.resolve``); a v1 move lasts as long as its travel from its
+    initial to its final setup takes at its pace (a hold ``meaning.HOLD_S``, a follow or
+    track ``meaning.RIDE_S``)."""
+    from lenscraft.language import meaning as M
+    from lenscraft.subject import SubjectBatch
+
+    probe = subject if isinstance(subject, SubjectTrack) else _as_track(subject, 2, fps, seed)
+    batch = SubjectBatch.from_tracks([probe])
+    if shot.duration_s is not None:
+        seconds = float(shot.duration_s)
+    elif needs_sequence(shot):
+        from lenscraft.simulate import sequence as S
+
+        seq = S.from_shots([shot], np.asarray(batch.moving), fps)
+        amount, duration, reason = S.resolve(seq, batch, fps)
+        if reason[0]:
+            raise InputError(reason[0])
+        seconds = float(duration.sum())
+    else:
+        seconds = _v1_seconds(shot, batch, fps)
+    frames = int(round(fps * seconds)) + 1
+    limit = int(round(M.MAX_TOTAL_S * fps)) + 1
+    if frames > limit:
+        raise InputError(f"duration: {seconds:.4g} s is more than the {M.MAX_TOTAL_S:g} s a shot may last")
+    return max(frames, 2)
+
+
+#: a v1 move is never shorter than this (s): a tiny reframe still reads as a move
+MIN_MOVE_S = 0.5
+
+
+def _v1_seconds(shot: Shot, batch, fps: float) -> float:
+    """The time a v1 move takes at its pace: its travel (metres, degrees or log focal ratio,
+    on its axis) measured on a 30-frame film of it around the subject frozen at its start,
+    over ``meaning.pace_speed``."""
+    from lenscraft.geometry.rotations import rotation_angle_between
+    from lenscraft.language import meaning as M
+    from lenscraft.language import vocabulary as V
+    from lenscraft.simulate import compile_shot, simulate
+    from lenscraft.subject import SubjectBatch
+
+    name = shot.movement.type or "static"
+    axes = V.MOVEMENT_AXIS[name]
+    if not axes:
+        return M.HOLD_S
+    if axes[0][0] == "ride":
+        return M.RIDE_S
+    still = SubjectBatch(np.repeat(batch.center[:, :1], 30, 1), batch.size,
+                         np.repeat(batch.yaw[:, :1], 30, 1), batch.abox_offset, batch.abox_size,
+                         batch.class_index, batch.motion_index)
+    moving = bool(batch.moving[0])  # follow / track rules need the real motion flag
+    cam = simulate(compile_shot(shot, moving), still, 30, fps)
+    axis = axes[0][0]
+    unit = V.AXIS_UNIT[axis]
+    if unit == "distance":
+        travel = float(np.linalg.norm(cam.position[0, -1] - cam.position[0, 0]))
+    elif unit == "angle":
+        travel = float(np.degrees(rotation_angle_between(cam.rotation[0, 0], cam.rotation[0, -1])))
+    else:
+        travel = float(abs(np.log(cam.focal_length_mm[0, -1] / cam.focal_length_mm[0, 0])))
+    speed = float(M.pace_speed(axis, shot.movement.pace or "normal", batch.size[0]))
+    return max(travel / speed, MIN_MOVE_S)
 
 
 def apply_keyframes(traj: Trajectory, keyframes: list[dict]) -> Trajectory:

@@ -224,7 +224,10 @@ class Shot(BaseModel):
     @classmethod
     def _segments_or_movement(cls, data):
         if isinstance(data, dict) and data.get("segments") is not None:
-            both = [k for k in ("movement", "final") if data.get(k)]
+            def given(v):
+                return bool(v.model_dump(exclude_none=True) if isinstance(v, BaseModel) else v)
+
+            both = [k for k in ("movement", "final") if given(data.get(k))]
             if both:
                 raise ValueError(f"segments and {' and '.join(both)} given together: a v2 shot "
                                  f"puts each movement (and final) inside its segment; remove "

@@ -1,0 +1,687 @@
+"""Shots of several segments: compound moves, pace, amount, duration, cuts and style
+(shot language v2, DESIGN.md §6), batched.
+
+A ``SequenceBatch`` is a table of segment rows (all segments of all shots, arrays of the
+same length n) plus one row per shot. Filming it takes two passes over the segment index
+k (a Python loop over at most 64 segment positions, vectorized over shots; nothing loops
+over shots or frames):
+
+1. ``resolve``: against each subject frozen at its start pose, every open amount is fixed
+   (from the segment's ``final`` setup, its duration x pace, or the default word) and every
+   open duration (the largest amount / pace over the segment's axes), segment after
+   segment, each starting where the previous one ends. A top-level frame count or
+   duration then scales the durations (the amounts stay).
+2. ``render``: with the real subject track, each segment is planned by ``moves.plan``
+   from its start state and carried with a moving subject (translation and heading; a
+   move made only of turns and zoom stays at its fixed point and turns to keep the
+   subject where the plan had it). Position, aim and lens are continuous at a boundary;
+   a cut solves its own setup (``framing.solve_setup``) at its first frame.
+
+Then the ground and the subject's box are kept clear, and the style layer (``style.py``)
+adds its seeded noise. Frame i (time i / fps) belongs to the segment whose span holds it.
+
+Shapes: n segment rows, B shots, T frames, A axes (``moves.AXES``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lenscraft.errors import InputError
+from lenscraft.geometry.rotations import yaw_matrix
+from lenscraft.language import meaning as M
+from lenscraft.language import vocabulary as V
+from lenscraft.simulate import moves
+from lenscraft.simulate.framing import (
+    BOX_MARGIN, ELEVATION_RAD, FR_COL, FR_ROW, SENSOR, SHOT_FACTOR, SHOT_OCCUPANCY, VIEW_AZ,
+    box_corners_yaw, matrix_to_quat_fast, occupancy_and_half, project, push_out, solve_setup,
+)
+from lenscraft.simulate.style import add_style
+from lenscraft.subject.batch import SubjectBatch
+
+AX = moves.AX
+N_AX = len(moves.AXES)
+MT = {m: i for i, m in enumerate(V.MOVEMENT_TYPES)}
+EASE = {e: i for i, e in enumerate(V.EASINGS)}
+#: requested amount kinds: none (from the duration x pace), a fraction of the camera-pivot
+#: distance, an absolute amount in the axis's unit, or fixed by the segment's final setup
+KIND_NONE, KIND_RATIO, KIND_ABS, KIND_FINAL = 0, 1, 2, 3
+#: setup fields, in the order of the per-row code arrays
+SETUP = tuple(V.SETUP_FIELDS)
+#: a dolly in stops at this fraction of the distance to the pivot, at the most
+DOLLY_IN_MAX = 0.85
+#: cranes and tilts stop this short of straight up or down
+MAX_ELEVATION = np.radians(85.0)
+#: the heading that carries follow / track is smoothed over this many seconds
+RIDE_SMOOTH_S = 0.3
+
+
+@dataclass
+class SequenceBatch:
+    """Segment rows of B shots. Per row (n,): ``shot`` index, ``k`` its place in the shot,
+    ``sign`` (n, A) the axes it drives (+1 / -1, 0 = not driven), ``kind`` / ``value``
+    (n, A) the requested amounts (``KIND_*``; value in metres, radians or log focal ratio
+    for KIND_ABS, a fraction for KIND_RATIO), ``final`` (n, 4) setup codes the segment ends
+    on (-1 = open), ``duration`` (n,) seconds (NaN = open), ``pace`` (n,) factor, ``easing``
+    (n,) code, ``cut`` (n,), ``cut_setup`` (n, 4) codes of a cut's new setup (-1 =
+    inherited), ``dolly_zoom`` (n,), ``ride`` (n,), ``style`` (n,) code (-1 = the shot's).
+    Per shot (B,): ``initial`` (B, 4) resolved setup codes, ``style`` (B,) code, ``total_s``
+    (B,) a fixed total duration (NaN = the segments' own)."""
+
+    shot: np.ndarray
+    k: np.ndarray
+    sign: np.ndarray
+    kind: np.ndarray
+    value: np.ndarray
+    final: np.ndarray
+    duration: np.ndarray
+    pace: np.ndarray
+    easing: np.ndarray
+    cut: np.ndarray
+    cut_setup: np.ndarray
+    dolly_zoom: np.ndarray
+    ride: np.ndarray
+    seg_style: np.ndarray
+    initial: np.ndarray
+    style: np.ndarray
+    total_s: np.ndarray
+    names: list = field(default_factory=list)  # per row, the movement names (for captions)
+
+    @property
+    def n_shots(self) -> int:
+        return len(self.initial)
+
+    def rows_of(self, k: int) -> np.ndarray:
+        return np.flatnonzero(self.k == k)
+
+
+@dataclass
+class Filmed:
+    """What ``film`` returns: the cameras (B, T) padded to the longest shot, each shot's
+    frame count, the per-row frame spans and resolved amounts / durations."""
+
+    position: np.ndarray  # (B, T, 3)
+    rotation: np.ndarray  # (B, T, 4) world_from_camera [x, y, z, w]
+    focal_length_mm: np.ndarray  # (B, T)
+    n_frames: np.ndarray  # (B,)
+    first: np.ndarray  # (n,) first frame of each segment row
+    last: np.ndarray  # (n,)
+    amount: np.ndarray  # (n, A) signed, axis units, as filmed
+    duration: np.ndarray  # (n,) seconds
+    valid: np.ndarray  # (B,) False where a request cannot be filmed (reason in ``reason``)
+    reason: list = field(default_factory=list)  # (B,) '' or why
+
+
+# --- the subject's ROI and the camera state ---------------------------------------------------
+
+
+def _roi(shot_code, size, abox_off, abox_size):
+    """ROI centre offset (subject frame) and size (n, 3) of shot sizes ``shot_code`` (n,)."""
+    fac = SHOT_FACTOR[shot_code][:, None]
+    return (1.0 - fac) * abox_off, (1.0 - fac) * abox_size + fac * size
+
+
+def _pose_at(subjects: SubjectBatch, shot, t, fps):
+    """The subject's centre (n, 3) and yaw (n,) of shots ``shot`` (n,) at times ``t`` (n,)
+    seconds, linear between frames (clamped to the track)."""
+    x = np.clip(np.asarray(t, float) * fps, 0.0, subjects.n_frames - 1.0)
+    i0 = np.minimum(np.floor(x).astype(int), subjects.n_frames - 2) if subjects.n_frames > 1 else np.zeros_like(x, int)
+    w = (x - i0)[:, None]
+    c = subjects.center[shot, i0] * (1 - w) + subjects.center[shot, np.minimum(i0 + 1, subjects.n_frames - 1)] * w
+    yu = np.unwrap(subjects.yaw, axis=1)
+    yaw = yu[shot, i0] * (1 - w[:, 0]) + yu[shot, np.minimum(i0 + 1, subjects.n_frames - 1)] * w[:, 0]
+    return c, yaw
+
+
+def _solve(codes, subjects: SubjectBatch, shot, c, yaw):
+    """Camera setups (position, rotation, focal) of setup ``codes`` (n, 4) around subjects of
+    rows ``shot`` standing at ``c`` (n, 3) with heading ``yaw`` (n,)."""
+    ia, ishot, iview, ifr = codes.T
+    size = subjects.size[shot]
+    off, rsz = _roi(ishot, size, subjects.abox_offset[shot], subjects.abox_size[shot])
+    srot = yaw_matrix(yaw)
+    roi_c = c + np.einsum("bij,bj->bi", srot, off)
+    s = solve_setup(roi_c, rsz, srot, ELEVATION_RAD[ia], yaw + VIEW_AZ[iview], SHOT_OCCUPANCY[ishot],
+                    ifr, M.ground_clearance(size[:, 1]), c, size / 2.0)
+    return s["position"], s["rotation"], s["focal"], off, rsz
+
+
+@dataclass
+class _State:
+    """The camera at a segment boundary, per shot (B, ...), and the ROI it films."""
+
+    p: np.ndarray  # (B, 3)
+    r: np.ndarray  # (B, 3, 3)
+    f: np.ndarray  # (B,)
+    off: np.ndarray  # (B, 3) pivot offset in the subject frame
+    roi_size: np.ndarray  # (B, 3)
+    setup: np.ndarray  # (B, 4) codes of the setup this shot (or cut) started from
+
+
+# --- pass 1: amounts and durations -------------------------------------------------------------
+
+
+def _final_amount(seq, rows, st, shot, subjects, c, yaw):
+    """Signed amounts (m, A) fixed by each row's final setup (NaN where the final says
+    nothing about that axis), from the start state ``st`` (rows' shots)."""
+    out = np.full((len(rows), N_AX), np.nan)
+    fin = seq.final[rows]
+    want = seq.kind[rows] == KIND_FINAL
+    if not want.any():
+        return out
+    p, r, f = st.p[shot], st.r[shot], st.f[shot]
+    srot = yaw_matrix(yaw)
+    pivot = c + np.einsum("bij,bj->bi", srot, st.off[shot])
+    rel = np.einsum("bij,bj->bi", srot.transpose(0, 2, 1), p - pivot)  # camera in subject frame
+    dist = np.linalg.norm(rel, axis=-1)
+    # shot size: the occupancy of the final size's ROI from here -> distance or focal ratio
+    fs = np.where(fin[:, 1] >= 0, fin[:, 1], 0)
+    off_f, size_f = _roi(fs, subjects.size[shot], subjects.abox_offset[shot], subjects.abox_size[shot])
+    roi_f = c + np.einsum("bij,bj->bi", srot, off_f)
+    occ = occupancy_and_half(project(box_corners_yaw(roi_f, size_f, srot), p, r, f)[0])[0]
+    occ = np.where(np.isfinite(occ) & (occ > 0), occ, 1.0)
+    d_f = np.linalg.norm(p - roi_f, axis=-1)
+    out[:, AX["forward"]] = d_f - d_f * occ / SHOT_OCCUPANCY[fs]
+    out[:, AX["focal"]] = np.log(SHOT_OCCUPANCY[fs] / occ)
+    # view: azimuth round the subject (arcRight = + = azimuth grows)
+    az_now = np.arctan2(rel[:, 0], rel[:, 2])
+    az_to = VIEW_AZ[np.where(fin[:, 2] >= 0, fin[:, 2], 0)]
+    s_az = seq.sign[rows, AX["azimuth"]]
+    out[:, AX["azimuth"]] = np.where(s_az >= 0, np.mod(az_to - az_now, 2 * np.pi),
+                                     -np.mod(az_now - az_to, 2 * np.pi))
+    # angle: elevation seen from the pivot
+    el_now = np.arcsin(np.clip(rel[:, 1] / np.maximum(dist, 1e-12), -1, 1))
+    out[:, AX["elevation"]] = ELEVATION_RAD[np.where(fin[:, 0] >= 0, fin[:, 0], 1)] - el_now
+    # framing: where the pivot sits in frame now and where the final cell puts it
+    cam = np.einsum("bji,bj->bi", r, pivot - p)  # pivot in camera coords
+    depth = np.maximum(-cam[:, 2], 1e-9)
+    tx, ty = SENSOR[0] / (2 * f), SENSOR[1] / (2 * f)
+    fr = np.where(fin[:, 3] >= 0, fin[:, 3], V.SUBJECT_FRAMINGS.index("center"))
+    ndc = np.stack([M.framing_target_ndc(V.SUBJECT_FRAMINGS[i], (0.2, 0.2)) for i in range(len(V.SUBJECT_FRAMINGS))])[fr]
+    out[:, AX["yaw"]] = np.arctan(ndc[:, 0] * tx) - np.arctan2(cam[:, 0], depth)
+    out[:, AX["pitch"]] = np.arctan2(cam[:, 1], depth) - np.arctan(ndc[:, 1] * ty)
+    out[:, AX["lateral"]] = cam[:, 0] - depth * ndc[:, 0] * tx
+    out[:, AX["vertical"]] = cam[:, 1] - depth * ndc[:, 1] * ty
+    return np.where(want, out, np.nan)
+
+
+def _pace_speed(seq, rows, size):
+    """Mean speed (m, A) of each axis at each row's pace: m/s, rad/s, log focal ratio/s."""
+    normal = np.array([M.NORMAL_PACE.get(a, np.nan) for a in moves.AXES])
+    unit = np.array([V.AXIS_UNIT[a] for a in moves.AXES])
+    v = normal[None] * seq.pace[rows, None]
+    v = np.where(unit == "angle", np.radians(v), v)
+    return np.where(unit == "distance", v * M.subject_length(size)[:, None], v)
+
+
+def _amounts(seq, rows, st, shot, subjects, c, yaw):
+    """Signed amounts (m, A) in axis units and durations (m,) of segment rows ``rows``,
+    plus a per-row reason ('' = fine) for requests that cannot be filmed."""
+    sign = seq.sign[rows].astype(float)
+    kind, value = seq.kind[rows], seq.value[rows]
+    size = subjects.size[shot]
+    srot = yaw_matrix(yaw)
+    pivot = c + np.einsum("bij,bj->bi", srot, st.off[shot])
+    dist = np.linalg.norm(st.p[shot] - pivot, axis=-1)
+    mag = np.where(kind == KIND_RATIO, value * dist[:, None], value)
+    amt = sign * np.abs(mag)
+    fin = _final_amount(seq, rows, st, shot, subjects, c, yaw)
+    amt = np.where(kind == KIND_FINAL, fin, amt)
+    reason = np.where(np.any((kind == KIND_FINAL) & (sign * amt <= 1e-9), -1), "final", "")
+    amt = np.where(kind == KIND_FINAL, sign * np.abs(amt), amt)
+    speed = _pace_speed(seq, rows, size)
+    timed = (kind != KIND_NONE) & (sign != 0) & np.isfinite(speed)
+    need = np.where(timed, np.abs(amt) / speed, 0.0).max(-1)
+    ride_only = seq.ride[rows] & ~timed.any(-1)
+    default = np.where(ride_only, M.RIDE_S, M.HOLD_S)
+    dur = np.where(np.isfinite(seq.duration[rows]), seq.duration[rows], np.where(need > 0, need, default))
+    amt = np.where(kind == KIND_NONE, sign * speed * dur[:, None], amt)
+    amt = np.where(sign == 0, 0.0, amt)
+    return _clamp(amt, st, shot, subjects, pivot, dist), dur, reason
+
+
+def _clamp(amt, st, shot, subjects, pivot, dist):
+    """Keep planned moves physical: a dolly in stops short of the pivot, a pedestal or crane
+    above the ground clearance and short of straight overhead, a tilt short of vertical."""
+    amt = amt.copy()
+    clear = M.ground_clearance(subjects.size[shot, 1])
+    p = st.p[shot]
+    amt[:, AX["forward"]] = np.minimum(amt[:, AX["forward"]], DOLLY_IN_MAX * dist)
+    amt[:, AX["vertical"]] = np.maximum(amt[:, AX["vertical"]], clear - p[:, 1])
+    el_now = np.arcsin(np.clip((p[:, 1] - pivot[:, 1]) / np.maximum(dist, 1e-12), -1, 1))
+    el_low = np.arcsin(np.clip((clear - pivot[:, 1]) / np.maximum(dist, 1e-12), -1, 1))
+    amt[:, AX["elevation"]] = np.clip(amt[:, AX["elevation"]], np.minimum(el_low - el_now, 0.0),
+                                      np.maximum(MAX_ELEVATION - el_now, 0.0))
+    look = st.r[shot][:, :, 2]  # camera +Z (points back): pitch of the view = asin(-z_y)
+    pitch_now = np.arcsin(np.clip(-look[:, 1], -1, 1))
+    amt[:, AX["pitch"]] = np.clip(amt[:, AX["pitch"]], -MAX_ELEVATION - pitch_now, MAX_ELEVATION - pitch_now)
+    return amt
+
+
+# --- one segment's frames ------------------------------------------------------------------------
+
+
+def _progress(easing, u):
+    """Eased progress (m, T) of easings (m,) at normalized times u (m, T) in [0, 1]."""
+    from lenscraft.geometry.easing import ease
+
+    out = np.empty_like(u)
+    for e in np.unique(easing):
+        rows = easing == e
+        out[rows] = ease(V.EASINGS[int(e)], u[rows].ravel()).reshape(u[rows].shape)
+    return out
+
+
+def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps):
+    """Poses (m, T', ...) of segment rows at ``times`` (m, T') seconds in [t0, t1]."""
+    u = np.clip((times - t0[:, None]) / np.maximum(t1 - t0, 1e-12)[:, None], 0.0, 1.0)
+    prog = _progress(seq.easing[rows], u)
+    c0, yaw0 = _pose_at(subjects, shot, t0, fps)
+    srot0 = yaw_matrix(yaw0)
+    pivot0 = c0 + np.einsum("bij,bj->bi", srot0, st.off[shot])
+    pos, rot, focal = moves.plan(st.p[shot], st.r[shot], st.f[shot], pivot0, amt, prog,
+                                 seq.dolly_zoom[rows])
+    m, tn = times.shape
+    c_t, yaw_t = _pose_at(subjects, np.repeat(shot, tn), times.ravel(), fps)
+    c_t, yaw_t = c_t.reshape(m, tn, 3), yaw_t.reshape(m, tn)
+    ride = seq.ride[rows]
+    if np.any(ride):  # follow / track ride with a smoothed heading
+        w = max(1, int(round(RIDE_SMOOTH_S * fps)))
+        yaw_t = np.where(ride[:, None], _box_smooth(yaw_t, w), yaw_t)
+    moving = np.any(seq.sign[rows][:, [AX[a] for a in moves.TRANSLATION_AXES + moves.ORBIT_AXES]] != 0, -1) | ride
+    # carried: the plan rides rigidly with the subject (translation and heading)
+    d = yaw_matrix(yaw_t - yaw0[:, None])  # (m, T', 3, 3)
+    carried_p = c_t + np.einsum("ntij,ntj->nti", d, pos - c0[:, None])
+    carried_r = d @ rot
+    # fixed point: keep the position, turn so the moving pivot stays where the plan had it
+    pivot_t = c_t + np.einsum("ntij,nj->nti", yaw_matrix(yaw_t), st.off[shot])
+    turn = _follow_turn(pos, pivot0, pivot_t)
+    still = np.all(seq.sign[rows] == 0, -1)
+    fixed_r = np.where(still[:, None, None, None], rot, turn @ rot)
+    pos = np.where(moving[:, None, None], carried_p, pos)
+    rot = np.where(moving[:, None, None, None], carried_r, fixed_r)
+    return pos, rot, focal
+
+
+def _follow_turn(pos, pivot0, pivot_t):
+    """Yaw about world Y (m, T, 3, 3) from the direction to ``pivot0`` to that to ``pivot_t``
+    seen from ``pos`` (m, T, 3): a fixed camera's pan that keeps a walking subject in place
+    (its elevation change is left to the plan: a pan does not tilt)."""
+    a = pivot0[:, None] - pos
+    b = pivot_t - pos
+    ang = np.arctan2(b[..., 0], b[..., 2]) - np.arctan2(a[..., 0], a[..., 2])
+    ang = (ang + np.pi) % (2 * np.pi) - np.pi
+    return yaw_matrix(ang)
+
+
+def _box_smooth(y, w):
+    pad = np.concatenate([np.repeat(y[:, :1], w, 1), y, np.repeat(y[:, -1:], w, 1)], 1)
+    cs = np.concatenate([np.zeros((len(y), 1)), np.cumsum(pad, 1)], 1)
+    n = y.shape[1]
+    lo = np.arange(n) + w - w // 2
+    return (cs[:, lo + w] - cs[:, lo]) / w
+
+
+# --- the two passes --------------------------------------------------------------------------
+
+
+def _start_state(seq, subjects, fps, t_start):
+    """The state at each shot's first frame: its initial setup solved at time ``t_start``."""
+    b = seq.n_shots
+    shot = np.arange(b)
+    c, yaw = _pose_at(subjects, shot, np.full(b, t_start), fps)
+    p, r, f, off, rsz = _solve(seq.initial, subjects, shot, c, yaw)
+    return _State(p, r, f, off, rsz, seq.initial.copy())
+
+
+def _apply_cut(seq, rows, st, subjects, t0, fps):
+    """Cut rows start a new setup: their own fields, the others inherited from the setup
+    the previous shot started from."""
+    cuts = rows[seq.cut[rows]]
+    if not len(cuts):
+        return
+    shot = seq.shot[cuts]
+    codes = np.where(seq.cut_setup[cuts] >= 0, seq.cut_setup[cuts], st.setup[shot])
+    c, yaw = _pose_at(subjects, shot, t0[seq.cut[rows]], fps)
+    p, r, f, off, rsz = _solve(codes, subjects, shot, c, yaw)
+    st.p[shot], st.r[shot], st.f[shot], st.off[shot], st.roi_size[shot] = p, r, f, off, rsz
+    st.setup[shot] = codes
+
+
+def _end(seq, rows, st, shot, amt, t0, t1, subjects, fps):
+    """Advance the state of rows' shots to the end of their segment (time t1)."""
+    pos, rot, focal = _segment(seq, rows, st, shot, amt, t0, t1, t1[:, None], subjects, fps)
+    st.p[shot], st.r[shot], st.f[shot] = pos[:, 0], rot[:, 0], focal[:, 0]
+
+
+def resolve(seq: SequenceBatch, subjects: SubjectBatch, fps: float):
+    """Pass 1: amounts (n, A) and durations (n,) of every row, and a reason per shot ('' =
+    can be filmed), against each subject frozen at its first frame."""
+    still = SubjectBatch(np.repeat(subjects.center[:, :1], 2, 1), subjects.size,
+                         np.repeat(subjects.yaw[:, :1], 2, 1), subjects.abox_offset,
+                         subjects.abox_size, subjects.class_index, subjects.motion_index)
+    n = len(seq.k)
+    amount, duration = np.zeros((n, N_AX)), np.zeros(n)
+    reason = np.full(seq.n_shots, "", dtype=object)
+    st = _start_state(seq, still, fps, 0.0)
+    zero = lambda m: np.zeros(m)  # noqa: E731  (the frozen subject: any time is frame 0)
+    for k in range(int(seq.k.max()) + 1 if n else 0):
+        rows = seq.rows_of(k)
+        shot = seq.shot[rows]
+        _apply_cut(seq, rows, st, still, zero(len(rows)), fps)
+        c, yaw = still.center[shot, 0], still.yaw[shot, 0]
+        amt, dur, why = _amounts(seq, rows, st, shot, still, c, yaw)
+        amount[rows], duration[rows] = amt, dur
+        bad = why != ""
+        reason[shot[bad]] = [f"segments[{k}]: its movement cannot reach the final setup it names "
+                             "(it moves the other way, or is already there)"] * int(bad.sum())
+        _end(seq, rows, st, shot, amt, zero(len(rows)), zero(len(rows)) + 1.0, still, fps)
+    # a fixed total stretches or squeezes every segment in proportion (amounts stay)
+    total = np.bincount(seq.shot, duration, minlength=seq.n_shots)
+    scale = np.where(np.isfinite(seq.total_s), seq.total_s / np.maximum(total, 1e-12), 1.0)
+    return amount, duration * scale[seq.shot], reason
+
+
+def frame_spans(seq: SequenceBatch, duration, fps: float):
+    """Start times (n,), end times (n,), first and last frames (n,) of every row and each
+    shot's frame count (B,): round(fps x total) + 1 frames; frame i at i / fps belongs to
+    the segment whose span holds it."""
+    order = np.lexsort((seq.k, seq.shot))
+    t1 = np.empty(len(duration))
+    t0 = np.empty(len(duration))
+    cum = np.zeros(seq.n_shots)
+    for k in range(int(seq.k.max()) + 1 if len(seq.k) else 0):
+        rows = seq.rows_of(k)
+        t0[rows] = cum[seq.shot[rows]]
+        cum[seq.shot[rows]] += duration[rows]
+        t1[rows] = cum[seq.shot[rows]]
+    del order
+    n_frames = np.round(cum * fps).astype(int) + 1
+    # the last segment's end is the last frame's time, so its span holds it
+    first = np.ceil(t0 * fps - 1e-6).astype(int)
+    last_shot_row = np.zeros(seq.n_shots, int)
+    np.maximum.at(last_shot_row, seq.shot, seq.k)
+    is_last = seq.k == last_shot_row[seq.shot]
+    last = np.where(is_last, n_frames[seq.shot] - 1, np.ceil(t1 * fps - 1e-6).astype(int) - 1)
+    first = np.minimum(first, n_frames[seq.shot] - 1)
+    return t0, t1, first, last, n_frames
+
+
+def render(seq: SequenceBatch, subjects: SubjectBatch, fps: float, amount, duration,
+           rng: np.random.Generator | None = None) -> Filmed:
+    """Pass 2: the frames of every shot (padded to the longest, the tail holding the last
+    pose), with ``subjects`` covering at least each shot's frames."""
+    t0, t1, first, last, n_frames = frame_spans(seq, duration, fps)
+    b, t_max = seq.n_shots, int(n_frames.max())
+    if subjects.n_frames < t_max:
+        raise InputError(f"subjects: {subjects.n_frames} frames, the shots need {t_max}")
+    pos = np.zeros((b, t_max, 3))
+    rot = np.zeros((b, t_max, 3, 3))
+    focal = np.zeros((b, t_max))
+    st = _start_state(seq, subjects, fps, 0.0)
+    frame_seg = np.full((b, t_max), -1)
+    for k in range(int(seq.k.max()) + 1 if len(seq.k) else 0):
+        rows = seq.rows_of(k)
+        shot = seq.shot[rows]
+        _apply_cut(seq, rows, st, subjects, t0[rows], fps)
+        span = np.maximum(last[rows] - first[rows] + 1, 0)
+        width = int(span.max()) if len(span) else 0
+        if width:
+            idx = first[rows, None] + np.arange(width)[None]  # (m, W)
+            ok = idx <= last[rows, None]
+            idx_c = np.minimum(idx, last[rows, None])
+            p_, r_, f_ = _segment(seq, rows, st, shot, amount[rows], t0[rows], t1[rows],
+                                  idx_c / fps, subjects, fps)
+            sh = np.broadcast_to(shot[:, None], idx.shape)[ok]
+            pos[sh, idx[ok]] = p_[ok]
+            rot[sh, idx[ok]] = r_[ok]
+            focal[sh, idx[ok]] = f_[ok]
+            frame_seg[sh, idx[ok]] = rows[np.nonzero(ok)[0]]
+        _end(seq, rows, st, shot, amount[rows], t0[rows], t1[rows], subjects, fps)
+    # the tail of shorter shots holds their last frame
+    tail = np.arange(t_max)[None] >= n_frames[:, None]
+    if np.any(tail):
+        lastf = n_frames - 1
+        pos = np.where(tail[..., None], pos[np.arange(b), lastf][:, None], pos)
+        rot = np.where(tail[..., None, None], rot[np.arange(b), lastf][:, None], rot)
+        focal = np.where(tail, focal[np.arange(b), lastf][:, None], focal)
+        frame_seg = np.where(tail, frame_seg[np.arange(b), lastf][:, None], frame_seg)
+    # the ground and the subject's box, every frame
+    size = subjects.size
+    c = subjects.center[:, :t_max]
+    yaw = subjects.yaw[:, :t_max]
+    pos[..., 1] = np.maximum(pos[..., 1], M.ground_clearance(size[:, 1])[:, None])
+    half = size / 2.0 + (BOX_MARGIN * size.max(-1))[:, None]
+    pos = push_out(pos, c, np.broadcast_to(half[:, None], pos.shape) * 1.0001, (np.cos(yaw), np.sin(yaw)))
+    style = np.where(seq.seg_style >= 0, seq.seg_style, seq.style[seq.shot])
+    frame_style = np.where(frame_seg >= 0, style[np.maximum(frame_seg, 0)], 0)
+    pivot = c + np.einsum("btij,bj->bti", yaw_matrix(yaw), st.off)  # the last setup's ROI
+    pos, rot = add_style(pos, rot, focal, frame_style, pivot, fps,
+                         np.random.default_rng(0) if rng is None else rng)
+    pos[..., 1] = np.maximum(pos[..., 1], M.ground_clearance(size[:, 1])[:, None])
+    return Filmed(pos, matrix_to_quat_fast(rot), focal, n_frames, first, last, amount, duration,
+                  np.ones(b, bool), [""] * b)
+
+
+def film(seq: SequenceBatch, subjects: SubjectBatch, fps: float,
+         rng: np.random.Generator | None = None) -> Filmed:
+    """Both passes, for subjects whose tracks are long enough (``resolve`` first, then
+    ``frame_spans`` says how long)."""
+    amount, duration, reason = resolve(seq, subjects, fps)
+    out = render(seq, subjects, fps, amount, duration, rng)
+    out.valid = np.array([r == "" for r in reason])
+    out.reason = list(reason)
+    return out
+
+
+# --- from descriptions ---------------------------------------------------------------------------
+
+#: axis -> the final-setup field that fixes its amount (yaw/pitch before truck/pedestal)
+_FIXED_BY = {"forward": 1, "focal": 1, "azimuth": 2, "elevation": 0, "yaw": 3, "pitch": 3,
+             "lateral": 3, "vertical": 3}
+_UNIT = {a: V.AXIS_UNIT[a] for a in moves.AXES}
+
+
+def _word_amount(axis: str, word: str, where: str):
+    """(kind, value) of an amount word on ``axis``."""
+    table = M.AMOUNT[M.AXIS_AMOUNT[axis]]
+    if word not in table:
+        raise InputError(f"{where}: {word!r} has no meaning for a {axis} move; words for it: "
+                         f"{', '.join(table)}")
+    v = table[word]
+    unit = _UNIT[axis]
+    if unit == "distance":
+        return KIND_RATIO, v
+    if unit == "angle":
+        return KIND_ABS, np.radians(v)
+    return KIND_ABS, abs(np.log(v))
+
+
+def _dolly_zoom_ratio(name: str, r: float) -> float:
+    """Fraction of the distance a dolly-zoom travels for a distance ratio r = far / near."""
+    r = max(r, 1.0 / r)
+    return (r - 1.0) if name == "dollyOutZoomIn" else (1.0 - 1.0 / r)
+
+
+def _segment_row(seg, k: int, where: str):
+    """One segment's row of a ``SequenceBatch`` as plain values."""
+    mv = seg.movement
+    names = mv.names() or ("static",)
+    sign = np.zeros(N_AX)
+    for n in names:
+        for axis, s in V.MOVEMENT_AXIS[n]:
+            sign[AX[axis]] = s
+    dz = [n for n in names if n in ("dollyOutZoomIn", "dollyInZoomOut")]
+    if dz:
+        sign[AX["focal"]] = 0.0  # the lens follows the distance (moves.plan)
+    kind = np.zeros(N_AX, int)
+    value = np.zeros(N_AX)
+    driven = [a for a in moves.AXES if sign[AX[a]] != 0 and a != "ride"]
+    amount = mv.amount
+    explicit: set[str] = set()
+    if amount is not None and not isinstance(amount, str):
+        used = set()
+        for a in driven:
+            unit = _UNIT[a]
+            if unit == "angle" and amount.angle_deg is not None:
+                kind[AX[a]], value[AX[a]] = KIND_ABS, np.radians(amount.angle_deg)
+                used.add("angle_deg")
+            elif unit == "distance" and amount.distance_m is not None:
+                kind[AX[a]], value[AX[a]] = KIND_ABS, amount.distance_m
+                used.add("distance_m")
+            elif unit == "distance" and amount.distance_ratio is not None:
+                kind[AX[a]], value[AX[a]] = KIND_RATIO, amount.distance_ratio
+                used.add("distance_ratio")
+            elif a == "forward" and dz and amount.zoom_ratio is not None:
+                kind[AX[a]], value[AX[a]] = KIND_RATIO, _dolly_zoom_ratio(dz[0], amount.zoom_ratio)
+                used.add("zoom_ratio")
+            elif unit == "zoom" and amount.zoom_ratio is not None:
+                kind[AX[a]], value[AX[a]] = KIND_ABS, abs(np.log(amount.zoom_ratio))
+                used.add("zoom_ratio")
+            else:
+                continue
+            explicit.add(a)
+        given = {key for key in V.AMOUNT_KEYS if getattr(amount, key) is not None}
+        unused = sorted(given - used)
+        if unused:
+            raise InputError(f"{where}.movement.amount: {', '.join(unused)} applies to none of "
+                             f"{list(names)}; angle_deg is for turns and orbits, distance_m and "
+                             "distance_ratio for dolly, truck and pedestal, zoom_ratio for zooms")
+    final = np.full(4, -1)
+    if seg.final is not None:
+        for i, f in enumerate(SETUP):
+            v = getattr(seg.final, f)
+            if v is not None:
+                final[i] = V.SETUP_FIELDS[f].index(v)
+    for a in driven:
+        if a in explicit:
+            continue
+        fixer = _FIXED_BY.get(a)
+        taken = (a == "focal" and "forward" in driven) or \
+                (a == "lateral" and "yaw" in driven) or (a == "vertical" and "pitch" in driven)
+        if fixer is not None and final[fixer] >= 0 and not taken:
+            kind[AX[a]] = KIND_FINAL
+        elif seg.duration_s is not None:
+            kind[AX[a]] = KIND_NONE
+        elif a == "forward" and dz:
+            word = amount if isinstance(amount, str) else M.DEFAULT_AMOUNT
+            r = M.AMOUNT["zoom_ratio"].get(word)
+            if r is None:
+                raise InputError(f"{where}.movement.amount: {word!r} has no meaning for a dolly-zoom")
+            kind[AX[a]], value[AX[a]] = KIND_RATIO, _dolly_zoom_ratio(dz[0], r)
+        else:
+            word = amount if isinstance(amount, str) else M.DEFAULT_AMOUNT
+            kind[AX[a]], value[AX[a]] = _word_amount(a, word, f"{where}.movement.amount")
+    speed = mv.speed or "smoothStartStop"
+    cut_setup = np.full(4, -1)
+    if seg.initial is not None:
+        for i, f in enumerate(SETUP):
+            v = getattr(seg.initial, f)
+            if v is not None:
+                cut_setup[i] = V.SETUP_FIELDS[f].index(v)
+    return dict(
+        k=k, sign=sign, kind=kind, value=value, final=final,
+        duration=np.nan if seg.duration_s is None else float(seg.duration_s),
+        pace=M.PACE_FACTOR[mv.pace or "normal"], easing=EASE[M.SPEED_EASING[speed]],
+        cut=bool(seg.cut), cut_setup=cut_setup, dolly_zoom=bool(dz),
+        ride=any(n in ("follow", "track") for n in names),
+        seg_style=-1 if seg.style is None else V.STYLES.index(seg.style), names=names,
+    )
+
+
+def _initial_codes(shot, moving: bool) -> np.ndarray:
+    """The shot's start setup with the v1 compiler's defaults (follow starts behind, track
+    beside, both at a full shot; everything else eye-level medium shot from the front)."""
+    from lenscraft.language.schema import Movement, Shot
+    from lenscraft.simulate.compiler import compile_codes, shot_codes
+    from lenscraft.simulate.compiler import _explain, REJECT_REASONS
+
+    first = shot.segment_list()[0].movement.names() or ("static",)
+    probe = Shot(initial=shot.initial, movement=Movement(type=first[0]))
+    res = compile_codes(shot_codes(probe), np.array([bool(moving)]))
+    if not res.valid[0]:
+        raise InputError(_explain(REJECT_REASONS[int(res.reason[0])], probe, res.resolved_codes))
+    return np.array([int(res.resolved_codes[f"initial.{f}"][0]) for f in SETUP])
+
+
+def from_shots(shots, moving, fps: float, frames=None) -> SequenceBatch:
+    """A ``SequenceBatch`` of ``Shot`` s (v1 or v2; a v1 shot is one segment). ``moving``
+    (B,) whether each subject moves; ``frames`` (B,) or None fixes the frame counts."""
+    rows, initial, style, total = [], [], [], []
+    for b, shot in enumerate(shots):
+        segs = shot.segment_list()
+        for k, seg in enumerate(segs):
+            where = f"segments[{k}]" if shot.segments is not None else "shot"
+            row = _segment_row(seg, k, where)
+            row["shot"] = b
+            if row["ride"] and not moving[b]:
+                raise InputError(f"{where}.movement.type: follow and track ride with a moving "
+                                 "subject; give the subject a motion (e.g. \"linear\")")
+            rows.append(row)
+        initial.append(_initial_codes(shot, bool(moving[b])))
+        style.append(0 if shot.style is None else V.STYLES.index(shot.style))
+        n = None if frames is None else frames[b]
+        total.append((n - 1) / fps if n is not None else (shot.duration_s or np.nan))
+    cols = {key: np.array([r[key] for r in rows]) for key in rows[0] if key != "names"}
+    return SequenceBatch(
+        shot=cols["shot"], k=cols["k"], sign=cols["sign"], kind=cols["kind"], value=cols["value"],
+        final=cols["final"], duration=cols["duration"].astype(float), pace=cols["pace"].astype(float),
+        easing=cols["easing"], cut=cols["cut"].astype(bool), cut_setup=cols["cut_setup"],
+        dolly_zoom=cols["dolly_zoom"].astype(bool), ride=cols["ride"].astype(bool),
+        seg_style=cols["seg_style"], initial=np.array(initial), style=np.array(style),
+        total_s=np.array(total, float), names=[r["names"] for r in rows])
+
+
+def _pace_word(ratio: float) -> str:
+    """The pace word whose factor is nearest (in log) to ``ratio`` of the normal pace."""
+    words = list(M.PACE_FACTOR)
+    logs = np.log([M.PACE_FACTOR[w] for w in words])
+    return words[int(np.argmin(np.abs(logs - np.log(max(ratio, 1e-9)))))]
+
+
+def resolved_shot(shot, seq: SequenceBatch, amount, duration, subjects: SubjectBatch, b: int) -> dict:
+    """The description shot ``b`` was filmed from, every open field filled (DESIGN.md §6
+    ``shot_resolved``): the start setup, each segment's movement with its amount (the
+    largest per unit over its axes: ``angle_deg``, ``distance_m``, ``zoom_ratio``), pace
+    (the one asked, or the one a fixed duration implies) and duration."""
+    rows = np.flatnonzero(seq.shot == b)
+    rows = rows[np.argsort(seq.k[rows])]
+    speed = _pace_speed(seq, rows, subjects.size[seq.shot[rows]]) / seq.pace[rows, None]  # normal
+    segs = []
+    src = shot.segment_list()
+    for j, r in enumerate(rows):
+        mv = src[j].movement
+        names = seq.names[r]
+        amt = {}
+        for unit, key, conv in (("angle", "angle_deg", np.degrees), ("distance", "distance_m", float),
+                                ("zoom", "zoom_ratio", np.exp)):
+            axes = [AX[a] for a in moves.AXES if V.AXIS_UNIT[a] == unit and seq.sign[r, AX[a]] != 0]
+            if axes:
+                i = max(axes, key=lambda a: abs(amount[r, a]))
+                v = abs(amount[r, i]) if unit != "zoom" else amount[r, i]
+                amt[key] = round(float(conv(v)), 6)
+        timed = [a for a in range(N_AX) if seq.sign[r, a] != 0 and np.isfinite(speed[j, a])
+                 and abs(amount[r, a]) > 0]
+        pace = mv.pace or "normal"
+        if timed:  # the pace the amount and the duration imply (a fixed duration may change it)
+            factor = max(abs(amount[r, a]) / speed[j, a] for a in timed) / duration[r]
+            pace = _pace_word(factor) if factor > 0 else pace
+        movement = {"type": list(names) if len(names) > 1 else names[0],
+                    "speed": mv.speed or "smoothStartStop", "pace": pace}
+        if amt:
+            movement["amount"] = amt
+        seg = {"movement": movement, "duration_s": round(float(duration[r]), 6)}
+        if seq.cut[r]:
+            seg["cut"] = True
+            seg["initial"] = {f: V.SETUP_FIELDS[f][int(c)] for f, c in
+                              zip(SETUP, np.where(seq.cut_setup[r] >= 0, seq.cut_setup[r], -1)) if c >= 0}
+        if src[j].final is not None:
+            seg["final"] = src[j].final.model_dump(exclude_none=True)
+        style = seq.seg_style[r]
+        if style >= 0:
+            seg["style"] = V.STYLES[int(style)]
+        segs.append(seg)
+    return {"initial": {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(SETUP, seq.initial[b])},
+            "segments": segs, "style": V.STYLES[int(seq.style[b])]}
