@@ -15,7 +15,10 @@ from lenscraft.trajectory import Trajectory
 
 def test_default_shot_films_a_standing_human():
     traj = lenscraft.shoot()
-    assert traj.n_frames == 30 and traj.fps == 30.0 and traj.engine == "simulator"
+    # without frames a shot lasts as long as its move takes: a hold lasts meaning.HOLD_S
+    from lenscraft.language.meaning import HOLD_S
+
+    assert traj.n_frames == round(30 * HOLD_S) + 1 and traj.fps == 30.0 and traj.engine == "simulator"
     assert traj.subject.class_name == "human"
     np.testing.assert_allclose(traj.subject.size[0], [0.5, 1.75, 0.3])
     assert traj.extra["instruction"]["initial"]["shot_size"] == "mediumShot"
@@ -67,7 +70,7 @@ def test_cli_with_only_an_output_folder(tmp_path):
     traj = Trajectory.load(out / "trajectory.json")
     data = json.loads((out / "trajectory.json").read_text())
     assert data["format"] == "lenscraft.trajectory" and data["engine"] == "simulator"
-    assert traj.n_frames == 30 and traj.subject.class_name == "human"
+    assert traj.n_frames == 61 and traj.subject.class_name == "human"  # a 2 s hold
     assert (out / "preview.png").stat().st_size > 1000
     assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary files left
 

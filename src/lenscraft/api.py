@@ -2,7 +2,8 @@
 trajectory, behind which the engines sit (interface (E) of CONTRACTS.md).
 
 >>> import lenscraft
->>> traj = lenscraft.shoot({"initial": {"shot_size": "closeUp"}, "movement": {"type": "dollyOut"}})
+>>> traj = lenscraft.shoot({"initial": {"shot_size": "closeUp"}, "movement": {"type": "dollyOut"},
+...                         "frames": 30})
 >>> traj.n_frames, traj.engine
 (30, 'simulator')
 """
