@@ -138,3 +138,49 @@ def test_camera_view_projects_like_the_lens_module(browser, tmp_path):
         seen.append(ndc[0])
     assert np.ptp(np.array(seen), axis=0).min() > 0.2  # the centre really moved about
     assert _errors(messages) == []
+
+
+def test_timeline_shows_segments_as_bands(browser, tmp_path):
+    """A three-beat sequence with a cut: one band a segment, in order and in proportion to
+    its frames, labelled with its movement (tooltip: frames and times), a cut marker where
+    the cut starts; clicking a band goes to its first frame; a one-segment shot has none."""
+    from lenscraft.preview.demo import demo_sequence
+    from lenscraft.preview.segments import segment_rows
+
+    traj = demo_sequence(24.0)
+    rows = segment_rows(traj)
+    page, messages = open_viewer(browser, write_page(traj, tmp_path / "seq.html"))
+    bands = page.locator("#segments .band")
+    assert bands.count() == len(rows) == 3
+    boxes = [bands.nth(k).bounding_box() for k in range(3)]
+    timeline = page.locator("#segments").bounding_box()
+    for k, (box, row) in enumerate(zip(boxes, rows)):
+        assert row["label"] in bands.nth(k).get_attribute("title")
+        assert bands.nth(k).inner_text().startswith(f"{k + 1} ")
+        assert f"frames {row['first']}–{row['last']}" in bands.nth(k).get_attribute("title")
+        # the band starts where its first frame sits on the timeline
+        assert box["x"] - timeline["x"] == pytest.approx(
+            timeline["width"] * row["first"] / (traj.n_frames - 1), abs=2)
+    assert boxes[0]["x"] < boxes[1]["x"] < boxes[2]["x"]
+    assert "truckRight + dollyIn" in bands.nth(0).inner_text()
+    cuts = page.locator("#segments .cut")
+    assert cuts.count() == 1
+    cut_x = cuts.first.bounding_box()["x"] + cuts.first.bounding_box()["width"] / 2
+    assert cut_x == pytest.approx(boxes[2]["x"], abs=2)
+    # the bands are drawn in their segments' colours, not left blank
+    strip = _img(page.locator("#segments").screenshot())
+    assert _n_colors(strip) > 20
+    bands.nth(2).click(position={"x": 3, "y": 3})
+    page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+    assert page.evaluate("window.lenscraft.frame") == rows[2]["first"]
+    assert "segment 3/3" in page.locator("#frame-label").inner_text()
+    assert "now" in bands.nth(2).get_attribute("class")
+    set_frame(page, rows[1]["first"])
+    assert "segment 2/3" in page.locator("#frame-label").inner_text()
+    assert _errors(messages) == []
+    page.close()
+
+    single, messages = open_viewer(browser, write_page(demo_trajectory(20), tmp_path / "one.html"))
+    assert single.locator("#segments .band").count() == 0
+    assert "segment" not in single.locator("#frame-label").inner_text()
+    assert _errors(messages) == []

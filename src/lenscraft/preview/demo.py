@@ -41,3 +41,58 @@ def demo_trajectory(n_frames: int = 48, fps: float = 24.0, *, subject: bool = Tr
     }
     return Trajectory(eye, rotation, focal, fps, subject=track, shot=shot if subject else None,
                       engine="demo")
+
+
+#: The beats of ``demo_sequence``: the resolved movement of each and its length in seconds.
+SEQUENCE_BEATS = (
+    ({"type": ["truckRight", "dollyIn"], "pace": "slow", "amount": "small"}, 1.5, False),
+    ({"type": "static"}, 1.0, False),
+    ({"type": "craneUp", "amount": {"angle_deg": 30}}, 1.5, True),
+)
+
+
+def demo_sequence(fps: float = 30.0, *, subject: bool = True) -> Trajectory:
+    """A hand-built three-beat sequence with a cut, for pictures and tests of segments: the
+    camera trucks right while pushing in on a standing person (1.5 s), holds (1 s), then
+    cuts to a close-up from behind and cranes up 30° round their head (1.5 s). It carries
+    the segment table and a ``shot_resolved`` as a v2 trajectory file does (DESIGN.md §6);
+    the geometry is written out by hand (look-at along a path), not an engine's."""
+    durations = np.array([b[1] for b in SEQUENCE_BEATS])
+    starts = np.concatenate([[0.0], np.cumsum(durations)])  # (S + 1,) seconds
+    n_frames = int(round(fps * starts[-1])) + 1
+    t = np.arange(n_frames) / fps
+    first = np.ceil(starts[:-1] * fps - 1e-9).astype(int)
+    seg = np.searchsorted(first, np.arange(n_frames), side="right") - 1  # (T,) segment a frame
+    u = np.clip((t - starts[seg]) / durations[seg], 0.0, 1.0)  # progress within the segment
+    ease = 0.5 - 0.5 * np.cos(np.pi * u)
+    human = subject_class("human")
+    size = np.array(human.size)
+    center = np.tile([0.0, size[1] / 2, 0.0], (n_frames, 1))
+    head = center + np.array(human.abox_offset)
+    # beat 1: from front-left at 6 m to 0.5 m right at 4 m; beat 2 holds where beat 1 ends
+    a, b = np.array([-1.2, 1.5, 6.0]), np.array([0.5, 1.5, 4.0])
+    k1 = np.where(seg == 0, ease, 1.0)[:, None]
+    eye = a + (b - a) * k1
+    # beat 3 (a cut): 1.6 m behind the head, rising from 5° to 35° of elevation
+    elev = np.deg2rad(5.0 + 30.0 * ease)
+    behind = head + 1.6 * np.stack([np.zeros_like(elev), np.sin(elev), -np.cos(elev)], -1)
+    eye = np.where((seg == 2)[:, None], behind, eye)
+    focal = np.where(seg == 2, 50.0, 32.0)
+    track = None
+    if subject:
+        track = SubjectTrack(center, size, np.zeros(n_frames), "human", np.array(human.abox_offset),
+                             np.array(human.abox_size))
+    table = [{"first": int(f), "last": int(l), "cut": cut}
+             for f, l, cut in zip(first, np.r_[first[1:] - 1, n_frames - 1], [b[2] for b in SEQUENCE_BEATS])]
+    resolved = {"initial": {"shot_size": "longShot", "camera_angle": "eye", "subject_view": "front"},
+                "segments": [{"movement": dict(m), "duration_s": d, "cut": c} for m, d, c in SEQUENCE_BEATS]}
+    resolved["segments"][2]["initial"] = {"shot_size": "closeUp", "subject_view": "back"}
+    shot = {"initial": {"shot_size": "longShot"},
+            "segments": [{"movement": {"type": ["truckRight", "dollyIn"], "pace": "slow",
+                                       "amount": "small"}},
+                         {"movement": {"type": "static"}, "duration_s": 1.0},
+                         {"cut": True, "initial": {"shot_size": "closeUp", "subject_view": "back"},
+                          "movement": {"type": "craneUp", "amount": {"angle_deg": 30}}}]}
+    return Trajectory(eye, look_at_quat(eye, head), focal, fps, subject=track,
+                      shot=shot if subject else None, engine="demo",
+                      extra={"segments": table, "shot_resolved": resolved})

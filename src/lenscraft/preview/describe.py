@@ -23,9 +23,13 @@ def shot_caption(shot: dict[str, Any] | None) -> str | None:
 
 
 def resolved_shot(traj) -> dict[str, Any] | None:
-    """The shot as the compiler resolved it (every default filled in), from the
-    ``instruction`` a simulator trajectory carries; else the shot that was asked for."""
-    ins = traj.extra.get("instruction") if isinstance(traj.extra, dict) else None
+    """The shot as the compiler resolved it (every default filled in): the trajectory's
+    ``shot_resolved`` (DESIGN.md §6) when it has one, else the ``instruction`` a v1
+    simulator trajectory carries, else the shot that was asked for."""
+    extra = traj.extra if isinstance(traj.extra, dict) else {}
+    if isinstance(extra.get("shot_resolved"), dict):
+        return extra["shot_resolved"]
+    ins = extra.get("instruction")
     if not isinstance(ins, dict) or "initial" not in ins:
         return traj.shot
     shot = {"initial": ins.get("initial"),
@@ -37,16 +41,46 @@ def resolved_shot(traj) -> dict[str, Any] | None:
 
 def shot_line(shot: dict[str, Any] | None) -> str | None:
     """The SCD as one compact line: ``initial: closeUp, eye, front | dollyIn
-    (smoothStartStop) | final: extremeCloseUp``; None without a shot."""
+    (smoothStartStop) | final: extremeCloseUp``; a v2 shot's segments one after another,
+    ``initial: longShot | truckRight + dollyIn (slow, small), 3 s ; static ; cut →
+    craneUp (30°)``; None without a shot."""
     if not isinstance(shot, dict) or not shot:
         return None
     parts = []
     for section in ("initial", "movement", "final"):
         part = shot.get(section)
         if isinstance(part, dict) and part:
-            values = ", ".join(str(v) for v in part.values() if v is not None)
+            if section == "movement" and isinstance(part.get("type"), (list, tuple)):
+                part = {**part, "type": " + ".join(map(str, part["type"]))}
+            values = ", ".join(_value(v) for v in part.values() if v is not None)
             parts.append(values if section == "movement" else f"{section}: {values}")
+    segments = shot.get("segments")
+    if isinstance(segments, list) and segments:
+        parts.append(" ; ".join(_segment_phrase(seg) for seg in segments))
+    for key in ("style", "duration_s"):
+        if shot.get(key) is not None:
+            parts.append(f"{key}: {shot[key]:g} s" if key == "duration_s" else f"{key}: {shot[key]}")
     return " | ".join(parts) or None
+
+
+def _segment_phrase(seg: Any) -> str:
+    from lenscraft.preview.segments import movement_label
+
+    if not isinstance(seg, dict):
+        return "?"
+    bits = [movement_label(seg.get("movement")) or "movement left to the compiler"]
+    if isinstance(seg.get("duration_s"), (int, float)):
+        bits.append(f"{seg['duration_s']:g} s")
+    for part in ("initial", "final"):
+        if isinstance(seg.get(part), dict) and seg[part]:
+            bits.append(f"{part}: " + ", ".join(_value(v) for v in seg[part].values() if v is not None))
+    return ("cut → " if seg.get("cut") else "") + ", ".join(bits)
+
+
+def _value(v: Any) -> str:
+    from lenscraft.preview.segments import amount_text
+
+    return amount_text(v) or str(v) if isinstance(v, dict) else str(v)
 
 
 def facts_line(traj) -> str:

@@ -7,6 +7,11 @@ spaced frames: the ground to the horizon, the projected VBox and ABox (wireframe
 to the frame), the rule-of-thirds grid and the 90% action-safe rectangle. Each view's
 border has its frame's colour on the time scale, as does its pyramid in the plan.
 
+A shot of several segments (DESIGN.md §6) shows each: the plan marks every boundary on the
+camera path (a cut as a dashed jump, never drawn as travel), the time scale marks the
+boundaries, each camera view is labelled with its segment's number and movement, and the
+views are chosen so that every segment shows at least one (``segments.storyboard_frames``).
+
 Drawn with matplotlib's object API on an Agg canvas (no pyplot state, no display needed)
 and written atomically.
 """
@@ -25,6 +30,9 @@ from lenscraft.preview import geometry as G
 from lenscraft.preview.describe import (
     facts_line, format_length, resolved_shot, shot_caption, shot_line,
 )
+from lenscraft.preview.segments import (
+    MAX_VIEWS, even_frames, segment_of_frame, segment_rows, storyboard_frames,
+)
 from lenscraft.trajectory import Trajectory, write_text_atomic
 
 # One palette for the storyboard and the HTML viewer (viewer/assets/viewer.js).
@@ -40,7 +48,11 @@ COLORS = {
     "guides": "#3c4650",
     "text": "#1f2933",
     "muted": "#5f6b76",
+    "cut": "#c0392b",
 }
+# Segment k's colour is SEGMENT_COLORS[k % 8] (labels here, timeline bands in the viewer).
+SEGMENT_COLORS = ("#4e79a7", "#f28e2b", "#59a14f", "#b07aa1", "#76b7b2", "#edc948",
+                  "#ff9da7", "#9c755f")
 TIME_CMAP = "viridis"
 TIME_RANGE = (0.0, 0.88)  # the part of viridis used: purple (start) to green-yellow (end)
 SAFE_AREA = 0.9  # action-safe: 90% of the frame
@@ -51,13 +63,16 @@ DPI = 100
 def render_storyboard(traj: Trajectory, path, *, n_views: int = 5, dpi: int = DPI) -> Path:
     """Draw ``traj`` as a storyboard PNG at ``path`` (16 x 9 in at ``dpi``: 1600 x 900 px by
     default) and return the path. ``n_views`` camera views (1-8, default 5) at evenly spaced
-    frames. Works with or without ``traj.subject``. The file appears whole or not at all;
-    an unwritable folder raises ``InputError``."""
+    frames; a shot of several segments gets at least one view a segment (``n_views`` raised
+    to the segment count, at most 8; ``segments.storyboard_frames``). Works with or without
+    ``traj.subject``. The file appears whole or not at all; an unwritable folder raises
+    ``InputError``."""
     if not isinstance(traj, Trajectory):
         raise InputError(f"render_storyboard: expected a Trajectory, got {type(traj).__name__}")
-    if not (isinstance(n_views, (int, np.integer)) and 1 <= n_views <= 8):
-        raise InputError(f"render_storyboard: n_views must be an integer from 1 to 8, got {n_views!r}")
-    fig = _figure(traj, sample_frames(traj.n_frames, int(n_views)), dpi)
+    if not (isinstance(n_views, (int, np.integer)) and 1 <= n_views <= MAX_VIEWS):
+        raise InputError(f"render_storyboard: n_views must be an integer from 1 to {MAX_VIEWS}, got {n_views!r}")
+    rows = segment_rows(traj)
+    fig = _figure(traj, storyboard_frames(rows, traj.n_frames, int(n_views)), dpi, rows)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, facecolor="white")
     return write_text_atomic(path, buf.getvalue())
@@ -65,7 +80,7 @@ def render_storyboard(traj: Trajectory, path, *, n_views: int = 5, dpi: int = DP
 
 def sample_frames(n_frames: int, n_views: int) -> np.ndarray:
     """Up to ``n_views`` distinct frame indices (V,), evenly spaced from first to last."""
-    return np.unique(np.round(np.linspace(0, n_frames - 1, n_views)).astype(int))
+    return even_frames(n_frames, n_views)
 
 
 def time_colors(traj: Trajectory, frames=None) -> np.ndarray:
@@ -77,7 +92,12 @@ def time_colors(traj: Trajectory, frames=None) -> np.ndarray:
     return colormaps[TIME_CMAP](TIME_RANGE[0] + (TIME_RANGE[1] - TIME_RANGE[0]) * u)
 
 
-def _figure(traj: Trajectory, frames: np.ndarray, dpi: int):
+def segment_color(k: int) -> str:
+    """The colour of segment row ``k`` (from 0)."""
+    return SEGMENT_COLORS[k % len(SEGMENT_COLORS)]
+
+
+def _figure(traj: Trajectory, frames: np.ndarray, dpi: int, rows: list):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -88,11 +108,11 @@ def _figure(traj: Trajectory, frames: np.ndarray, dpi: int):
     # Plan: a square on the left, with the time scale under it.
     plan_h = min(0.74, top - 0.04 - 0.125)
     plan = fig.add_axes((0.045, 0.125, plan_h * fh / fw, plan_h))
-    _draw_plan(plan, traj, frames)
+    _draw_plan(plan, traj, frames, rows)
     cax = fig.add_axes((0.045, 0.055, plan_h * fh / fw, 0.016))
-    _time_bar(fig, cax, traj)
+    _time_bar(fig, cax, traj, rows)
     x0 = 0.045 + plan_h * fh / fw + 0.06
-    _layout_views(fig, traj, frames, left=x0, right=0.985, bottom=0.04, top=top - 0.03)
+    _layout_views(fig, traj, frames, rows, left=x0, right=0.985, bottom=0.04, top=top - 0.03)
     return fig
 
 
@@ -121,7 +141,7 @@ def _wrap(text: str, width: int, max_lines: int = 2) -> str:
     return "\n".join(textwrap.wrap(text, width, max_lines=max_lines, placeholder=" …"))
 
 
-def _time_bar(fig, cax, traj: Trajectory) -> None:
+def _time_bar(fig, cax, traj: Trajectory, rows: list) -> None:
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import ListedColormap, Normalize
 
@@ -132,12 +152,26 @@ def _time_bar(fig, cax, traj: Trajectory) -> None:
                   color=COLORS["muted"])
     bar.ax.tick_params(labelsize=8, colors=COLORS["muted"])
     bar.outline.set_visible(False)
+    if len(rows) > 1:  # boundaries (cuts in red) and each segment's number on the bar
+        bar.set_label("time (s) — camera path, view pyramids and view borders; "
+                      "segments numbered, | boundary, red | cut", fontsize=8.5, color=COLORS["muted"])
+        from matplotlib import patheffects
+
+        halo = [patheffects.withStroke(linewidth=2, foreground=COLORS["text"])]
+        for k, r in enumerate(rows):
+            if k:
+                cax.axvline(r["start_s"], color=COLORS["cut"] if r["cut"] else "white",
+                            lw=2.6 if r["cut"] else 1.6, zorder=5)
+            if len(rows) <= 24:
+                cax.text(0.5 * (r["start_s"] + r["end_s"]), 0.5, str(r["number"]), ha="center",
+                         va="center", fontsize=7, color="white", weight="bold", zorder=6,
+                         path_effects=halo)
 
 
 # --- the plan ------------------------------------------------------------------------
 
 
-def _draw_plan(ax, traj: Trajectory, frames: np.ndarray) -> None:
+def _draw_plan(ax, traj: Trajectory, frames: np.ndarray, rows: list) -> None:
     """Top-down: x to the right, -Z (north; the heading of an unturned camera) up."""
     from matplotlib.collections import LineCollection
     from matplotlib.patches import Polygon
@@ -157,19 +191,61 @@ def _draw_plan(ax, traj: Trajectory, frames: np.ndarray) -> None:
     if traj.subject is not None:
         pts.append(_draw_subject_plan(ax, traj, frames, colors))
     segs = np.stack([xz[:-1], xz[1:]], 1)
+    travel = np.ones(len(segs), bool)  # a cut's jump (frame first-1 to first) is no travel
+    travel[[r["first"] - 1 for r in rows if r["cut"] and r["first"] > 0]] = False
     if len(segs):
-        lc = LineCollection(segs, colors=time_colors(traj, np.arange(len(segs)) + 0.5),
+        lc = LineCollection(segs[travel], colors=time_colors(traj, np.arange(len(segs))[travel] + 0.5),
                             linewidths=3.0, zorder=5, capstyle="round")
         ax.add_collection(lc)
+    if len(rows) > 1:
+        _plan_boundaries(ax, xz, rows)
     ax.scatter(xz[frames, 0], xz[frames, 1], s=42, c=colors, edgecolors="white",
                linewidths=1.2, zorder=6)
-    for k, i in enumerate(frames):
-        ax.annotate(str(i), xz[i], xytext=(6, 6), textcoords="offset points", fontsize=8.5,
-                    color=COLORS["text"], zorder=7, weight="bold")
+    # one label for sampled frames the camera takes at one place (a hold): "45 · 74"
+    reach = max(float(np.ptp(np.concatenate(pts, 0), axis=0).max()), 1e-9)
+    spots: list[tuple[np.ndarray, list[int]]] = []
+    for i in frames:
+        for spot, names in spots:
+            if np.linalg.norm(xz[i] - spot) < 0.01 * reach:
+                names.append(int(i))
+                break
+        else:
+            spots.append((xz[i], [int(i)]))
+    for spot, names in spots:
+        ax.annotate(" · ".join(map(str, names)), spot, xytext=(6, 6), textcoords="offset points",
+                    fontsize=8.5, color=COLORS["text"], zorder=7, weight="bold")
     ax.annotate("start", xz[0], xytext=(-8, -14), textcoords="offset points", fontsize=8,
                 color=COLORS["muted"], ha="right")
-    _plan_frame(ax, np.concatenate(pts, 0))
-    _plan_legend(ax, traj)
+    step, half = _plan_frame(ax, np.concatenate(pts, 0))
+    legend = _plan_legend(ax, traj, rows)
+    _scale_bar(ax, step, half, legend)
+
+
+def _plan_boundaries(ax, xz: np.ndarray, rows: list) -> None:
+    """Each segment boundary on the camera path: a diamond with the number of the segment
+    it starts; a cut, a dashed red jump from the old setup to a red cross at the new one."""
+    from matplotlib import patheffects
+
+    halo = [patheffects.withStroke(linewidth=2.5, foreground="white")]
+    for k, r in enumerate(rows):
+        if k == 0:
+            continue
+        p = xz[r["first"]]
+        if r["cut"]:
+            q = xz[r["first"] - 1]
+            ax.plot([q[0], p[0]], [q[1], p[1]], color=COLORS["cut"], lw=1.4, ls=(0, (3, 2.5)),
+                    zorder=6)
+            ax.scatter([q[0]], [q[1]], s=30, marker="s", facecolors="white",
+                       edgecolors=COLORS["cut"], linewidths=1.4, zorder=7)
+            ax.scatter([p[0]], [p[1]], s=70, marker="X", c=COLORS["cut"], edgecolors="white",
+                       linewidths=0.8, zorder=7)
+            text, color = f"cut → {r['number']}", COLORS["cut"]
+        else:
+            ax.scatter([p[0]], [p[1]], s=58, marker="D", c=segment_color(k), edgecolors="white",
+                       linewidths=1.2, zorder=7)
+            text, color = f"→ {r['number']}", segment_color(k)
+        ax.annotate(text, p, xytext=(-7, 7), textcoords="offset points", ha="right",
+                    fontsize=8.5, color=color, weight="bold", zorder=8, path_effects=halo)
 
 
 def _draw_subject_plan(ax, traj, frames, colors) -> np.ndarray:
@@ -212,10 +288,9 @@ def _hull(points: np.ndarray) -> np.ndarray:
         return points
 
 
-def _plan_frame(ax, pts: np.ndarray) -> None:
+def _plan_frame(ax, pts: np.ndarray) -> tuple[float, float]:
+    """Limits, grid and labels of the plan; returns (grid step, half the extent) in metres."""
     from matplotlib.ticker import FuncFormatter, MultipleLocator
-    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
-
     lo, hi = pts.min(0), pts.max(0)
     mid, half = (lo + hi) / 2, max(float(np.max(hi - lo)) / 2 * 1.12, 1e-3)
     ax.set_xlim(mid[0] - half, mid[0] + half)
@@ -235,21 +310,40 @@ def _plan_frame(ax, pts: np.ndarray) -> None:
     ax.set_ylabel("z (m)", fontsize=9, color=COLORS["muted"])
     ax.set_title("Plan (top view, grid in metres)", loc="left", fontsize=11,
                  color=COLORS["text"], weight="bold")
-    bar = AnchoredSizeBar(ax.transData, step, format_length(step), "lower right", pad=0.6,
-                          color=COLORS["text"], frameon=False, size_vertical=half * 0.008,
-                          fontproperties={"size": 8.5})
-    ax.add_artist(bar)
     ax.text(1.0, 1.012, "↑ north = −z", transform=ax.transAxes, ha="right", va="bottom",
             fontsize=9, color=COLORS["text"])
+    return step, half
 
 
-def _plan_legend(ax, traj: Trajectory) -> None:
+def _scale_bar(ax, step: float, half: float, legend) -> None:
+    """A scale bar in the lower right corner, or the lower left where the legend sits."""
+    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
+
+    corner = "lower right"
+    if legend is not None:
+        box = legend.get_window_extent(ax.figure.canvas.get_renderer())
+        frame = ax.get_window_extent()
+        if box.x1 > frame.x0 + 0.6 * frame.width and box.y0 < frame.y0 + 0.2 * frame.height:
+            corner = "lower left"
+    ax.add_artist(AnchoredSizeBar(ax.transData, step, format_length(step), corner, pad=0.6,
+                                  color=COLORS["text"], frameon=False, size_vertical=half * 0.008,
+                                  fontproperties={"size": 8.5}))
+
+
+def _plan_legend(ax, traj: Trajectory, rows: list):
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     mid = time_colors(traj, [traj.n_frames // 2])[0]
     handles = [Line2D([], [], color=mid, lw=3, label="camera path"),
                Patch(facecolor=mid, alpha=0.25, edgecolor=mid, label="view at sampled frames")]
+    if len(rows) > 1:
+        handles.append(Line2D([], [], color="none", marker="D", markerfacecolor=segment_color(1),
+                              markeredgecolor="white", ms=7,
+                              label=f"segment boundary (→ k: segment k starts; {len(rows)} segments)"))
+    if any(r["cut"] for r in rows[1:]):
+        handles.append(Line2D([], [], color=COLORS["cut"], lw=1.4, ls=(0, (3, 2.5)), marker="X",
+                              ms=7, label="cut: the camera jumps to a new setup"))
     if traj.subject is not None:
         handles += [
             Patch(facecolor=COLORS["vbox"], alpha=0.3, edgecolor=COLORS["vbox"],
@@ -257,14 +351,15 @@ def _plan_legend(ax, traj: Trajectory) -> None:
             Line2D([], [], color=COLORS["abox"], lw=1.2, ls="--", label="attention box"),
             Line2D([], [], color=COLORS["trail"], lw=1.2, ls=(0, (4, 3)), label="subject path"),
         ]
-    ax.legend(handles=handles, loc="upper left", fontsize=8, frameon=True, framealpha=0.9,
-              edgecolor="#d5d9de")
+    # a sequence's path can reach any corner: let the legend find the emptiest one
+    return ax.legend(handles=handles, loc="upper left" if len(rows) < 2 else "best", fontsize=8,
+                     frameon=True, framealpha=0.9, edgecolor="#d5d9de")
 
 
 # --- the camera views ----------------------------------------------------------------
 
 
-def _layout_views(fig, traj, frames, *, left, right, bottom, top) -> None:
+def _layout_views(fig, traj, frames, segs, *, left, right, bottom, top) -> None:
     fw, fh = FIG_SIZE_IN
     aspect = traj.sensor_mm[1] / traj.sensor_mm[0]  # frame height / width
     n = len(frames)
@@ -278,16 +373,37 @@ def _layout_views(fig, traj, frames, *, left, right, bottom, top) -> None:
     x0 = left * fw + (avail_w - (cols * w + gap_w * (cols - 1))) / 2
     y_top = top * fh - (avail_h - total_h) / 2
     colors = time_colors(traj, frames)
+    seg = segment_of_frame(segs, frames)
     for k, i in enumerate(frames):
         r, c = divmod(k, cols)
         x = x0 + c * (w + gap_w)
         y = y_top - (r + 1) * (h + gap_h) + 0.06
         ax = fig.add_axes((x / fw, y / fh, w / fw, h / fh))
         _draw_view(ax, traj, int(i), colors[k])
+        if len(segs) > 1:
+            _view_segment_label(ax, segs, int(seg[k]), int(i), w)
     if n % cols:  # a spare slot: the key to the views
         r, c = divmod(n, cols)
         x, y = x0 + c * (w + gap_w), y_top - (r + 1) * (h + gap_h) + 0.06
         _draw_view_key(fig.add_axes((x / fw, y / fh, w / fw, h / fh)), traj)
+
+
+def _view_segment_label(ax, rows: list, k: int, frame: int, width_in: float) -> None:
+    """The view's segment, in its top-left corner: ``2/3  panLeft (slow)`` on the segment's
+    colour; ``cut → 3/3 …`` on the first frame of a cut, in red."""
+    from matplotlib.colors import to_rgba
+
+    row = rows[k]
+    cut = row["cut"] and frame == row["first"]
+    text = f"{'cut → ' if cut else ''}{row['number']}/{len(rows)}  {row['label']}"
+    room = max(12, int(width_in * 72 / (8.0 * 0.62)) - 4)  # characters across the view
+    if len(text) > room:
+        text = text[:room - 1] + "…"
+    color = COLORS["cut"] if cut else segment_color(k)
+    ax.text(0.015, 0.975, text, transform=ax.transAxes, ha="left", va="top", fontsize=8.0,
+            color=COLORS["text"], weight="bold", zorder=10,
+            bbox=dict(boxstyle="round,pad=0.3", facecolor=to_rgba("white", 0.88),
+                      edgecolor=color, lw=1.6))
 
 
 def _draw_view_key(ax, traj: Trajectory) -> None:

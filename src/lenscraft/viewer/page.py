@@ -24,7 +24,8 @@ import numpy as np
 from lenscraft.errors import LensCraftError
 from lenscraft.preview import geometry as G
 from lenscraft.preview.describe import facts_line, format_length, shot_caption, shot_line
-from lenscraft.preview.storyboard import COLORS, SAFE_AREA, sample_frames, time_colors
+from lenscraft.preview.segments import segment_rows
+from lenscraft.preview.storyboard import COLORS, SAFE_AREA, sample_frames, segment_color, time_colors
 from lenscraft.trajectory import Trajectory, write_text_atomic
 
 N_SAMPLED_PYRAMIDS = 5  # as many as the storyboard's camera views
@@ -66,7 +67,8 @@ def script_json(value: Any) -> str:
 
 def payload(traj: Trajectory) -> dict[str, Any]:
     """Everything the page draws, as plain JSON values: the trajectory per frame, its
-    words, the storyboard's colours (one palette for both) and scale hints."""
+    words, the storyboard's colours (one palette for both), the segments for the timeline
+    and scale hints."""
     hex_colors = ["#%02x%02x%02x" % tuple(int(round(255 * c)) for c in rgba[:3])
                   for rgba in time_colors(traj)]
     pts = [traj.position]
@@ -99,6 +101,9 @@ def payload(traj: Trajectory) -> dict[str, Any]:
         "scd_line": shot_line(traj.shot), "facts": facts_line(traj),
         "colors": COLORS, "time_colors": hex_colors, "safe_area": SAFE_AREA,
         "sampled_frames": sampled.tolist(),
+        "segments": [{"number": r["number"], "first": r["first"], "last": r["last"], "cut": r["cut"],
+                      "start_s": r["start_s"], "end_s": r["end_s"], "label": r["label"],
+                      "color": segment_color(k)} for k, r in enumerate(segment_rows(traj))],
         "frustum_depth": depth,
         "scene": {"center": ((lo + hi) / 2).tolist(), "radius": radius},
         "scale": G.scene_scale(traj), "ground_step": step, "ground_step_label": format_length(step),

@@ -34,8 +34,48 @@ function text() {
     world.push(...subj, [{ background: C.trail }, 'subject path']);
     shot = [...subj, [{ background: C.abox }, '+ its centre'], ...shot];
   }
+  if ((D.segments || []).some((x) => x.cut)) world.push([{ background: C.cut }, 'cut (a jump, not travel)']);
   legend($('world-legend'), world);
   legend($('shot-legend'), shot);
+  segmentBands();
+}
+
+// The timeline's segments: a band a segment in its colour, labelled with its movement (the
+// whole row in the tooltip), a red bar where a cut starts. Clicking a band goes to its start.
+function segmentBands() {
+  const S = D.segments || [];
+  const el = $('segments');
+  if (S.length < 2) return; // one segment: the ramp alone, as for any one-move shot
+  const at = (f) => (T > 1 ? (100 * f) / (T - 1) : 0);
+  S.forEach((s, k) => {
+    const end = k + 1 < S.length ? S[k + 1].first : T - 1;
+    const band = document.createElement('div');
+    band.className = 'band';
+    band.dataset.segment = String(s.number);
+    band.style.left = `${at(s.first)}%`;
+    band.style.width = `${Math.max(at(end) - at(s.first), 0.4)}%`;
+    band.style.background = `${s.color}66`; // the segment colour, 40% opaque
+    band.style.borderColor = s.color;
+    band.textContent = `${s.number} ${s.label}`;
+    band.title = `segment ${s.number}/${S.length}: ${s.label}${s.cut ? ' (starts with a cut)' : ''}\n` +
+      `frames ${s.first}–${s.last} · ${s.start_s.toFixed(2)}–${s.end_s.toFixed(2)} s`;
+    el.appendChild(band);
+    if (s.cut) {
+      const cut = document.createElement('div');
+      cut.className = 'cut';
+      cut.title = `cut at frame ${s.first}`;
+      cut.style.left = `${at(s.first)}%`;
+      el.appendChild(cut);
+    }
+  });
+}
+
+// The segment (index into D.segments) that frame i belongs to.
+function segmentAt(i) {
+  const S = D.segments || [];
+  let k = 0;
+  while (k + 1 < S.length && S[k + 1].first <= i) k++;
+  return k;
 }
 
 // Legend entries [(swatch style | null, label)], built as DOM nodes (labels are text).
@@ -104,20 +144,30 @@ function buildScene() {
   grid.renderOrder = -1;
   scene.add(grid);
 
-  // Camera path coloured by time, view pyramids at the sampled frames.
-  if (T > 1) {
-    const curve = new THREE.CatmullRomCurve3(D.position.map((p) => new THREE.Vector3(...p)));
-    const segs = Math.min(4 * T, 2000), radial = 8;
+  // Camera path coloured by time, view pyramids at the sampled frames. A cut breaks the
+  // path: the camera jumps there, it does not travel, so each run between cuts is one tube.
+  const breaks = (D.segments || []).filter((s) => s.cut && s.first > 0).map((s) => s.first);
+  const starts = [0, ...breaks], ends = [...breaks.map((f) => f - 1), T - 1];
+  starts.forEach((a, r) => {
+    const b = ends[r], n = b - a + 1;
+    if (n < 2) return;
+    const curve = new THREE.CatmullRomCurve3(D.position.slice(a, b + 1).map((p) => new THREE.Vector3(...p)));
+    const segs = Math.min(4 * n, 2000), radial = 8;
     const tube = new THREE.TubeGeometry(curve, segs, 0.006 * R, radial, false);
     const rgb = [];
     for (let k = 0; k <= segs; k++) {
-      const c = new THREE.Color(D.time_colors[Math.round((k / segs) * (T - 1))]);
+      const c = new THREE.Color(D.time_colors[a + Math.round((k / segs) * (n - 1))]);
       for (let j = 0; j <= radial; j++) rgb.push(c.r, c.g, c.b);
     }
     tube.setAttribute('color', new THREE.Float32BufferAttribute(rgb, 3));
     const path = new THREE.Mesh(tube, new THREE.MeshBasicMaterial({ vertexColors: true }));
     path.layers.set(LAYER_WORLD);
     scene.add(path);
+  });
+  for (const f of breaks) { // the jump itself: a thin line in the cut colour
+    const jump = lineSegments([new THREE.Vector3(...D.position[f - 1]), new THREE.Vector3(...D.position[f])], C.cut, 0.8);
+    jump.layers.set(LAYER_WORLD);
+    scene.add(jump);
   }
   const dot = new THREE.SphereGeometry(1, 12, 8);
   for (const i of D.sampled_frames) {
@@ -264,7 +314,13 @@ function main() {
     $('hud-left').textContent = `frame ${i} / ${T - 1} · ${time} s`;
     $('hud-right').textContent = `${f.toFixed(1)} mm · ${hfov.toFixed(0)}° h`;
     $('lens-label').textContent = `${D.sensor_mm[0]} × ${D.sensor_mm[1]} mm sensor`;
-    $('frame-label').textContent = `frame ${i} / ${T - 1} · ${time} s · ${f.toFixed(1)} mm`;
+    let seg = '';
+    if ((D.segments || []).length > 1) {
+      const k = segmentAt(i);
+      seg = ` · segment ${k + 1}/${D.segments.length}`;
+      document.querySelectorAll('#segments .band').forEach((b, j) => b.classList.toggle('now', j === k));
+    }
+    $('frame-label').textContent = `frame ${i} / ${T - 1} · ${time} s · ${f.toFixed(1)} mm${seg}`;
     $('scrub').value = String(i);
   }
 
@@ -300,6 +356,10 @@ function main() {
   scrub.max = String(T - 1);
   scrub.addEventListener('input', () => { setPlaying(false); setFrame(Number(scrub.value)); });
   $('play').addEventListener('click', () => setPlaying(!playing));
+  $('segments').addEventListener('click', (e) => {
+    const band = e.target.closest('.band');
+    if (band) { setPlaying(false); setFrame(D.segments[Number(band.dataset.segment) - 1].first); }
+  });
   window.addEventListener('keydown', (e) => {
     if (e.target instanceof HTMLInputElement && e.key !== ' ') return;
     if (e.key === ' ') { e.preventDefault(); setPlaying(!playing); }
@@ -315,6 +375,7 @@ function main() {
   // For scripts and tests: drive the page and know when it has drawn.
   window.lenscraft = {
     nFrames: T,
+    segments: (D.segments || []).length,
     get frame() { return frame; },
     get playing() { return playing; },
     setFrame(i) { setPlaying(false); setFrame(i); render(); },
