@@ -1,0 +1,670 @@
+"""Inspector v2 (DESIGN.md §6): segments, cuts, movement sets, pace, amount and style of
+any camera path, with or without a subject.
+
+How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pairs):
+
+1. **Pivot.** Moves are read about a pivot: with a subject, its ROI centre at the first
+   frame of each setup (the frame after a cut starts a new one); without, the point the
+   optical axes converge on (least-squares closest point to them, used when the axes
+   spread and the point lies in front of the camera), else a point ``FALLBACK_DISTANCE_M``
+   ahead of each frame, so an orbit round an unseen point still reads as an arc.
+2. **Cuts.** A pair whose jump (position over the pivot distance, rotation angle, log focal
+   ratio) is far above the path's own frame-to-frame motion (``CUT_RATIO`` x its median,
+   and above ``CUT_MIN``) is a cut; the jump is removed before anything is smoothed.
+3. **Axis velocities.** Each pair's motion (velocity over the pivot distance, world angular
+   velocity, log focal rate) is written in the camera's own basis of single-axis moves:
+   forward (towards the pivot), lateral (horizontal right), vertical (world +Y), yaw (world
+   +Y), pitch (camera X), roll (view axis), focal; signs those of
+   ``vocabulary.MOVEMENT_AXIS``. Dividing by ``meaning.pace_speed(axis, "normal", size)``
+   makes every axis 1.0 at its normal pace. Arcs and cranes are turns about the pivot:
+   in this basis a lateral (vertical) move plus a turn; they are told apart in step 5.
+   With a moving subject the same is done in the subject's carried frame.
+4. **Segments.** Change points of those (Gaussian-smoothed) velocities: still stretches of
+   at least ``MIN_HOLD_S`` are holds; moving stretches split where the direction of motion
+   turns by more than ``SPLIT_COS`` between the windows either side, or where the speed
+   dips between two moves. Pieces shorter than ``MIN_SEGMENT_S`` join a neighbour, and
+   neighbours that read the same (without a cut between) are merged.
+5. **Movement set.** A segment's mean normalized velocity is explained by the fewest of the
+   nine axes (the seven of the basis, plus azimuth and elevation about the pivot) that fit
+   it within tolerance (at most three): a truck is one axis, an arc is one axis (not a
+   truck plus a pan), and a truck with a pan the other way reads as the arc it is. With a
+   moving subject a set of turns only is read in the world, a set that is nothing in the
+   subject's frame is a ride (follow behind it, else track), anything else in its frame.
+6. **Pace** = the largest mean speed over the set's axes / the normal pace, split at the
+   geometric midpoints of ``meaning.PACE_FACTOR``. **Amount**: the measured turn (deg),
+   travel (m and fraction of the pivot distance at the segment's start), focal ratio.
+   **Speed profile**: the ``meaning.SPEED_EASING`` curve whose derivative best fits the
+   segment's velocities. **Style**: the RMS of the rotation velocity left after that fit,
+   over the vertical field of view, classified against the levels ``meaning.STYLE``'s
+   bands give.
+"""
+
+from __future__ import annotations
+
+from itertools import combinations
+
+import numpy as np
+from scipy.ndimage import gaussian_filter1d
+
+from lenscraft.geometry.rotations import quat_to_matrix
+from lenscraft.language import meaning as M
+from lenscraft.language import vocabulary as V
+
+#: the seven single-axis moves the per-pair motion is written in
+BASIS = ("forward", "lateral", "vertical", "yaw", "pitch", "roll", "focal")
+#: the nine axes a movement set is read over: the basis plus the two turns about the pivot
+AXES = BASIS + ("azimuth", "elevation")
+_AX = {a: i for i, a in enumerate(AXES)}
+#: (axis, sign) -> the one-axis movement name
+AXIS_NAME = {spec[0]: name for name, spec in V.MOVEMENT_AXIS.items() if len(spec) == 1}
+#: the names that drive two axes at once (the dolly-zooms): frozenset -> name
+PAIR_NAME = {frozenset(spec): name for name, spec in V.MOVEMENT_AXIS.items() if len(spec) == 2}
+TURNS = {"yaw", "pitch", "roll", "focal"}
+
+FALLBACK_DISTANCE_M = 3.0
+CUT_RATIO = 8.0
+CUT_MIN = 0.05
+SMOOTH_S = 0.15
+STILL = 0.12
+MIN_HOLD_S = 0.6
+MIN_SEGMENT_S = 0.4
+SPLIT_COS = 0.85
+WINDOW_S = 0.2
+DIP = 0.35
+#: a set explains a segment when its residual is below FIT_ABS + FIT_REL x the motion
+FIT_ABS = 0.06
+FIT_REL = 0.12
+#: an axis of a set carries at least this many normal paces
+AXIS_MIN = 0.08
+PACE_EDGES = np.sqrt(np.array([M.PACE_FACTOR[p] for p in V.PACES])[:-1]
+                     * np.array([M.PACE_FACTOR[p] for p in V.PACES])[1:])
+#: easing derivatives (progress rates over normalized time) in MOVEMENT_SPEEDS order
+_RATE = {
+    "linear": lambda t: np.ones_like(t),
+    "easeInQuad": lambda t: 2 * t,
+    "easeOutQuad": lambda t: 2 * (1 - t),
+    "easeInOutSine": lambda t: 0.5 * np.pi * np.sin(np.pi * t),
+}
+PROFILE_RATE = tuple(_RATE[M.SPEED_EASING[s]] for s in V.MOVEMENT_SPEEDS)
+
+
+def _style_levels() -> np.ndarray:
+    """Expected RMS rotation velocity (vertical FOVs per second) of each style's noise,
+    its power spread evenly over its band: rot x 2 pi x sqrt((f0^2 + f0 f1 + f1^2) / 3)."""
+    out = []
+    for s in V.STYLES:
+        f0, f1 = M.STYLE[s]["band_hz"]
+        out.append(M.STYLE[s]["rot"] * 2 * np.pi * np.sqrt((f0 * f0 + f0 * f1 + f1 * f1) / 3))
+    return np.array(out)
+
+
+STYLE_LEVEL = _style_levels()
+#: style boundaries: geometric midpoints of the levels; locked below a third of steadicam's
+STYLE_EDGES = np.concatenate([[STYLE_LEVEL[1] / 3],
+                              np.sqrt(STYLE_LEVEL[1:-1] * STYLE_LEVEL[2:])])
+
+
+# --- geometry ---------------------------------------------------------------------------
+
+def _unit(v, eps=1e-12):
+    return v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), eps)
+
+
+def rotation_steps(world_from_cam) -> np.ndarray:
+    """World-frame rotation vectors (B, N, 3) of R_{i+1} R_i^T."""
+    m = np.einsum("btij,btkj->btik", world_from_cam[:, 1:], world_from_cam[:, :-1])
+    skew = 0.5 * np.stack([m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0],
+                           m[..., 1, 0] - m[..., 0, 1]], -1)
+    s = np.linalg.norm(skew, axis=-1, keepdims=True)
+    c = 0.5 * (np.trace(m, axis1=-2, axis2=-1)[..., None] - 1.0)
+    angle = np.arctan2(s, c)
+    return skew * np.where(s > 1e-12, angle / np.maximum(s, 1e-300), 1.0)
+
+
+def convergence_point(position, forward):
+    """Least-squares closest point (B, 3) to the optical axes (B, T, 3 origins and unit
+    directions) and whether it is usable: the axes spread (smallest / largest eigenvalue of
+    the normal matrix above 0.01) and the point lies ahead of every frame, further than the
+    camera travels."""
+    proj = np.eye(3) - forward[..., :, None] * forward[..., None, :]  # (B, T, 3, 3)
+    a = proj.sum(1)
+    b = np.einsum("btij,btj->bi", proj, position)
+    w = np.linalg.eigvalsh(a)
+    ok = w[:, 0] > 0.01 * w[:, -1]
+    point = np.linalg.solve(a + 1e-9 * np.eye(3), b[..., None])[..., 0]
+    depth = np.einsum("btj,btj->bt", point[:, None] - position, forward)
+    travel = np.linalg.norm(position - position[:, :1], axis=-1).max(-1)
+    ok &= (depth.min(-1) > np.maximum(0.5 * travel, 1e-6))
+    return point, ok
+
+
+def _solve3(cols, v, eps=1e-9):
+    """Coefficients (..., 3) of v (..., 3) in the basis whose columns are ``cols`` (..., 3, 3)."""
+    g = np.swapaxes(cols, -1, -2) @ cols + eps * np.eye(3)
+    rhs = np.einsum("...ji,...j->...i", cols, v)
+    return np.linalg.solve(g, rhs[..., None])[..., 0]
+
+
+def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
+    """Per-pair coefficients in ``BASIS`` (B, N, 7) (fraction of the pivot distance per
+    second, rad/s, log ratio/s), the arc and crane directions in the same basis
+    (B, N, 7, each per rad/s), and the pivot distance (B, N)."""
+    p0, r0 = position[:, :-1], world_from_cam[:, :-1]
+    rel = p0 - pivot[:, :-1]
+    d = np.maximum(np.linalg.norm(rel, axis=-1), 1e-9)
+    up = np.broadcast_to(np.array([0.0, 1.0, 0.0]), rel.shape)
+    x_cam, z_cam = r0[..., :, 0], r0[..., :, 2]
+    x_h = x_cam * np.array([1.0, 0.0, 1.0])
+    # looking straight up or down the horizontal right is the one the camera's up points from
+    flat = np.linalg.norm(x_h, axis=-1, keepdims=True) < 1e-3
+    x_h = _unit(np.where(flat, np.cross(r0[..., :, 1], up) * -1.0, x_h))
+    towards = -rel / d[..., None]
+    trans = np.stack([towards, x_h, up], -1)  # (B, N, 3, 3) columns
+    turns = np.stack([up, x_cam, z_cam], -1)
+    step = np.diff(position, axis=1) * fps
+    omega = rotation_steps(world_from_cam) * fps
+    zoom = np.diff(logf, axis=1) * fps
+    keep = ~cut[..., None]
+    step, omega, zoom = step * keep, omega * keep, zoom * keep[..., 0]
+    coef = np.concatenate([_solve3(trans, step / d[..., None]), _solve3(turns, omega),
+                           zoom[..., None]], -1)
+    arc_t = _solve3(trans, np.cross(up, rel) / d[..., None])
+    crane_t = _solve3(trans, -np.cross(x_h, rel) / d[..., None])
+    arc = np.concatenate([arc_t, _solve3(turns, up), np.zeros(rel.shape[:2] + (1,))], -1)
+    crane = np.concatenate([crane_t, _solve3(turns, -x_h), np.zeros(rel.shape[:2] + (1,))], -1)
+    return coef, arc, crane, d
+
+
+def pace_scale(size_len, d) -> np.ndarray:
+    """Per-axis divisor (B, N, 9) turning basis coefficients (and the two pivot turns, rad/s)
+    into multiples of the normal pace."""
+    b, n = d.shape
+    out = np.empty((b, n, len(AXES)))
+    for i, a in enumerate(AXES):
+        v = M.NORMAL_PACE[a]
+        if V.AXIS_UNIT[a] == "distance":  # coefficient x d = m/s; pace = v x length
+            out[..., i] = v * size_len[:, None] / d
+        elif V.AXIS_UNIT[a] == "angle":
+            out[..., i] = np.radians(v)
+        else:
+            out[..., i] = v
+    return out
+
+
+# --- segmentation -------------------------------------------------------------------------
+
+def _local_min(x, w):
+    """(B, N) True where x is the minimum of its +-w window."""
+    pad = np.pad(x, ((0, 0), (w, w)), mode="edge")
+    win = np.lib.stride_tricks.sliding_window_view(pad, 2 * w + 1, axis=1)
+    return x <= win.min(-1)
+
+
+def _window_means(x, w):
+    """Means (B, N, C) of x over the w pairs before and the w pairs from each pair."""
+    b, n, c = x.shape
+    cum = np.concatenate([np.zeros((b, 1, c)), np.cumsum(x, 1)], 1)
+    i = np.arange(n)
+    lo, hi = np.maximum(i - w, 0), np.minimum(i + w, n)
+    left = (cum[:, i] - cum[:, lo]) / np.maximum(i - lo, 1)[:, None]
+    right = (cum[:, hi] - cum[:, i]) / np.maximum(hi - i, 1)[:, None]
+    return left, right
+
+
+def change_points(feat, cut, fps) -> list[list[int]]:
+    """Segment starts (pair indices, first 0) of B paths from normalized velocities
+    ``feat`` (B, N, C) and cut pairs ``cut`` (B, N) (a cut at pair i starts a segment at
+    frame i + 1)."""
+    b, n, _ = feat.shape
+    speed = np.linalg.norm(feat, axis=-1)
+    still = speed < STILL
+    w = max(2, int(round(WINDOW_S * fps)))
+    left, right = _window_means(feat, w)
+    cos = np.sum(left * right, -1) / np.maximum(
+        np.linalg.norm(left, axis=-1) * np.linalg.norm(right, axis=-1), 1e-12)
+    strong = (np.linalg.norm(left, axis=-1) > STILL) & (np.linalg.norm(right, axis=-1) > STILL)
+    turn = strong & (cos < SPLIT_COS) & _local_min(np.where(strong, cos, 1.0), w)
+    span = max(2, int(round(0.5 * fps)))
+    pad = np.pad(speed, ((0, 0), (span, span)), mode="edge")
+    win = np.lib.stride_tricks.sliding_window_view(pad, span + 1, axis=1)
+    before, after = win[:, :n].max(-1), win[:, span:span + n].max(-1)
+    dip = _local_min(speed, w) & (speed < DIP * np.minimum(before, after)) & (
+        np.minimum(before, after) > STILL)
+    min_hold = max(2, int(round(MIN_HOLD_S * fps)))
+    min_seg = max(3, int(round(MIN_SEGMENT_S * fps)))
+    starts_all = []
+    for k in range(b):
+        starts = {0}
+        cuts = set((np.flatnonzero(cut[k]) + 1).tolist())
+        starts |= {c for c in cuts if c < n}
+        # holds: still runs long enough
+        s = still[k].astype(np.int8)
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], s, [0]])))
+        for a, e in zip(edges[::2], edges[1::2]):
+            if e - a >= min_hold:
+                starts.add(int(a))
+                if e < n:
+                    starts.add(int(e))
+        for i in np.flatnonzero(turn[k] | dip[k]):
+            starts.add(int(i))
+        starts = sorted(starts)
+        # pieces too short join a neighbour (a cut always stays)
+        changed = True
+        while changed and len(starts) > 1:
+            changed = False
+            bounds = starts + [n]
+            lengths = np.diff(bounds)
+            j = int(np.argmin(lengths))
+            if lengths[j] < min_seg:
+                # drop the start of the short piece, or the next one's
+                drop = j if (j > 0 and starts[j] not in cuts) else j + 1
+                if drop == 0 or drop >= len(starts) or starts[drop] in cuts:
+                    drop = j if j > 0 and starts[j] not in cuts else None
+                if drop is not None and drop > 0:
+                    starts.pop(drop)
+                    changed = True
+        starts_all.append(starts)
+    return starts_all
+
+
+# --- reading one set of segments ------------------------------------------------------------
+
+def _subsets(n_axes: int, most: int = 3):
+    out = [()]
+    for k in range(1, most + 1):
+        out += list(combinations(range(n_axes), k))
+    return out
+
+
+SUBSETS = _subsets(len(AXES))
+
+
+def explain(mean_v, arc, crane, noise=None):
+    """Fewest axes explaining mean normalized velocities ``mean_v`` (S, 7) with the arc and
+    crane directions (S, 7) -> (mask (S, 9) of axes used, coefficients (S, 9), residual (S,)).
+    ``noise`` (S, 7): the shake's expected share of each mean (raises the tolerances)."""
+    s = len(mean_v)
+    noise = np.zeros_like(mean_v) if noise is None else noise
+    cols = np.concatenate([np.broadcast_to(np.eye(7), (s, 7, 7)), arc[..., None], crane[..., None]], -1)
+    norm = np.linalg.norm(mean_v, axis=-1)
+    tol = FIT_ABS + FIT_REL * norm + 2.0 * np.linalg.norm(noise, axis=-1)
+    # an axis must carry more than the shake could: per axis of the basis; the pivot turns
+    # take the noise of the turn they include
+    floor = AXIS_MIN + 2.0 * np.concatenate([noise, noise[:, 3:4], noise[:, 4:5]], -1)  # (S, 9)
+    best_mask = np.zeros((s, len(AXES)), bool)
+    best_coef = np.zeros((s, len(AXES)))
+    best_res = norm.copy()
+    done = norm < STILL
+    by_size: dict[int, list] = {}
+    for sub in SUBSETS[1:]:
+        by_size.setdefault(len(sub), []).append(sub)
+    for k in sorted(by_size):
+        subs = np.array(by_size[k])  # (Q, k)
+        g = cols[:, :, subs]  # (S, 7, Q, k)
+        g = np.moveaxis(g, 2, 1)  # (S, Q, 7, k)
+        gtg = np.swapaxes(g, -1, -2) @ g + 1e-9 * np.eye(k)
+        rhs = np.einsum("sqji,sj->sqi", g, mean_v)
+        coef = np.linalg.solve(gtg, rhs[..., None])[..., 0]  # (S, Q, k)
+        res = np.linalg.norm(mean_v[:, None] - np.einsum("sqjk,sqk->sqj", g, coef), axis=-1)
+        weak = (np.abs(coef) < floor[:, subs]).any(-1)
+        # sets whose axes can cancel one another (a truck, a pan and the arc they make)
+        # explain noise with large opposite amounts: not a reading
+        if k > 1:
+            ev = np.linalg.eigvalsh(gtg)
+            weak |= ev[..., 0] < 0.02 * ev[..., -1]
+        res = np.where(weak, np.inf, res)
+        # between sets of one size that both fit, the one without turns about the pivot:
+        # a truck with a pan is that, unless an arc alone explains it (a smaller set)
+        pivot_turns = np.isin(subs, [_AX["azimuth"], _AX["elevation"]]).sum(-1)
+        q = np.argmin(res + 0.5 * tol[:, None] * pivot_turns[None], -1)
+        r = res[np.arange(s), q]
+        take = (~done) & (r <= tol)
+        idx = np.flatnonzero(take)
+        for j in range(k):
+            best_mask[idx, subs[q[idx], j]] = True
+            best_coef[idx, subs[q[idx], j]] = coef[idx, q[idx], j]
+        best_res[idx] = r[idx]
+        done |= take
+    # nothing fits within tolerance: the best three
+    rest = np.flatnonzero(~done)
+    if len(rest):
+        subs = np.array(by_size[3])
+        g = np.moveaxis(cols[rest][:, :, subs], 2, 1)
+        gtg = np.swapaxes(g, -1, -2) @ g + 1e-9 * np.eye(3)
+        coef = np.linalg.solve(gtg, np.einsum("sqji,sj->sqi", g, mean_v[rest])[..., None])[..., 0]
+        res = np.linalg.norm(mean_v[rest][:, None] - np.einsum("sqjk,sqk->sqj", g, coef), axis=-1)
+        q = np.argmin(res, -1)
+        for j in range(3):
+            best_mask[rest, subs[q, j]] = True
+            best_coef[rest, subs[q, j]] = coef[np.arange(len(rest)), q, j]
+        best_res[rest] = res[np.arange(len(rest)), q]
+    return best_mask, best_coef, best_res
+
+
+# --- the driver ----------------------------------------------------------------------------
+
+def _carried(position, world_from_cam, subject):
+    """Camera poses in the subject's carried frame, mapped back with its first-frame pose
+    (a camera riding rigidly with the subject stands still there)."""
+    rs = subject.world_from_subject()  # (B, T, 3, 3)
+    c = subject.center
+    to0 = np.einsum("bij,btkj->btik", rs[:, 0], rs)  # Rs0 Rs_t^T
+    pos = c[:, :1] + np.einsum("btij,btj->bti", to0, position - c)
+    return pos, to0 @ world_from_cam
+
+
+def detect_cuts(position, world_from_cam, logf, d) -> np.ndarray:
+    """Cut pairs (B, N): a jump far above the path's own motion in the pairs around it."""
+    jump = np.maximum.reduce([
+        np.linalg.norm(np.diff(position, axis=1), axis=-1) / d,
+        np.linalg.norm(rotation_steps(world_from_cam), axis=-1),
+        np.abs(np.diff(logf, axis=1))])
+    n = jump.shape[1]
+    w = 5
+    pad = np.pad(jump, ((0, 0), (w, w)), mode="edge")
+    win = np.lib.stride_tricks.sliding_window_view(pad, 2 * w + 1, axis=1).copy()
+    win[..., w] = np.nan  # the pair itself does not count
+    around = np.nanmedian(win, -1)
+    return (jump > CUT_MIN) & (jump > CUT_RATIO * np.maximum(around, 1e-6)) & (n > 2)
+
+
+def _segment_table(starts, n_pairs):
+    """Flatten per-shot starts -> shot index (S,), first pair (S,), end pair (S,), k (S,)."""
+    shot, first, end, k = [], [], [], []
+    for b, st in enumerate(starts):
+        bounds = list(st) + [n_pairs]
+        for j in range(len(st)):
+            shot.append(b); first.append(bounds[j]); end.append(bounds[j + 1]); k.append(j)
+    return (np.array(shot, int), np.array(first, int), np.array(end, int), np.array(k, int))
+
+
+def _seg_mean(x, seg_id, weight, s):
+    """Per-segment weighted means of x (P, C) with segment ids (P,)."""
+    w = np.bincount(seg_id, weight, minlength=s)
+    out = np.stack([np.bincount(seg_id, weight * x[:, c], minlength=s) for c in range(x.shape[1])], -1)
+    return out / np.maximum(w, 1e-12)[:, None], w
+
+
+class _Frame:
+    """Normalized axis velocities of one frame of reference (world, or the subject's)."""
+
+    def __init__(self, position, world_from_cam, logf, pivot, fps, cut, size_len):
+        self.coef, arc, crane, self.d = axis_velocities(position, world_from_cam, logf, pivot, fps, cut)
+        self.scale = pace_scale(size_len, self.d)
+        self.norm = self.coef / self.scale[..., :7]
+        self.arc = arc * np.radians(M.NORMAL_PACE["azimuth"]) / self.scale[..., :7]
+        self.crane = crane * np.radians(M.NORMAL_PACE["elevation"]) / self.scale[..., :7]
+        self.fps = fps
+        sigma = SMOOTH_S * fps
+        self.smooth = gaussian_filter1d(self.norm, sigma, axis=1, mode="nearest") if sigma > 0.3 else self.norm
+        # what smoothing leaves of shake, per shot and axis (the high-passed part's RMS,
+        # halved: the smoothed noise is about that): axes below it carry no change point
+        fine = gaussian_filter1d(self.norm, 1.0, axis=1, mode="nearest")
+        self.noise = 0.5 * np.sqrt(np.mean((self.norm - fine) ** 2 + (fine - self.smooth) ** 2, 1))
+        mag = np.maximum(np.abs(self.smooth) - 2.0 * self.noise[:, None], 0.0)
+        # the shake's amplitude (normal paces x s): the integrated path less its smoothing
+        drift = np.cumsum(self.norm - self.smooth, 1) / fps
+        self.amp = np.sqrt(np.mean((drift - drift.mean(1, keepdims=True)) ** 2, 1))
+        self.features = np.sign(self.smooth) * mag
+
+    def read(self, table, keep):
+        """Per segment: mean normalized velocity, the set that explains it."""
+        shot, first, end, _ = table
+        s = len(shot)
+        b, n, _ = self.norm.shape
+        pair_seg = _pair_segments(table, b, n)
+        flat = pair_seg.ravel()
+        w = keep.ravel().astype(float)
+        mean_v, _ = _seg_mean(self.norm.reshape(-1, 7), flat, w, s)
+        arc, _ = _seg_mean(self.arc.reshape(-1, 7), flat, w, s)
+        crane, _ = _seg_mean(self.crane.reshape(-1, 7), flat, w, s)
+        # shake left in a segment's mean velocity: the difference of two shake offsets
+        # (start and end) over its duration
+        seconds = np.maximum(end - first, 1) / self.fps
+        noise = np.sqrt(2.0) * self.amp[shot] / seconds[:, None]
+        mask, coef, res = explain(mean_v, arc, crane, noise)
+        return dict(mean_v=mean_v, arc=arc, crane=crane, mask=mask, coef=coef, res=res)
+
+
+def _pair_segments(table, b, n):
+    """Segment id (B, N) of every pair."""
+    shot, first, end, _ = table
+    out = np.zeros((b, n), int)
+    for j in range(len(shot)):
+        out[shot[j], first[j]:end[j]] = j
+    return out
+
+
+def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
+                  roi_offset=None) -> list[dict]:
+    """Read B paths as v2 shots -> one dict a shot: ``segments`` (each ``first``, ``last``
+    (frames), ``cut``, ``names`` (movement names), ``pace``, ``speed``, ``amount`` (dict),
+    ``duration_s``, ``rates`` (axis -> normal paces)), ``style``, ``jitter`` and ``pivot``
+    ("subject", "convergence" or "ahead")."""
+    position = np.asarray(position, float)
+    world_from_cam = quat_to_matrix(np.asarray(rotation, float))
+    b, t = position.shape[:2]
+    n = t - 1
+    focal = np.broadcast_to(np.asarray(focal_mm, float), (b, t))
+    logf = np.log(focal)
+    forward = -world_from_cam[..., :, 2]
+    sensor = np.asarray(sensor_mm, float)
+    if subject is not None:
+        offset = np.zeros((b, t, 3)) if roi_offset is None else np.asarray(roi_offset, float)
+        if offset.ndim == 2:
+            offset = np.broadcast_to(offset[:, None], (b, t, 3))
+        pivot = subject.to_world(np.broadcast_to(offset[:, :1], (b, t, 3)))
+        size_len = M.subject_length(subject.size[:, 0])
+        pivot_kind = np.full(b, "subject", object)
+    else:
+        point, ok = convergence_point(position, forward)
+        ahead = position + FALLBACK_DISTANCE_M * forward
+        pivot = np.where(ok[:, None, None], np.broadcast_to(point[:, None], (b, t, 3)), ahead)
+        size_len = np.full(b, M.REFERENCE_LENGTH_M)
+        pivot_kind = np.where(ok, "convergence", "ahead")
+    d0 = np.maximum(np.linalg.norm(position - pivot, axis=-1), 1e-9)
+    cut = detect_cuts(position, world_from_cam, logf, d0[:, :-1])
+    if subject is not None and cut.any():
+        # each setup is read about its own ROI centre (that of its first frame)
+        setup = np.concatenate([np.zeros((b, 1), int), np.cumsum(cut, 1)], 1)
+        first_of = np.zeros((b, t), int)
+        for k in range(b):
+            starts = np.concatenate([[0], np.flatnonzero(cut[k]) + 1])
+            first_of[k] = starts[setup[k]]
+        off = np.take_along_axis(offset, first_of[..., None], 1)
+        pivot = subject.to_world(off)
+    keep = ~cut
+
+    world = _Frame(position, world_from_cam, logf, pivot, fps, cut, size_len)
+    frames = [world]
+    moving_subject = np.zeros(b, bool)
+    carried = None
+    if subject is not None:
+        moving_subject = (np.linalg.norm(subject.center - subject.center[:, :1], axis=-1).max(-1)
+                          / np.maximum(d0[:, 0], 1e-9)) > 0.05
+        if moving_subject.any():
+            cpos, crot = _carried(position, world_from_cam, subject)
+            rs = subject.world_from_subject()
+            to0 = np.einsum("bij,btkj->btik", rs[:, 0], rs)
+            cpivot = subject.center[:, :1] + np.einsum("btij,btj->bti", to0, pivot - subject.center)
+            carried = _Frame(cpos, crot, logf, cpivot, fps, cut, size_len)
+            frames.append(carried)
+    feat = world.features
+    if carried is not None:
+        feat = np.concatenate([feat, np.where(moving_subject[:, None, None], carried.features, 0.0)], -1)
+    starts = change_points(feat, cut, fps)
+
+    result = None
+    for _ in range(3):
+        table = _segment_table(starts, n)
+        result = _read_table(table, starts, world, carried, moving_subject, subject, position,
+                             pivot, keep, fps, n)
+        merged = _merge_same(starts, table, result["names"], cut)
+        if merged == starts:
+            break
+        starts = merged
+    return _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind)
+
+
+def _read_table(table, starts, world, carried, moving_subject, subject, position, pivot, keep,
+                fps, n):
+    shot, first, end, _ = table
+    s = len(shot)
+    rw = world.read(table, keep)
+    frame_of = np.zeros(s, int)  # 0 world, 1 subject frame, 2 ride
+    mask, coef, mean_v = rw["mask"].copy(), rw["coef"].copy(), rw["mean_v"].copy()
+    if carried is not None:
+        rc = carried.read(table, keep)
+        turns_only = ~rw["mask"][:, [_AX[a] for a in AXES if a not in TURNS]].any(-1)
+        world_ok = turns_only & (rw["res"] <= FIT_ABS + FIT_REL * np.linalg.norm(rw["mean_v"], axis=-1))
+        use_c = moving_subject[shot] & ~world_ok
+        ride = use_c & ~rc["mask"].any(-1)
+        frame_of = np.where(ride, 2, np.where(use_c, 1, 0))
+        for key, arr in (("mask", mask), ("coef", coef), ("mean_v", mean_v)):
+            arr[use_c] = rc[key][use_c]
+    # follow (behind the subject's travel) or track
+    behind = np.zeros(s, bool)
+    if subject is not None:
+        vel = np.gradient(subject.center, axis=1)[..., [0, 2]]
+        off = (position - subject.center)[..., [0, 2]]
+        cosb = np.sum(vel * off, -1) / np.maximum(np.linalg.norm(vel, axis=-1) * np.linalg.norm(off, axis=-1), 1e-12)
+        pair_seg = _pair_segments(table, *keep.shape)
+        mean_cos, _ = _seg_mean(cosb[:, :-1].reshape(-1, 1), pair_seg.ravel(), np.ones(pair_seg.size), s)
+        behind = mean_cos[:, 0] < np.cos(np.radians(M.BEHIND_MIN_DEG))
+    names = []
+    for j in range(s):
+        if frame_of[j] == 2:
+            names.append(("follow",) if behind[j] else ("track",))
+            continue
+        names.append(set_names(mask[j], coef[j]))
+    return dict(names=names, mask=mask, coef=coef, mean_v=mean_v, frame_of=frame_of)
+
+
+def set_names(mask, coef) -> tuple[str, ...]:
+    """Movement names of a set of axes (mask (9,), signed normal paces (9,)), in the order of
+    ``vocabulary.MOVEMENT_AXES``; the forward + focal pair of a dolly-zoom is its one name."""
+    used = {(AXES[i], int(np.sign(coef[i]))) for i in np.flatnonzero(mask)}
+    if not used:
+        return ("static",)
+    out = []
+    for pair, name in PAIR_NAME.items():
+        if pair <= used:
+            out.append(name)
+            used -= pair
+    order = {a: i for i, a in enumerate(V.MOVEMENT_AXES)}
+    out += [AXIS_NAME[u] for u in sorted(used, key=lambda u: order[u[0]])]
+    return tuple(out)
+
+
+def _merge_same(starts, table, names, cut):
+    shot = table[0]
+    out = []
+    j = 0
+    for b, st in enumerate(starts):
+        keep = [st[0]]
+        prev = names[j]
+        j += 1
+        for x in st[1:]:
+            cur = names[j]
+            j += 1
+            is_cut = x > 0 and cut[b, x - 1]
+            if cur == prev and not is_cut:
+                continue
+            keep.append(x)
+            prev = cur
+        out.append(keep)
+    return out
+
+
+def _fit_profiles(values, tau, seg_id, w, s):
+    """Best easing (S,) of per-pair speeds ``values`` (P,) along each segment's direction,
+    and the fitted rate of every pair under it (P,)."""
+    res, fits = [], []
+    for rate_fn in PROFILE_RATE:
+        g = rate_fn(tau)
+        a = np.bincount(seg_id, w * g * values, minlength=s) / np.maximum(
+            np.bincount(seg_id, w * g * g, minlength=s), 1e-12)
+        fit = a[seg_id] * g
+        res.append(np.bincount(seg_id, w * (values - fit) ** 2, minlength=s))
+        fits.append(g)
+    best = np.argmin(np.stack(res, -1), -1)
+    return best, np.stack(fits, -1)[np.arange(len(tau)), best[seg_id]]
+
+
+def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind):
+    shot, first, end, k = table
+    s = len(shot)
+    b, n = keep.shape
+    pair_seg = _pair_segments(table, b, n).ravel()
+    w = keep.ravel().astype(float)
+    idx = np.arange(n)[None].repeat(b, 0).ravel()
+    length = (end - first)[pair_seg]
+    tau = (idx - first[pair_seg] + 0.5) / np.maximum(length, 1)
+    # speed profile along each segment's mean direction
+    direction = _unit(result["mean_v"])
+    along = np.einsum("pc,pc->p", world.norm.reshape(-1, 7), direction[pair_seg])
+    profile, rate = _fit_profiles(along, tau, pair_seg, w, s)
+    # style: the rotation velocity the planned motion does not explain, over the vertical FOV
+    mean_raw, _ = _seg_mean(world.coef.reshape(-1, 7), pair_seg, w, s)
+    resid = world.coef.reshape(-1, 7)[:, 3:6] - mean_raw[pair_seg, 3:6] * rate[:, None]
+    edge = np.minimum(idx - first[pair_seg], end[pair_seg] - 1 - idx) >= 2
+    vfov = 2 * np.arctan(sensor[1] / (2 * focal[:, :-1].ravel()))
+    r2 = (np.linalg.norm(resid, axis=-1) / vfov) ** 2
+    use = (w > 0) & edge
+    shot_of = np.repeat(np.arange(b), n)
+    # robust: the median of the squared residual (0.789 of its mean for 3-D Gaussian shake), so a
+    # few frames of misfit at a boundary do not count as shake
+    jitter = np.zeros(b)
+    r2s = np.where(use, r2, np.nan).reshape(b, n)
+    have = use.reshape(b, n).any(-1)
+    if have.any():
+        jitter[have] = np.sqrt(np.nanmedian(r2s[have], -1) / 0.789)
+    style = np.searchsorted(STYLE_EDGES, jitter)
+
+    # amounts: turns in degrees, travel in metres and over the start distance, focal ratio
+    d_pair = world.d.ravel()
+    metres = np.stack([np.bincount(pair_seg, w * world.coef.reshape(-1, 7)[:, c] * d_pair, minlength=s)
+                       for c in range(3)], -1) / fps
+    d_start = world.d[shot, first]
+    turns = np.stack([np.bincount(pair_seg, w * world.coef.reshape(-1, 7)[:, c], minlength=s)
+                      for c in range(3, 7)], -1) / fps
+    n_used = np.bincount(pair_seg, w, minlength=s) / fps
+    coef = result["coef"]
+    out = [dict(segments=[], style=V.STYLES[int(style[i])], jitter=float(jitter[i]),
+                pivot=str(pivot_kind[i])) for i in range(b)]
+    for j in range(s):
+        names = result["names"][j]
+        mask = result["mask"][j]
+        frame0 = int(first[j])
+        seg = {"first": frame0, "last": (int(end[j]) - 1) if end[j] < n else t - 1,
+               "cut": bool(frame0 > 0 and cut[shot[j], frame0 - 1]), "names": names}
+        dur_end = end[j] if end[j] < n else n
+        seg["duration_s"] = float((dur_end - frame0) / fps)
+        moving = names != ("static",) and names[0] not in ("follow", "track")
+        rates = {AXES[i]: float(coef[j, i]) for i in np.flatnonzero(mask)}
+        seg["rates"] = rates
+        if moving and rates:
+            pace_axes = [a for a in rates if not ("focal" in rates and "forward" in rates and a == "focal"
+                                                  and any(nm in PAIR_NAME.values() for nm in names))]
+            ratio = max(abs(rates[a]) for a in pace_axes)
+            seg["pace"] = V.PACES[int(np.searchsorted(PACE_EDGES, ratio))]
+            seg["pace_ratio"] = float(ratio)
+            seg["speed"] = V.MOVEMENT_SPEEDS[int(profile[j])]
+            amount = {}
+            angles = {"yaw": turns[j, 0], "pitch": turns[j, 1], "roll": turns[j, 2]}
+            for a in ("azimuth", "elevation"):
+                if a in rates:
+                    angles[a] = rates[a] * np.radians(M.NORMAL_PACE[a]) * n_used[j]
+            ang = [abs(np.degrees(angles[a])) for a in angles if a in rates]
+            if ang and max(ang) > 1e-3:
+                amount["angle_deg"] = round(float(min(max(ang), M.MAX_ANGLE_DEG)), 2)
+            dist = [abs(metres[j, i]) for i, a in enumerate(("forward", "lateral", "vertical")) if a in rates]
+            if dist and max(dist) > 1e-9:
+                amount["distance_m"] = round(float(max(dist)), 4)
+                amount["distance_ratio"] = round(float(max(dist) / max(d_start[j], 1e-9)), 4)
+            if "focal" in rates and abs(turns[j, 3]) > 1e-6:
+                amount["zoom_ratio"] = round(float(np.exp(turns[j, 3])), 4)
+            if amount:
+                seg["amount"] = amount
+        out[shot[j]]["segments"].append(seg)
+    return out
