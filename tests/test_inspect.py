@@ -400,7 +400,11 @@ def test_reading_json_shape_with_subject():
     data = json.loads(reading.to_json())
     assert set(data) >= {"shot", "frames"}
     shot = data["shot"]
-    assert shot["movement"] == {"type": "dollyIn", "speed": "smoothStartStop"}
+    # v1's reading, plus v2's pace and measured amount (DESIGN.md §6)
+    assert {k: shot["movement"][k] for k in ("type", "speed")} == {"type": "dollyIn", "speed": "smoothStartStop"}
+    assert shot["movement"]["pace"] in ("slow", "normal", "fast")
+    assert shot["movement"]["amount"]["distance_m"] > 0
+    assert shot["style"] == "locked" and shot["duration_s"] == pytest.approx((T - 1) / 30.0, abs=1e-4)
     assert shot["initial"] == {"camera_angle": "eye", "shot_size": "closeUp",
                                "subject_view": "threeQuarterFrontLeft", "subject_framing": "center"}
     assert shot["final"]["shot_size"] in ("extremeCloseUp", "closeUp")
@@ -413,7 +417,8 @@ def test_reading_json_shape_with_subject():
 def test_reading_without_subject_has_only_movement():
     reading = inspect_trajectory(_trajectory(False))
     data = json.loads(reading.to_json())
-    assert set(data["shot"]) == {"movement"}
+    # without a subject: the camera's own movement, its length and steadiness
+    assert set(data["shot"]) == {"movement", "duration_s", "style"}
     assert data["shot"]["movement"]["type"] == "dollyIn"
     parse_shot(data["shot"])
     assert "shot_size" not in data["frames"] and len(data["frames"]["pitch_deg"]) == T

@@ -25,7 +25,7 @@ def test_inspect_without_subject_fills_only_movement(tmp_path, capsys):
     path = _trajectory(False).save(tmp_path / "camera.json")
     assert main(["inspect", str(path), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert list(data["shot"]) == ["movement"]
+    assert list(data["shot"]) == ["movement", "duration_s", "style"]  # what the camera alone shows
 
 
 def test_inspect_table(tmp_path, capsys):

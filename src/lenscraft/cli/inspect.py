@@ -14,19 +14,28 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print {\"shot\": ..., \"frames\": ...} as JSON."),
         every: int = typer.Option(0, "--every", min=0,
                                   help="Table: show every N-th frame (0 = about 10 rows)."),
+        tags: str = typer.Option(None, "--tags",
+                                 help="Also tag every frame pair: 'et' = E.T.'s 27 camera "
+                                      "translation tags (REFERENCE.md §4)."),
     ) -> None:
         """Measure a trajectory: shot size, angle, view, framing and visibility per frame;
         movement type and speed for the shot (DESIGN.md §1). Without a subject in the file
         only the camera's own movement is read."""
+        from lenscraft.errors import InputError
         from lenscraft.inspect import inspect_trajectory
         from lenscraft.trajectory import Trajectory
 
+        if tags is not None and tags.strip().lower() != "et":
+            raise InputError(f"--tags: unknown tagger {tags!r}; the one there is: et")
         traj = Trajectory.load(file)
-        reading = inspect_trajectory(traj)
+        reading = inspect_trajectory(traj, tags=None if tags is None else "et")
         if as_json:
             typer.echo(reading.to_json())
             return
         _render(file, traj, reading, every)
+        _render_v2(reading)
+        if reading.et_tags is not None:
+            _render_tags(reading.et_tags, traj.fps)
 
 
 def _render(file, traj, reading, every: int) -> None:
@@ -72,3 +81,31 @@ def _render(file, traj, reading, every: int) -> None:
             cells.append("-" if v is None else (f"{v + 0.0:.3g}" if isinstance(v, float) else str(v)))
         table.add_row(*cells)
     console.print(table)
+
+
+def _render_v2(reading) -> None:
+    """One line a segment: frames, movement, pace, profile, amount; then the style."""
+    v2 = reading.v2
+    lines = []
+    for k, seg in enumerate(v2["segments"]):
+        amount = ", ".join(f"{key} {val:g}" for key, val in seg.get("amount", {}).items())
+        words = [f"segment {k}: frames {seg['first']}-{seg['last']}", f"{seg['duration_s']:.2f} s",
+                 "+".join(seg["names"])]
+        words += [seg[key] for key in ("pace", "speed") if key in seg]
+        if amount:
+            words.append(amount)
+        if seg["cut"]:
+            words.insert(1, "cut")
+        lines.append(", ".join(words))
+    lines.append(f"style: {v2['style']} (jitter {v2['jitter']:.3g} vertical FOVs/s; "
+                 f"pivot: {v2['pivot']})")
+    typer.echo("\n".join(lines))
+
+
+def _render_tags(names, fps) -> None:
+    """E.T. tags as runs: one line each."""
+    start = 0
+    for i in range(1, len(names) + 1):
+        if i == len(names) or names[i] != names[start]:
+            typer.echo(f"et: pairs {start}-{i - 1} ({(i - start) / fps:.2f} s): {names[start]}")
+            start = i

@@ -25,12 +25,13 @@ from lenscraft.errors import InputError
 from lenscraft.geometry.rotations import yaw_pitch_roll
 from lenscraft.inspect.frames import SHOT_SCALE, SubjectArrays, measure_frames
 from lenscraft.inspect.movement import CHANNELS, Thresholds, read_movement
+from lenscraft.inspect.segments import read_segments
 from lenscraft.language.vocabulary import (
     CAMERA_ANGLES, MOVEMENT_SPEEDS, MOVEMENT_TYPES, SHOT_SIZES, SUBJECT_FRAMINGS, SUBJECT_VIEWS,
 )
 
-__all__ = ["inspect_batch", "inspect_trajectory", "Reading", "Thresholds", "SubjectArrays",
-           "SETUP_CODES"]
+__all__ = ["inspect_batch", "inspect_trajectory", "read_segments", "shot_v2", "Reading",
+           "Thresholds", "SubjectArrays", "SETUP_CODES"]
 
 #: per-frame setup readings -> the vocabulary their codes index
 SETUP_CODES: dict[str, tuple[str, ...]] = {
@@ -157,8 +158,19 @@ class Reading:
     channels: dict[str, float] = field(default_factory=dict)
     arrays: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
 
+    #: v2 details (``segments.read_segments``): the segment table with frames, rates
+    #: (multiples of the normal pace per axis), pace ratio, jitter and pivot
+    v2: dict[str, Any] = field(default_factory=dict)
+    #: E.T.'s per-pair translation tags (``--tags et``), names
+    et_tags: list[str] | None = None
+
     def to_dict(self) -> dict[str, Any]:
-        return {"shot": self.shot, "frames": self.frames, "channels": self.channels}
+        out = {"shot": self.shot, "frames": self.frames, "channels": self.channels}
+        if self.v2:
+            out["v2"] = self.v2
+        if self.et_tags is not None:
+            out["et_tags"] = self.et_tags
+        return out
 
     def to_json(self, indent: int | None = 1) -> str:
         """JSON text; with ``indent``, one line per field and per per-frame list."""
@@ -173,6 +185,10 @@ class Reading:
         parts = [f'{pad}"shot": {json.dumps(self.shot)}',
                  f'{pad}"frames": {block(self.frames, True)}',
                  f'{pad}"channels": {block(self.channels, True)}']
+        if self.v2:
+            parts.append(f'{pad}"v2": {json.dumps(self.v2)}')
+        if self.et_tags is not None:
+            parts.append(f'{pad}"et_tags": {json.dumps(self.et_tags)}')
         return "{\n" + ",\n".join(parts) + "\n}"
 
 
@@ -227,8 +243,10 @@ def reading_from_arrays(arrays: dict[str, np.ndarray], focal_mm, has_subject: bo
     return Reading(shot=shot, frames=frames, channels=channels, arrays=arrays)
 
 
-def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds()) -> Reading:
-    """Read one ``Trajectory`` (with or without a subject) -> ``Reading``."""
+def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds(), tags: str | None = None) -> Reading:
+    """Read one ``Trajectory`` (with or without a subject) -> ``Reading``: the v1 readings
+    and, over them, the v2 shot of DESIGN.md §6 (``shot_v2``). ``tags="et"`` adds E.T.'s
+    per-pair translation tags (``et_tags``)."""
     subject = None
     if traj.subject is not None:
         s = traj.subject
@@ -238,4 +256,67 @@ def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds()) -> Readin
         }
     arrays = inspect_batch(traj.position[None], traj.rotation[None], traj.focal_length_mm[None],
                            traj.sensor_mm, traj.fps, subject, thresholds=thresholds)
-    return reading_from_arrays(arrays, traj.focal_length_mm, traj.subject is not None)
+    reading = reading_from_arrays(arrays, traj.focal_length_mm, traj.subject is not None)
+    subj = None if subject is None else SubjectArrays.from_any(subject, 1, traj.n_frames)
+    v2 = read_segments(traj.position[None], traj.rotation[None], traj.focal_length_mm[None],
+                       traj.sensor_mm, traj.fps, subj, arrays.get("roi_offset"))[0]
+    reading.shot = shot_v2(reading.shot, v2, arrays, traj.fps, traj.n_frames)
+    reading.v2 = v2
+    if tags is not None:
+        if tags != "et":
+            raise InputError(f"tags: unknown tagger {tags!r}; the one there is: et")
+        from lenscraft.inspect.et_tags import et_tags, names
+
+        reading.et_tags = names(et_tags(traj.position[None], traj.rotation[None], traj.fps))[0]
+    return reading
+
+
+def _movement_v2(seg: dict) -> dict[str, Any]:
+    names = seg["names"]
+    movement: dict[str, Any] = {"type": names[0] if len(names) == 1 else list(names)}
+    for key in ("speed", "pace", "amount"):
+        if key in seg:
+            movement[key] = seg[key]
+    return movement
+
+
+def shot_v2(shot_v1: dict, v2: dict, arrays: dict, fps: float, n_frames: int) -> dict:
+    """The measured SCD (DESIGN.md §6) from the v1 reading ``shot_v1`` and the v2 segments.
+
+    One segment keeps the v1 shape (``initial``/``movement``/``final``); its movement is the
+    v1 reading where the v2 one is a single name too (a one-move shot reads as it always
+    did), else the v2 set; pace and amount come from v2, with ``duration_s`` and ``style``.
+    Several segments: ``segments`` (movement, duration_s, cut, initial after a cut, final)
+    and ``style``."""
+    segs = v2["segments"]
+    has_subject = "initial" in shot_v1
+    out: dict[str, Any] = {}
+    if len(segs) == 1:
+        seg = segs[0]
+        out.update({k: v for k, v in shot_v1.items() if k != "movement"})
+        movement = dict(shot_v1["movement"])
+        if len(seg["names"]) > 1 or not has_subject:
+            movement = _movement_v2(seg)
+        elif movement["type"] != "static":
+            for key in ("pace", "amount"):
+                if key in seg:
+                    movement[key] = seg[key]
+        out["movement"] = movement
+        out["duration_s"] = round((n_frames - 1) / fps, 4)
+        out["style"] = v2["style"]
+        return {k: out[k] for k in ("initial", "movement", "final", "duration_s", "style") if k in out}
+    if has_subject:
+        out["initial"] = shot_v1["initial"]
+    rows = []
+    for seg in segs:
+        row: dict[str, Any] = {"movement": _movement_v2(seg), "duration_s": round(seg["duration_s"], 4)}
+        if seg["cut"]:
+            row["cut"] = True
+            if has_subject:
+                row["initial"] = _setup(arrays, seg["first"])
+        if has_subject:
+            row["final"] = _setup(arrays, seg["last"])
+        rows.append(row)
+    out["segments"] = rows
+    out["style"] = v2["style"]
+    return out
