@@ -5,6 +5,9 @@ so no axis change is needed. The camera node's translation and rotation are anim
 times in seconds); its ``yfov`` through ``KHR_animation_pointer`` (``/cameras/0/perspective/yfov``);
 ``aspectRatio`` from the sensor. The subject's box is a unit cube mesh node whose translation,
 rotation (its heading) and scale (its size) are animated. Floats are 32-bit, as glTF requires.
+A shot of several segments (DESIGN.md §6) lists them in the camera node's ``extras`` as
+``lenscraft_segments``: ``[{"number", "first", "last", "cut", "start_s", "end_s", "label"}]``,
+frames from 0 and times in seconds on the animation's clock; a one-segment shot has none.
 """
 
 from __future__ import annotations
@@ -17,9 +20,11 @@ from lenscraft.errors import InputError
 from lenscraft.formats import conventions as cv
 from lenscraft.formats._common import Scene, build_trajectory, check_fps, check_options, snap_fps
 from lenscraft.geometry.lens import DEFAULT_SENSOR_MM, focal_from_vertical_fov
-from lenscraft.trajectory import SubjectTrack, write_text_atomic
+from lenscraft.preview.segments import export_rows
+from lenscraft.trajectory import SubjectTrack, check_segments, write_text_atomic
 
 YFOV_POINTER = "/cameras/0/perspective/yfov"
+SEGMENTS_KEY = "lenscraft_segments"
 _FLOAT, _USHORT = 5126, 5123
 _TYPES = {1: "SCALAR", 3: "VEC3", 4: "VEC4"}
 
@@ -66,10 +71,14 @@ def write_gltf(scene: Scene, path: Path) -> list[Path]:
     q = cv.continuous_quats(cv.quats_from_rotations(scene.world_from_camera))
     g.cameras.append(gl.Camera(type="perspective", name="lens", perspective=gl.Perspective(
         yfov=float(yfov[0]), aspectRatio=scene.aspect, znear=0.01 * scene.unit_scale)))
+    extras = {"lenscraft": {"fps": scene.fps, "sensor_mm": scene.sensor_mm.tolist(),
+                            "unit_scale": scene.unit_scale, "relative": scene.relative}}
+    rows = export_rows(scene)
+    if rows:
+        extras[SEGMENTS_KEY] = [{k: r[k] for k in ("number", "first", "last", "cut", "start_s", "end_s", "label")}
+                                for r in rows]
     g.nodes.append(gl.Node(name="camera", camera=0, translation=[float(v) for v in scene.position[0]],
-                           rotation=[float(v) for v in q[0]],
-                           extras={"lenscraft": {"fps": scene.fps, "sensor_mm": scene.sensor_mm.tolist(),
-                                                 "unit_scale": scene.unit_scale, "relative": scene.relative}}))
+                           rotation=[float(v) for v in q[0]], extras=extras))
     anim = gl.Animation(name="shot")
     times = b.add(scene.times.astype(np.float32), minmax=True)
 
@@ -186,8 +195,16 @@ def read_gltf(path: Path, **opts):
         cls = (sn.extras or {}).get("lenscraft", {}).get("class", "object") if isinstance(sn.extras, dict) else "object"
         subject = SubjectTrack(center=center, size=size, yaw=yaw, class_name=cls)
     quat = quat / np.linalg.norm(quat, axis=1, keepdims=True)
-    return build_trajectory("gltf", path, position, cv.rotations_from_quats(quat), focal, fps=fps, sensor_mm=sensor,
+    traj = build_trajectory("gltf", path, position, cv.rotations_from_quats(quat), focal, fps=fps, sensor_mm=sensor,
                             unit_scale=scale, subject=subject)
+    segs = node.extras.get(SEGMENTS_KEY) if isinstance(node.extras, dict) else None
+    if segs is not None:
+        try:
+            table = [{"first": s["first"], "last": s["last"], "cut": s.get("cut", False)} for s in segs]
+            traj.extra["segments"] = check_segments(table, traj.n_frames)
+        except (KeyError, TypeError, InputError) as err:
+            raise InputError(f"{path}: camera node extras.{SEGMENTS_KEY}: {err}") from None
+    return traj
 
 
 def _tracks(g, blob) -> dict:

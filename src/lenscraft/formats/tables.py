@@ -2,7 +2,9 @@
 
 Nuke's world and camera match ours (+Y up, camera looks -Z), so a .chan needs no axis change,
 only the rotation order: Nuke's default ZXY (``conventions.NUKE_ROTATION_ORDER``).
-The CSV is LensCraft's own axes, one row a frame, for spreadsheets and game engines' importers.
+The CSV is LensCraft's own axes, one row a frame, for spreadsheets and game engines' importers;
+its ``segment`` column numbers each frame's segment from 1 (DESIGN.md §6) and ``cut`` is 1 on
+the first frame of a segment that starts with a cut (a .chan has no place for either).
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ from lenscraft.trajectory import write_text_atomic
 
 #: Nuke numbers frames from 1.
 CHAN_FIRST_FRAME = 1
-CSV_COLUMNS = ("frame", "time", "x", "y", "z", "qx", "qy", "qz", "qw", "focal_mm")
+CSV_COLUMNS = ("frame", "time", "x", "y", "z", "qx", "qy", "qz", "qw", "focal_mm", "segment", "cut")
 
 
 def write_chan(scene: Scene, path: Path) -> list[Path]:
@@ -70,20 +72,28 @@ def read_chan(path: Path, **opts):
 
 
 def write_csv(scene: Scene, path: Path) -> list[Path]:
-    """Header ``frame,time,x,y,z,qx,qy,qz,qw,focal_mm``, then a row a frame in LensCraft's axes
-    (world +Y up; quaternion world_from_camera, camera looks -Z)."""
+    """Header ``frame,time,x,y,z,qx,qy,qz,qw,focal_mm,segment,cut``, then a row a frame in
+    LensCraft's axes (world +Y up; quaternion world_from_camera, camera looks -Z); ``segment``
+    from 1 (1 throughout for a one-segment shot), ``cut`` 1 where a cut starts a segment."""
+    from lenscraft.preview.segments import segment_of_frame, segment_rows
+
     q = cv.quats_from_rotations(scene.world_from_camera)
+    rows = segment_rows(scene.trajectory)
+    seg = segment_of_frame(rows, np.arange(scene.n_frames))
+    cut = np.zeros(scene.n_frames, int)
+    cut[[r["first"] for r in rows if r["cut"]]] = 1
     buf = io.StringIO()
     buf.write(",".join(CSV_COLUMNS) + "\n")
     for i in range(scene.n_frames):
         vals = [num(scene.times[i]), *(num(v) for v in scene.position[i]), *(num(v) for v in q[i]), num(scene.focal_mm[i])]
-        buf.write(f"{i}," + ",".join(vals) + "\n")
+        buf.write(f"{i}," + ",".join(vals) + f",{seg[i] + 1},{cut[i]}\n")
     return [write_text_atomic(path, buf.getvalue())]
 
 
 def read_csv(path: Path, **opts):
     """A CSV with a header naming at least x,y,z,qx,qy,qz,qw (any order; ``time`` gives the
-    frame rate, ``focal_mm`` the lens). Options: fps, sensor_mm, focal_mm, unit_scale."""
+    frame rate, ``focal_mm`` the lens, ``segment`` and ``cut`` the segment table, kept when
+    it has more than one segment). Options: fps, sensor_mm, focal_mm, unit_scale."""
     check_options("csv", opts, ("fps", "unit_scale", "sensor_mm", "focal_mm"))
     text = read_text(path)
     reader = csv.reader(io.StringIO(text))
@@ -128,5 +138,32 @@ def read_csv(path: Path, **opts):
         focal = default_focal("this CSV", path, "no focal_mm column")
     sensor = np.asarray(opts.get("sensor_mm", DEFAULT_SENSOR_MM), float).reshape(2)
     pos = np.stack([col["x"], col["y"], col["z"]], -1)
-    return build_trajectory("csv", path, pos, rot, focal, fps=fps, sensor_mm=sensor,
+    traj = build_trajectory("csv", path, pos, rot, focal, fps=fps, sensor_mm=sensor,
                             unit_scale=float(opts.get("unit_scale", 1.0)))
+    if "segment" in col:
+        table = _csv_segments(path, col["segment"], col.get("cut"))
+        if len(table) > 1:
+            traj.extra["segments"] = table
+    return traj
+
+
+def _csv_segments(path: Path, seg: np.ndarray, cut) -> list[dict]:
+    """The segment table of the ``segment`` (from 1, each row the same or one more) and
+    ``cut`` (0 or 1, 1 only where a segment starts) columns; line numbers count the header."""
+    cut = np.zeros(len(seg)) if cut is None else cut
+    step = np.diff(seg, prepend=seg[0] - 1)
+    bad = (seg != np.round(seg)) | ~np.isin(step, (0, 1))
+    bad[0] = seg[0] != 1
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise InputError(f"{path} line {k + 2}: segment {seg[k]:g} after "
+                         f"{'nothing' if k == 0 else f'{seg[k - 1]:g}'}; segments number the frames "
+                         "1, 1, ..., 2, 2, ... (each row the same as the one before or one more, from 1)")
+    wrong = ~np.isin(cut, (0, 1)) | ((cut == 1) & (step == 0)) | ((cut == 1) & (np.arange(len(seg)) == 0))
+    if wrong.any():
+        k = int(np.argmax(wrong))
+        raise InputError(f"{path} line {k + 2}: cut {cut[k]:g}; cut is 1 only on the first row of a "
+                         "segment after the first (where the camera jumps), else 0")
+    first = np.flatnonzero(step == 1)
+    last = np.r_[first[1:] - 1, len(seg) - 1]
+    return [{"first": int(a), "last": int(b), "cut": bool(cut[a])} for a, b in zip(first, last)]

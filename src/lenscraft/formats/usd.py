@@ -8,7 +8,11 @@ samples, ``focalLength`` time samples and fixed ``horizontalAperture`` / ``verti
 from the sensor. USD measures lens and filmback in **tenths of a scene unit** (mm on a
 centimetre stage): on a metre stage 50 mm is written 0.5, i.e. value = mm / (100 x metersPerUnit).
 The subject box is ``/World/Subject``, a ``Cube`` of size 1 with translate / orient / scale
-time samples.
+time samples. A shot of several segments (DESIGN.md §6) carries them in the camera's
+``customData`` as ``lenscraft:segments``, a dictionary of parallel arrays, one entry a
+segment: ``first`` / ``last`` (int[], frames = time codes), ``startTimeCode`` /
+``endTimeCode`` (double[]; a segment ends where the next starts), ``cut`` (bool[]) and
+``label`` (string[], its movement); a one-segment shot has none.
 """
 
 from __future__ import annotations
@@ -20,10 +24,12 @@ import numpy as np
 from lenscraft.errors import InputError, MissingDependencyError
 from lenscraft.formats import conventions as cv
 from lenscraft.formats._common import Scene, build_trajectory, check_fps, check_options, warn_notes
+from lenscraft.preview.segments import export_rows
 from lenscraft.trajectory import SubjectTrack, write_text_atomic
 
 CAMERA_PATH = "/World/Camera"
 SUBJECT_PATH = "/World/Subject"
+SEGMENTS_KEY = "lenscraft:segments"
 
 
 def _pxr():
@@ -65,6 +71,17 @@ def write_usd(scene: Scene, path: Path) -> list[Path]:
         orient.Set(Gf.Quatd(float(q[i, 3]), Gf.Vec3d(*map(float, q[i, :3]))), float(i))
         focal.Set(float(scene.focal_mm[i] * k), float(i))
     cam.GetPrim().SetCustomDataByKey("lenscraft:sensor_mm", Gf.Vec2d(*map(float, scene.sensor_mm)))
+    rows = export_rows(scene)
+    if rows:
+        from pxr import Vt
+
+        fps = scene.fps
+        cam.GetPrim().SetCustomDataByKey(SEGMENTS_KEY, {
+            "first": Vt.IntArray([r["first"] for r in rows]), "last": Vt.IntArray([r["last"] for r in rows]),
+            "startTimeCode": Vt.DoubleArray([r["start_s"] * fps for r in rows]),
+            "endTimeCode": Vt.DoubleArray([r["end_s"] * fps for r in rows]),
+            "cut": Vt.BoolArray([r["cut"] for r in rows]), "label": Vt.StringArray([r["label"] for r in rows]),
+        })
     if scene.subject_center is not None:
         cube = UsdGeom.Cube.Define(stage, SUBJECT_PATH)
         cube.CreateSizeAttr(1.0)
@@ -135,5 +152,16 @@ def read_usd(path: Path, **opts):
         yaw = np.unwrap(np.arctan2(srot[:, 0, 2], srot[:, 2, 2]))
         cls = sprim.GetCustomDataByKey("lenscraft:class") or "object"
         subject = SubjectTrack(center=center / unit_scale, size=size / unit_scale, yaw=yaw, class_name=str(cls))
-    return build_trajectory("usd", path, position, world_from_camera, focal, fps=fps, sensor_mm=sensor,
+    traj = build_trajectory("usd", path, position, world_from_camera, focal, fps=fps, sensor_mm=sensor,
                             unit_scale=unit_scale, subject=subject)
+    segs = cams[0].GetCustomDataByKey(SEGMENTS_KEY)
+    if segs:  # frames counted from the start time code (0 as LensCraft writes them)
+        from lenscraft.trajectory import check_segments
+
+        try:
+            table = [{"first": int(round(a - start)), "last": int(round(b - start)), "cut": bool(c)}
+                     for a, b, c in zip(segs["first"], segs["last"], segs["cut"], strict=True)]
+            traj.extra["segments"] = check_segments(table, traj.n_frames)
+        except (KeyError, TypeError, ValueError, InputError) as err:
+            raise InputError(f"{path} {cams[0].GetPath()} customData {SEGMENTS_KEY}: {err}") from None
+    return traj
