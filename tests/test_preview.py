@@ -169,3 +169,86 @@ def _n_colors(px):
     """Number of distinct RGB colours of an image (H, W, 3)."""
     rgb = px.astype(np.int64).reshape(-1, 3)
     return len(np.unique(rgb[:, 0] << 16 | rgb[:, 1] << 8 | rgb[:, 2]))
+
+
+# --- segments (DESIGN.md §6) ----------------------------------------------------------------
+
+
+def _table(rng, n_frames, n_segments):
+    firsts = np.r_[0, np.sort(rng.choice(np.arange(1, n_frames), n_segments - 1, replace=False))]
+    return [{"first": int(a), "last": int(b), "cut": bool(k and rng.random() < 0.4)}
+            for k, (a, b) in enumerate(zip(firsts, np.r_[firsts[1:] - 1, n_frames - 1]))]
+
+
+def test_storyboard_frames_show_every_segment(rng):
+    """Over many tables: every segment shows at least one view (its first frame) up to 8
+    segments; more show 8, the first and last among them; n_views is the count asked for
+    when it is larger; frames distinct, sorted, in range; one segment = evenly spaced."""
+    from lenscraft.preview.segments import MAX_VIEWS, segment_of_frame, storyboard_frames
+
+    for _ in range(600):
+        n = int(rng.integers(2, 400))
+        s = int(rng.integers(1, min(14, n) + 1))
+        v = int(rng.integers(1, 9))
+        rows = _table(rng, n, s)
+        f = storyboard_frames(rows, n, v)
+        assert np.all(np.diff(f) > 0) and f[0] >= 0 and f[-1] < n and len(f) <= MAX_VIEWS
+        if s == 1:
+            np.testing.assert_array_equal(f, sample_frames(n, v))
+            continue
+        shown = set(segment_of_frame(rows, f).tolist())
+        if s <= MAX_VIEWS:
+            assert shown == set(range(s)) and {r["first"] for r in rows} <= set(f.tolist())
+            assert len(f) >= min(v, n) or len(f) == s
+        else:
+            assert len(shown) == MAX_VIEWS and {0, s - 1} <= shown
+
+
+def _texts(traj):
+    from matplotlib.text import Text
+
+    from lenscraft.preview.segments import segment_rows, storyboard_frames
+    from lenscraft.preview.storyboard import _figure
+
+    rows = segment_rows(traj)
+    fig = _figure(traj, storyboard_frames(rows, traj.n_frames, 5), 50, rows)
+    return [t.get_text() for t in fig.findobj(Text)]
+
+
+def test_views_are_labelled_with_their_segment():
+    from lenscraft.preview.demo import demo_sequence
+
+    texts = _texts(demo_sequence())
+    assert "1/3  truckRight + dollyIn (slow, small)" in texts
+    assert "2/3  static" in texts
+    assert "cut → 3/3  craneUp (30°)" in texts and "3/3  craneUp (30°)" in texts
+    assert "→ 2" in texts and "cut → 3" in texts  # the boundaries on the plan
+    assert not [t for t in _texts(demo_trajectory(12)) if "/1 " in t or "→" in t]
+
+
+def test_cuts_are_drawn_in_their_colour(tmp_path):
+    """The cut's red is on the plan, the time scale and the view label when the sequence
+    cuts, and (nearly) absent when the same path is continuous."""
+    from lenscraft.preview.demo import demo_sequence
+    from lenscraft.preview.storyboard import COLORS
+
+    red = np.array([int(COLORS["cut"][k:k + 2], 16) for k in (1, 3, 5)], float)
+    cut = demo_sequence()
+    smooth = demo_sequence()
+    smooth.extra["segments"] = [dict(s, cut=False) for s in smooth.extra["segments"]]
+
+    def reds(traj, name):
+        px = _pixels(render_storyboard(traj, tmp_path / name))[1]
+        return int((np.abs(px - red).sum(-1) < 24).sum())
+
+    assert reds(cut, "cut.png") > 300
+    assert reds(smooth, "smooth.png") < reds(cut, "cut.png") / 10
+
+
+def test_v2_shot_line():
+    from lenscraft.preview.demo import demo_sequence
+    from lenscraft.preview.describe import shot_line
+
+    assert shot_line(demo_sequence().shot) == (
+        "initial: longShot | truckRight + dollyIn (slow, small) ; static, 1 s ; "
+        "cut → craneUp (30°), initial: closeUp, back")

@@ -146,3 +146,20 @@ def test_bundled_three_matches_its_manifest_and_npm(tmp_path):
     assert fresh == manifest
     for name in manifest["files"]:
         assert (tmp_path / name).read_text() == asset(name)
+
+
+def test_segments_reach_the_page():
+    """The timeline's data: one entry a segment with its frames, times, cut flag, movement
+    label and colour; a one-segment shot carries its single segment (drawn as no band)."""
+    from lenscraft.preview.demo import demo_sequence
+
+    traj = demo_sequence(25.0)
+    d = _data(build_page(traj))
+    segs = d["segments"]
+    assert [(s["first"], s["last"], s["cut"]) for s in segs] == [
+        (t["first"], t["last"], t["cut"]) for t in traj.segments]
+    assert [s["label"] for s in segs] == ["truckRight + dollyIn (slow, small)", "static", "craneUp (30°)"]
+    assert segs[1]["start_s"] == pytest.approx(segs[1]["first"] / 25.0)
+    assert len({s["color"] for s in segs}) == 3
+    one = _data(build_page(demo_trajectory(8)))["segments"]
+    assert len(one) == 1 and one[0]["label"] == "arcRight" and not one[0]["cut"]
