@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from lenscraft.language import vocabulary as V
-from lenscraft.simulate.framing import _axis_angle, rot_x, rot_z
+from lenscraft.simulate.framing import _axis_angle
 
 AXES = V.MOVEMENT_AXES
 AX = {a: i for i, a in enumerate(AXES)}
@@ -53,6 +53,35 @@ def horizontal_right(rotation):
     return np.where(n > 1e-9, x / np.maximum(n, 1e-12), np.array([1.0, 0.0, 0.0]))
 
 
+def turn_world_y(rot, angle):
+    """Ry(angle) @ rot for rotations (..., 3, 3) and angles (...,): a turn about world +Y
+    (+ = to the left seen from above), written out row by row (the hot path)."""
+    c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
+    out = rot.copy()
+    out[..., 0, :] = c * rot[..., 0, :] + s * rot[..., 2, :]
+    out[..., 2, :] = -s * rot[..., 0, :] + c * rot[..., 2, :]
+    return out
+
+
+def turn_world_y_vec(v, angle):
+    """Ry(angle) v for vectors (..., 3)."""
+    c, s = np.cos(angle), np.sin(angle)
+    out = v.copy()
+    out[..., 0] = c * v[..., 0] + s * v[..., 2]
+    out[..., 2] = -s * v[..., 0] + c * v[..., 2]
+    return out
+
+
+def turn_local(rot, angle, axis: int):
+    """rot @ R_axis(angle): a turn about the camera's own X (0), Y (1) or Z (2) axis."""
+    i, j = {0: (1, 2), 1: (2, 0), 2: (0, 1)}[axis]
+    c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
+    out = rot.copy()
+    out[..., :, i] = c * rot[..., :, i] + s * rot[..., :, j]
+    out[..., :, j] = -s * rot[..., :, i] + c * rot[..., :, j]
+    return out
+
+
 def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
     """Camera poses of n segments planned against a subject frozen at its start pose.
 
@@ -61,7 +90,10 @@ def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
     progress (n, T) in [0, 1] (already eased); dolly_zoom (n,) rows whose focal length
     keeps the pivot's size instead of following ``amount[:, focal]``.
 
+    R(t) = Ry(yaw + azimuth) . Rh(-elevation) . R0 . Rx(pitch) . Rz(roll): the pan and the
+    arc both turn about world Y; the crane turns about the start's horizontal right h.
     Returns position (n, T, 3), rotation (n, T, 3, 3), focal (n, T)."""
+    n, t_n = progress.shape
     q = progress[..., None]  # (n, T, 1)
     to_pivot = c0 - p0
     dist0 = np.linalg.norm(to_pivot, axis=-1)
@@ -70,19 +102,25 @@ def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
     shift = (amount[:, AX["forward"], None] * forward + amount[:, AX["lateral"], None] * right
              + amount[:, AX["vertical"], None] * _Y)  # (n, 3)
     pos = p0[:, None] + q * shift[:, None]
-    # the orbit about the pivot: elevation about the start's right vector, then azimuth
-    # about the vertical; orientation turns with it so the pivot keeps its place in frame
-    el = -amount[:, AX["elevation"], None] * progress  # + elevation = up = -angle about right
+    rot = np.broadcast_to(r0[:, None], (n, t_n, 3, 3)).copy()
+    # the crane: position and orientation about the horizontal right through the pivot
+    cr = np.flatnonzero(amount[:, AX["elevation"]] != 0)
+    if len(cr):
+        el = -amount[cr, AX["elevation"], None] * progress[cr]  # + elevation = up = -angle
+        rh = _axis_angle(np.broadcast_to(right[cr, None], el.shape + (3,)), el)
+        pos[cr] = c0[cr, None] + np.einsum("ntij,ntj->nti", rh, pos[cr] - c0[cr, None])
+        rot[cr] = rh @ rot[cr]
+    # the arc: position about the vertical through the pivot; the view turns with it, and
+    # the pan adds its own turn about the same axis
     az = amount[:, AX["azimuth"], None] * progress
-    orbit = _axis_angle(np.broadcast_to(_Y, el.shape + (3,)), az) @ _axis_angle(
-        np.broadcast_to(right[:, None], el.shape + (3,)), el)  # (n, T, 3, 3)
-    pos = c0[:, None] + np.einsum("ntij,ntj->nti", orbit, pos - c0[:, None])
-    # the camera's own turns: pan about world Y (before), tilt and roll in its own frame
-    yaw = amount[:, AX["yaw"], None] * progress
-    pitch = amount[:, AX["pitch"], None] * progress
-    roll = amount[:, AX["roll"], None] * progress
-    pan = _axis_angle(np.broadcast_to(_Y, yaw.shape + (3,)), yaw)
-    rot = pan @ orbit @ r0[:, None] @ rot_x(pitch) @ rot_z(roll)
+    pos = c0[:, None] + turn_world_y_vec(pos - c0[:, None], az)
+    turn_y = az + amount[:, AX["yaw"], None] * progress
+    if np.any(turn_y):
+        rot = turn_world_y(rot, turn_y)
+    if np.any(amount[:, AX["pitch"]]):
+        rot = turn_local(rot, amount[:, AX["pitch"], None] * progress, 0)
+    if np.any(amount[:, AX["roll"]]):
+        rot = turn_local(rot, amount[:, AX["roll"], None] * progress, 2)
     focal = f0[:, None] * np.exp(amount[:, AX["focal"], None] * progress)
     dz = np.flatnonzero(dolly_zoom)
     if len(dz):

@@ -130,9 +130,16 @@ def _pose_at(subjects: SubjectBatch, shot, t, fps):
     i0 = np.minimum(np.floor(x).astype(int), subjects.n_frames - 2) if subjects.n_frames > 1 else np.zeros_like(x, int)
     w = (x - i0)[:, None]
     c = subjects.center[shot, i0] * (1 - w) + subjects.center[shot, np.minimum(i0 + 1, subjects.n_frames - 1)] * w
-    yu = np.unwrap(subjects.yaw, axis=1)
+    yu = subjects.yaw  # unwrapped by ``_unwrapped``
     yaw = yu[shot, i0] * (1 - w[:, 0]) + yu[shot, np.minimum(i0 + 1, subjects.n_frames - 1)] * w[:, 0]
     return c, yaw
+
+
+def _unwrapped(subjects: SubjectBatch) -> SubjectBatch:
+    """The same subjects with headings unwrapped over time (so they interpolate)."""
+    return SubjectBatch(subjects.center, subjects.size, np.unwrap(subjects.yaw, axis=1),
+                        subjects.abox_offset, subjects.abox_size, subjects.class_index,
+                        subjects.motion_index, subjects.class_names)
 
 
 def _solve(codes, subjects: SubjectBatch, shot, c, yaw):
@@ -290,30 +297,35 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps):
     if np.any(ride):  # follow / track ride with a smoothed heading
         w = max(1, int(round(RIDE_SMOOTH_S * fps)))
         yaw_t = np.where(ride[:, None], _box_smooth(yaw_t, w), yaw_t)
-    moving = np.any(seq.sign[rows][:, [AX[a] for a in moves.TRANSLATION_AXES + moves.ORBIT_AXES]] != 0, -1) | ride
+    sign = seq.sign[rows]
+    travels = np.any(sign[:, _TRAVEL] != 0, -1) | ride
     # carried: the plan rides rigidly with the subject (translation and heading)
-    d = yaw_matrix(yaw_t - yaw0[:, None])  # (m, T', 3, 3)
-    carried_p = c_t + np.einsum("ntij,ntj->nti", d, pos - c0[:, None])
-    carried_r = d @ rot
-    # fixed point: keep the position, turn so the moving pivot stays where the plan had it
-    pivot_t = c_t + np.einsum("ntij,nj->nti", yaw_matrix(yaw_t), st.off[shot])
-    turn = _follow_turn(pos, pivot0, pivot_t)
-    still = np.all(seq.sign[rows] == 0, -1)
-    fixed_r = np.where(still[:, None, None, None], rot, turn @ rot)
-    pos = np.where(moving[:, None, None], carried_p, pos)
-    rot = np.where(moving[:, None, None, None], carried_r, fixed_r)
+    i = np.flatnonzero(travels)
+    if len(i):
+        d_yaw = yaw_t[i] - yaw0[i, None]
+        pos[i] = c_t[i] + moves.turn_world_y_vec(pos[i] - c0[i, None], d_yaw)
+        rot[i] = moves.turn_world_y(rot[i], d_yaw)
+    # fixed point: keep the position, pan so a moving pivot stays where the plan had it
+    j = np.flatnonzero(~travels & np.any(sign != 0, -1))
+    if len(j):
+        pivot_t = c_t[j] + moves.turn_world_y_vec(
+            np.broadcast_to(st.off[shot[j], None], (len(j), tn, 3)), yaw_t[j])
+        rot[j] = moves.turn_world_y(rot[j], _bearing_change(pos[j], pivot0[j], pivot_t))
     return pos, rot, focal
 
 
-def _follow_turn(pos, pivot0, pivot_t):
-    """Yaw about world Y (m, T, 3, 3) from the direction to ``pivot0`` to that to ``pivot_t``
-    seen from ``pos`` (m, T, 3): a fixed camera's pan that keeps a walking subject in place
-    (its elevation change is left to the plan: a pan does not tilt)."""
+#: axes whose moves travel (and so ride with a moving subject)
+_TRAVEL = [AX[a] for a in moves.TRANSLATION_AXES + moves.ORBIT_AXES]
+
+
+def _bearing_change(pos, pivot0, pivot_t):
+    """Change (m, T) of the bearing about world Y from ``pos`` (m, T, 3) to the pivot, from
+    ``pivot0`` (m, 3) to ``pivot_t`` (m, T, 3): a fixed camera's pan that keeps a walking
+    subject in place (a pan does not tilt: the elevation change is left)."""
     a = pivot0[:, None] - pos
     b = pivot_t - pos
     ang = np.arctan2(b[..., 0], b[..., 2]) - np.arctan2(a[..., 0], a[..., 2])
-    ang = (ang + np.pi) % (2 * np.pi) - np.pi
-    return yaw_matrix(ang)
+    return (ang + np.pi) % (2 * np.pi) - np.pi
 
 
 def _box_smooth(y, w):
@@ -413,6 +425,7 @@ def render(seq: SequenceBatch, subjects: SubjectBatch, fps: float, amount, durat
            rng: np.random.Generator | None = None) -> Filmed:
     """Pass 2: the frames of every shot (padded to the longest, the tail holding the last
     pose), with ``subjects`` covering at least each shot's frames."""
+    subjects = _unwrapped(subjects)
     t0, t1, first, last, n_frames = frame_spans(seq, duration, fps)
     b, t_max = seq.n_shots, int(n_frames.max())
     if subjects.n_frames < t_max:

@@ -16,7 +16,8 @@ import numpy as np
 
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
-from lenscraft.simulate.framing import SENSOR, rot_x, rot_y, rot_z
+from lenscraft.simulate.framing import SENSOR
+from lenscraft.simulate.moves import turn_local
 
 N_WAVES = 6
 #: channels: yaw, pitch, roll (rotation), then x, y, z (position)
@@ -57,7 +58,8 @@ def add_style(position, rotation, focal_mm, styles, pivot, fps: float, rng: np.r
     pos_amp = np.array([M.STYLE[s]["pos"] for s in V.STYLES])[styles]
     vfov = 2.0 * np.arctan(SENSOR[1] / (2.0 * focal_mm))
     ang = (rot_amp * vfov)[..., None] * noise[..., :3]
-    jitter = rot_y(ang[..., 0]) @ rot_x(ang[..., 1]) @ rot_z(0.5 * ang[..., 2])
+    rot = turn_local(turn_local(turn_local(rotation, ang[..., 0], 1), ang[..., 1], 0),
+                     0.5 * ang[..., 2], 2)
     dist = np.linalg.norm(position - pivot, axis=-1)
     pos = position + (pos_amp * dist)[..., None] * noise[..., 3:] / np.sqrt(3.0)
-    return pos, rotation @ jitter
+    return pos, rot
