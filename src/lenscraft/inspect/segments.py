@@ -460,7 +460,7 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         point, ok = convergence_point(position, forward)
         ahead = position + FALLBACK_DISTANCE_M * forward
         pivot = np.where(ok[:, None, None], np.broadcast_to(point[:, None], (b, t, 3)), ahead)
-        size_len = np.full(b, M.REFERENCE_LENGTH_M)
+        size_len = np.full(b, M.REFERENCE_LENGTH_M)  # no subject: the reference person
         pivot_kind = np.where(ok, "convergence", "ahead")
     d0 = np.maximum(np.linalg.norm(position - pivot, axis=-1), 1e-9)
     cut = detect_cuts(position, world_from_cam, logf, d0[:, :-1])

@@ -1,0 +1,241 @@
+"""Inspector v2 (DESIGN.md §6): segments, movement sets, pace, style, cuts, the pivot of a
+camera path without a subject, and E.T.'s own translation tags (REFERENCE.md §4)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from lenscraft.formats import import_file
+from lenscraft.geometry.rotations import look_at_quat, matrix_to_quat, quat_to_matrix
+from lenscraft.inspect import inspect_trajectory, read_segments
+from lenscraft.inspect.et_tags import PATTERN_NAMES, et_tags
+from lenscraft.inspect.frames import SubjectArrays
+from lenscraft.language import meaning as M
+from lenscraft.language import vocabulary as V
+from lenscraft.language.schema import parse_shot
+from lenscraft.trajectory import SubjectTrack, Trajectory
+
+THIRD = Path(__file__).resolve().parents[1] / ".." / "shared" / "thirdparty"
+SIZE = (0.5, 1.75, 0.3)
+PIVOT = np.array([0.0, SIZE[1] / 2, 0.0])
+EASE = {"linear": lambda u: u, "easeInQuad": lambda u: u * u,
+        "easeOutQuad": lambda u: 1 - (1 - u) ** 2,
+        "easeInOutSine": lambda u: 0.5 - 0.5 * np.cos(np.pi * u)}
+
+
+def _film(segments, fps=30.0, style="locked", seed=0):
+    """A camera path made by hand after the simulator's conventions: each segment's axes
+    planned against its start (forward towards the pivot, lateral along the start's
+    horizontal right, arcs about the vertical through the pivot, cranes about the start's
+    right, pan about world +Y, tilt/roll about the camera's X/Z), every axis at the progress
+    of the segment's easing, the slowest-finishing axis at the pace, band-limited rotation
+    noise of the style (RMS STYLE.rot x vertical FOV). segments: [(names, pace, word, speed,
+    cut)]. Returns position, rotation, focal, first frames."""
+    p = np.array([0.0, 1.6, 4.0])
+    r = quat_to_matrix(look_at_quat(p, PIVOT))
+    f = 35.0
+    pos, rot, foc, firsts = [p], [r], [f], []
+    for names, pace, word, speed, cut in segments:
+        if cut:  # a new setup: the camera elsewhere round the subject
+            p = PIVOT + Rotation.from_euler("y", 70, degrees=True).apply(p - PIVOT) * 0.7
+            r = quat_to_matrix(look_at_quat(p, PIVOT))
+        axes = [a for n in names for a in V.MOVEMENT_AXIS[n]]
+        dist = np.linalg.norm(p - PIVOT)
+        amount, secs = {}, []
+        for ax, sign in axes:
+            a = M.AMOUNT[M.AXIS_AMOUNT[ax]][word]
+            amount[ax] = sign * (np.log(a) if ax == "focal" else a)
+            size = a * dist if V.AXIS_UNIT[ax] == "distance" else abs(amount[ax])
+            secs.append(size / float(M.pace_speed(ax, pace, SIZE)))
+        n = int(round((max(secs) if secs else M.HOLD_S) * fps))
+        firsts.append(len(pos) - 1 + (1 if cut else 0) if cut else len(pos) - 1)
+        right = r[:, 0] * [1, 0, 1]
+        right /= np.linalg.norm(right)
+        towards = (PIVOT - p) / dist
+        start = (p, r, f)
+        if cut:
+            pos.append(p); rot.append(r); foc.append(f)
+            firsts[-1] = len(pos) - 1
+        for i in range(1, n + 1):
+            e = EASE[M.SPEED_EASING[speed]](i / n)
+            q, rq, fq = start[0].copy(), start[1].copy(), start[2]
+            for ax, _ in axes:
+                a = amount[ax] * e
+                if ax == "forward":
+                    q = q + towards * a * dist
+                elif ax == "lateral":
+                    q = q + right * a * dist
+                elif ax == "vertical":
+                    q = q + np.array([0, 1, 0]) * a * dist
+                elif ax in ("azimuth", "elevation"):
+                    axis = np.array([0, 1, 0]) if ax == "azimuth" else -right
+                    m = Rotation.from_rotvec(np.radians(a) * axis).as_matrix()
+                    q, rq = PIVOT + m @ (q - PIVOT), m @ rq
+                elif ax == "yaw":
+                    rq = Rotation.from_rotvec(np.radians(a) * np.array([0, 1, 0])).as_matrix() @ rq
+                elif ax in ("pitch", "roll"):
+                    local = [1, 0, 0] if ax == "pitch" else [0, 0, 1]
+                    rq = rq @ Rotation.from_rotvec(np.radians(a) * np.array(local)).as_matrix()
+                elif ax == "focal":
+                    fq = start[2] * np.exp(a)
+            pos.append(q); rot.append(rq); foc.append(fq)
+        p, r, f = pos[-1], rot[-1], foc[-1]
+    pos, rot, foc = np.array(pos), np.array(rot), np.array(foc)
+    if style != "locked":
+        rng = np.random.default_rng(seed)
+        lo, hi = M.STYLE[style]["band_hz"]
+        secs = np.arange(len(pos)) / fps
+        freq = lo * (hi / lo) ** rng.uniform(size=(3, 6))
+        phase = rng.uniform(0, 2 * np.pi, (3, 6))
+        noise = np.sin(2 * np.pi * freq[None] * secs[:, None, None] + phase[None]).sum(-1) * np.sqrt(2 / 6)
+        vfov = 2 * np.arctan(20.25 / (2 * foc))
+        noise = noise * (M.STYLE[style]["rot"] * vfov)[:, None] * [1, 1, 0.5]
+        rot = rot @ Rotation.from_rotvec(noise).as_matrix()
+    return pos, matrix_to_quat(rot), foc, firsts
+
+
+def _read(pos, quat, focal, fps=30.0):
+    t = len(pos)
+    subject = SubjectArrays.from_any(dict(center=np.broadcast_to(PIVOT, (1, t, 3)),
+                                          size=np.array([SIZE]), yaw=np.zeros((1, t))), 1, t)
+    return read_segments(pos[None], quat[None], focal[None], (36.0, 20.25), fps, subject)[0]
+
+
+SINGLE = [n for n, spec in V.MOVEMENT_AXIS.items()
+          if spec and spec[0][0] != "ride"]
+PAIRS = [("truckRight", "dollyIn"), ("dollyOut", "panLeft"), ("pedestalUp", "zoomIn"),
+         ("arcLeft", "tiltUp"), ("craneUp", "dutchLeft"), ("truckLeft", "tiltDown"),
+         ("dollyIn", "panRight", "tiltUp"), ("arcRight", "zoomOut")]
+
+
+def _axes(names):
+    return {a for n in names for a in V.MOVEMENT_AXIS[n]}
+
+
+@pytest.mark.parametrize("style", ["locked", "steadicam", "handheld"])
+def test_single_and_compound_moves_read_back_with_pace(style):
+    rng = np.random.default_rng(len(style))
+    sets = [(n,) for n in SINGLE] + PAIRS
+    hits = paces = 0
+    for k, names in enumerate(sets):
+        pace = V.PACES[k % 3]
+        word = ("small", "medium", "large")[k % 3]
+        pos, quat, focal, _ = _film([(names, pace, word, "smoothStartStop", False)], style=style,
+                                    seed=int(rng.integers(1 << 30)))
+        r = _read(pos, quat, focal)
+        segs = r["segments"]
+        hits += len(segs) == 1 and _axes(segs[0]["names"]) == _axes(names)
+        paces += len(segs) == 1 and segs[0].get("pace") == pace
+    assert hits >= 0.9 * len(sets), (hits, len(sets))
+    assert paces >= 0.85 * len(sets), (paces, len(sets))
+
+
+def test_sequences_split_into_their_segments_and_cuts():
+    rng = np.random.default_rng(7)
+    choices = [(n,) for n in SINGLE] + PAIRS + [("static",)]
+    count = sets = total = 0
+    for trial in range(24):
+        k = int(rng.integers(2, 5))
+        plan, prev = [], None
+        for j in range(k):
+            names = choices[int(rng.integers(len(choices)))]
+            while prev is not None and _axes(names) == _axes(prev):
+                names = choices[int(rng.integers(len(choices)))]
+            plan.append((names, V.PACES[int(rng.integers(3))], "medium",
+                         V.MOVEMENT_SPEEDS[int(rng.integers(4))], bool(j and rng.random() < 0.25)))
+            prev = names
+        pos, quat, focal, firsts = _film(plan)
+        segs = _read(pos, quat, focal)["segments"]
+        count += len(segs) == k
+        if len(segs) == k:
+            for seg, want in zip(segs, plan):
+                sets += _axes(seg["names"]) == _axes(want[0])
+                assert seg["cut"] == want[4]
+            total += k
+    # a regression floor at the measured 16/24: the issue's target (95% of shots) is not
+    # met yet (docs/inspector.md, "Inspector v2")
+    assert count >= 16, count
+    assert sets >= 0.85 * total, (sets, total)
+
+
+def test_style_orders_and_reads_back():
+    jitter = {}
+    for style in V.STYLES:
+        values, right = [], 0
+        for seed in range(6):
+            pos, quat, focal, _ = _film([(("panLeft",), "normal", "medium", "smoothStartStop", False)],
+                                        style=style, seed=seed)
+            r = _read(pos, quat, focal)
+            values.append(r["jitter"])
+            right += r["style"] == style
+        jitter[style] = np.median(values)
+        assert right >= 5, (style, right)
+    levels = [jitter[s] for s in V.STYLES]
+    assert levels == sorted(levels) and len(set(levels)) == 4
+
+
+def test_multi_segment_reading_is_a_valid_scd():
+    plan = [(("dollyIn",), "normal", "medium", "smoothStartStop", False),
+            (("static",), "normal", "medium", "smoothStartStop", False),
+            (("craneUp",), "slow", "small", "constant", True)]
+    pos, quat, focal, _ = _film(plan)
+    t = len(pos)
+    traj = Trajectory(position=pos, rotation=quat, focal_length_mm=focal, fps=30.0,
+                      subject=SubjectTrack(center=np.broadcast_to(PIVOT, (t, 3)).copy(),
+                                           size=np.array(SIZE), yaw=np.zeros(t)))
+    shot = inspect_trajectory(traj).shot
+    parsed = parse_shot(shot)
+    assert [s.movement.type for s in parsed.segments] == ["dollyIn", "static", "craneUp"]
+    assert [s.cut for s in parsed.segments] == [False, False, True]
+    assert shot["segments"][2]["initial"] and shot["style"] == "locked"
+    assert sum(s["duration_s"] for s in shot["segments"]) == pytest.approx((t - 1) / 30.0, abs=1e-3)
+
+
+@pytest.mark.parametrize("name", ["Round-RI", "Round-RI_90", "Round-RI-120"])
+def test_motionctrl_orbits_read_as_arcs(name):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = import_file(THIRD / "motionctrl" / "basic" / f"test_camera_{name}.json")
+    reading = inspect_trajectory(traj)
+    assert reading.v2["pivot"] == "convergence"
+    assert reading.shot["movement"]["type"] in ("arcLeft", "arcRight")
+
+
+ET = sorted((THIRD / "et" / "traj").glob("*.txt"))
+
+
+@pytest.mark.parametrize("path", ET, ids=[p.stem for p in ET])
+def test_et_tags_agree_with_et_own(path):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = import_file(path, "kitti", focal_mm=30.0)
+    ours = et_tags(traj.position[None], traj.rotation[None], traj.fps)[0]
+    theirs = np.load(THIRD / "et" / "cam_segments" / f"{path.stem}.npy")
+    assert ours.shape == theirs.shape
+    assert np.mean(ours == theirs) >= 0.9
+
+
+def test_cli_tags_et_json_and_summary(tmp_path):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        path = import_file(ET[-1], "kitti", focal_mm=30.0).save(tmp_path / "et.json")
+    out = subprocess.run(["lenscraft", "inspect", str(path), "--json", "--tags", "et"],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    theirs = np.load(THIRD / "et" / "cam_segments" / f"{ET[-1].stem}.npy")
+    assert len(data["et_tags"]) == len(theirs)
+    assert np.mean([a == PATTERN_NAMES[b] for a, b in zip(data["et_tags"], theirs)]) >= 0.9
+    parse_shot(data["shot"])
+    text = subprocess.run(["lenscraft", "inspect", str(path), "--tags", "et"],
+                          capture_output=True, text=True)
+    assert text.returncode == 0 and "et: pairs 0-" in text.stdout and "trucking_right" in text.stdout
+    bad = subprocess.run(["lenscraft", "inspect", str(path), "--tags", "cam"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--tags" in bad.stderr
