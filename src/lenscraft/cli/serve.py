@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import signal
+import socket
 
 import typer
 
@@ -30,6 +31,10 @@ def register(app: typer.Typer) -> None:
         if host not in LOOPBACK:
             typer.echo(f"warning: --host {host} serves LensCraft to other machines on the network; "
                        "it has no authentication. Use 127.0.0.1 unless you mean it.", err=True)
+        try:  # a clear message for a taken port or a bad address, before uvicorn starts
+            socket.create_server((host, port), family=socket.AF_INET6 if ":" in host else socket.AF_INET).close()
+        except OSError as err:
+            raise LensCraftError(f"could not serve on {host}:{port}: {err.strerror or err}") from None
         config = uvicorn.Config(build_app(), host=host, port=port, log_level=log_level,
                                 timeout_graceful_shutdown=5, access_log=False)
         server = uvicorn.Server(config)

@@ -73,7 +73,7 @@ class TranslateRequest(BaseModel):
 
 class BodyLimit:
     """ASGI middleware: 413 for a body over ``limit`` bytes, by its Content-Length or, for a
-    chunked body, as soon as the bytes received pass the limit (nothing more is read)."""
+    chunked body, as soon as the bytes received pass the limit (the rest is never read)."""
 
     def __init__(self, app, limit: int = MAX_BODY_BYTES):
         self.app, self.limit = app, limit
@@ -82,27 +82,32 @@ class BodyLimit:
         if scope["type"] != "http":
             return await self.app(scope, receive, send)
         length = dict(scope.get("headers") or []).get(b"content-length")
-        if length is not None and length.isdigit() and int(length) > self.limit:
-            return await _too_large(self.limit, send)
-        seen = 0
-
-        async def counted():
-            nonlocal seen
+        if length is not None:
+            if length.isdigit() and int(length) > self.limit:
+                return await _too_large(self.limit, send)
+            return await self.app(scope, receive, send)
+        # No length given: read the body here (every route reads all of it anyway), up to
+        # the limit, then hand it on in one piece.
+        parts, seen, more = [], 0, True
+        while more:
             message = await receive()
-            if message["type"] == "http.request":
-                seen += len(message.get("body", b""))
-                if seen > self.limit:
-                    raise _BodyTooLarge
-            return message
+            if message["type"] != "http.request":
+                return
+            parts.append(message.get("body", b""))
+            seen += len(parts[-1])
+            if seen > self.limit:
+                return await _too_large(self.limit, send)
+            more = message.get("more_body", False)
+        body, done = b"".join(parts), False
 
-        try:
-            await self.app(scope, counted, send)
-        except _BodyTooLarge:
-            await _too_large(self.limit, send)
+        async def replay():
+            nonlocal done
+            if done:
+                return await receive()
+            done = True
+            return {"type": "http.request", "body": body, "more_body": False}
 
-
-class _BodyTooLarge(Exception):
-    pass
+        await self.app(scope, replay, send)
 
 
 async def _too_large(limit: int, send) -> None:
