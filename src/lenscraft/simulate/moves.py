@@ -113,14 +113,16 @@ def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
     # the arc: position about the vertical through the pivot; the view turns with it, and
     # the pan adds its own turn about the same axis
     az = amount[:, AX["azimuth"], None] * progress
-    pos = c0[:, None] + turn_world_y_vec(pos - c0[:, None], az)
-    turn_y = az + amount[:, AX["yaw"], None] * progress
-    if np.any(turn_y):
-        rot = turn_world_y(rot, turn_y)
-    if np.any(amount[:, AX["pitch"]]):
-        rot = turn_local(rot, amount[:, AX["pitch"], None] * progress, 0)
-    if np.any(amount[:, AX["roll"]]):
-        rot = turn_local(rot, amount[:, AX["roll"], None] * progress, 2)
+    i = np.flatnonzero(amount[:, AX["azimuth"]] != 0)
+    if len(i):
+        pos[i] = c0[i, None] + turn_world_y_vec(pos[i] - c0[i, None], az[i])
+    i = np.flatnonzero((amount[:, AX["azimuth"]] != 0) | (amount[:, AX["yaw"]] != 0))
+    if len(i):
+        rot[i] = turn_world_y(rot[i], (az[i] + amount[i, AX["yaw"], None] * progress[i]))
+    for axis, local in (("pitch", 0), ("roll", 2)):
+        i = np.flatnonzero(amount[:, AX[axis]] != 0)
+        if len(i):
+            rot[i] = turn_local(rot[i], amount[i, AX[axis], None] * progress[i], local)
     focal = f0[:, None] * np.exp(amount[:, AX["focal"], None] * progress)
     dz = np.flatnonzero(dolly_zoom)
     if len(dz):

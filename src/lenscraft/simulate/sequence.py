@@ -368,9 +368,10 @@ def _end(seq, rows, st, shot, amt, t0, t1, subjects, fps):
     st.p[shot], st.r[shot], st.f[shot] = pos[:, 0], rot[:, 0], focal[:, 0]
 
 
-def resolve(seq: SequenceBatch, subjects: SubjectBatch, fps: float):
+def resolve(seq: SequenceBatch, subjects: SubjectBatch, fps: float, *, start_out: list | None = None):
     """Pass 1: amounts (n, A) and durations (n,) of every row, and a reason per shot ('' =
-    can be filmed), against each subject frozen at its first frame."""
+    can be filmed), against each subject frozen at its first frame (``start_out``, a list,
+    receives the shots' start states for ``render``)."""
     still = SubjectBatch(np.repeat(subjects.center[:, :1], 2, 1), subjects.size,
                          np.repeat(subjects.yaw[:, :1], 2, 1), subjects.abox_offset,
                          subjects.abox_size, subjects.class_index, subjects.motion_index)
@@ -378,6 +379,8 @@ def resolve(seq: SequenceBatch, subjects: SubjectBatch, fps: float):
     amount, duration = np.zeros((n, N_AX)), np.zeros(n)
     reason = np.full(seq.n_shots, "", dtype=object)
     st = _start_state(seq, still, fps, 0.0)
+    if start_out is not None:
+        start_out.append(_State(*(np.copy(getattr(st, f)) for f in ("p", "r", "f", "off", "roi_size", "setup"))))
     zero = lambda m: np.zeros(m)  # noqa: E731  (the frozen subject: any time is frame 0)
     for k in range(int(seq.k.max()) + 1 if n else 0):
         rows = seq.rows_of(k)
@@ -422,9 +425,11 @@ def frame_spans(seq: SequenceBatch, duration, fps: float):
 
 
 def render(seq: SequenceBatch, subjects: SubjectBatch, fps: float, amount, duration,
-           rng: np.random.Generator | None = None) -> Filmed:
+           rng: np.random.Generator | None = None, start: _State | None = None) -> Filmed:
     """Pass 2: the frames of every shot (padded to the longest, the tail holding the last
-    pose), with ``subjects`` covering at least each shot's frames."""
+    pose), with ``subjects`` covering at least each shot's frames. ``start``: the shots'
+    start states when already solved (``resolve`` solves them against the same first
+    frame)."""
     subjects = _unwrapped(subjects)
     t0, t1, first, last, n_frames = frame_spans(seq, duration, fps)
     b, t_max = seq.n_shots, int(n_frames.max())
@@ -433,7 +438,7 @@ def render(seq: SequenceBatch, subjects: SubjectBatch, fps: float, amount, durat
     pos = np.zeros((b, t_max, 3))
     rot = np.zeros((b, t_max, 3, 3))
     focal = np.zeros((b, t_max))
-    st = _start_state(seq, subjects, fps, 0.0)
+    st = _start_state(seq, subjects, fps, 0.0) if start is None else start
     frame_seg = np.full((b, t_max), -1)
     for k in range(int(seq.k.max()) + 1 if len(seq.k) else 0):
         rows = seq.rows_of(k)
@@ -482,8 +487,9 @@ def film(seq: SequenceBatch, subjects: SubjectBatch, fps: float,
          rng: np.random.Generator | None = None) -> Filmed:
     """Both passes, for subjects whose tracks are long enough (``resolve`` first, then
     ``frame_spans`` says how long)."""
-    amount, duration, reason = resolve(seq, subjects, fps)
-    out = render(seq, subjects, fps, amount, duration, rng)
+    start: list = []
+    amount, duration, reason = resolve(seq, subjects, fps, start_out=start)
+    out = render(seq, subjects, fps, amount, duration, rng, start=start[0])
     out.valid = np.array([r == "" for r in reason])
     out.reason = list(reason)
     return out

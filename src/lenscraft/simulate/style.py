@@ -1,7 +1,7 @@
 """Camera style: a seeded noise layer over a planned path (``meaning.STYLE``, DESIGN.md §6).
 
-Each style is band-limited noise — a sum of ``N_WAVES`` sines with frequencies drawn in
-the style's band and random phases, per channel — added to the camera's orientation
+Each style is band-limited noise — white noise filtered to the style's band, per
+channel — added to the camera's orientation
 (turns about its own Y, X and, at half the amplitude, Z axes) and position. The angular
 RMS is ``STYLE[s]["rot"]`` times the vertical field of view of each frame, so a close-up
 shakes as much on screen as a wide shot; the position RMS is ``STYLE[s]["pos"]`` times the
@@ -19,30 +19,32 @@ from lenscraft.language import vocabulary as V
 from lenscraft.simulate.framing import SENSOR
 from lenscraft.simulate.moves import turn_local
 
-N_WAVES = 6
 #: channels: yaw, pitch, roll (rotation), then x, y, z (position)
 N_CHANNELS = 6
 
 
 def style_noise(styles, t_n: int, fps: float, rng: np.random.Generator) -> np.ndarray:
     """Unit-RMS band-limited noise (B, T, 6) for style codes ``styles`` (B, T) (a frame's
-    own style picks its band; locked frames get 0)."""
+    own style picks its band; locked frames get 0): white noise filtered to the band in
+    the frequency domain (flat between its edges), per channel, normalized to unit RMS."""
     b = styles.shape[0]
-    secs = np.arange(t_n) / fps
     out = np.zeros((b, t_n, N_CHANNELS))
-    phase = rng.uniform(0.0, 2 * np.pi, (b, N_CHANNELS, N_WAVES))
-    pick = rng.uniform(0.0, 1.0, (b, N_CHANNELS, N_WAVES))
+    n_fft = max(2 * t_n, 64)  # padded so that short shots still resolve the lowest band
+    freq = np.fft.rfftfreq(n_fft, 1.0 / fps)
     for code, name in enumerate(V.STYLES):
         lo, hi = M.STYLE[name]["band_hz"]
         mask = styles == code
         if hi <= 0 or not mask.any():
             continue
         rows = np.flatnonzero(mask.any(1))
-        # log-uniform in the band: as much energy per octave
-        freq = lo * (hi / lo) ** pick[rows]  # (r, C, N)
-        wave = np.sin(2 * np.pi * freq[:, None] * secs[None, :, None, None] + phase[rows, None])
-        noise = wave.sum(-1) * np.sqrt(2.0 / N_WAVES)  # unit RMS
-        out[rows] = np.where(mask[rows, :, None], noise, out[rows])
+        band = (freq >= lo) & (freq <= hi)
+        if not band.any():  # a band above Nyquist: its nearest frequency
+            band[np.argmin(np.abs(freq - lo))] = True
+        spec = rng.standard_normal((len(rows), N_CHANNELS, len(freq))) \
+            + 1j * rng.standard_normal((len(rows), N_CHANNELS, len(freq)))
+        noise = np.fft.irfft(spec * band, n=n_fft, axis=-1)[..., :t_n]
+        noise /= np.sqrt(np.mean(noise**2, axis=-1, keepdims=True)) + 1e-300
+        out[rows] = np.where(mask[rows, :, None], noise.transpose(0, 2, 1), out[rows])
     return out
 
 
