@@ -334,3 +334,19 @@ def test_the_resolved_description_is_a_valid_shot_with_every_amount():
     assert seg["movement"]["amount"]["angle_deg"] == pytest.approx(M.AMOUNT["orbit_deg"]["small"])
     assert seg["movement"]["amount"]["zoom_ratio"] == pytest.approx(M.AMOUNT["zoom_ratio"]["small"])
     assert len(shot.segments) == 2 and resolved["segments"][1]["duration_s"] == M.HOLD_S
+
+
+def test_captions_say_every_segment_in_order():
+    from lenscraft.language.captions import VERB, caption
+    from lenscraft.language.schema import parse_shot
+
+    shot = parse_shot({"segments": [
+        {"movement": {"type": ["dollyIn", "panLeft"], "pace": "slow"}},
+        {"movement": {"type": "static"}, "duration_s": 1.0},
+        {"cut": True, "initial": {"shot_size": "closeUp", "subject_view": "back"},
+         "movement": {"type": "craneUp"}}], "style": "handheld"})
+    for style in range(3):
+        text = caption(shot, style)
+        at = [text.index(p) for p in ("slowly pushes in", "while panning left", "holds for a second",
+                                      "cut to a close-up", VERB["craneUp"])]
+        assert at == sorted(at) and text.startswith("Handheld"), text

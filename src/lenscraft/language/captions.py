@@ -113,7 +113,11 @@ def _setup_clause(setup, *, framing=True) -> str:
 
 
 def caption(shot: Shot, style: int = 0) -> str:
-    """One English sentence for an SCD. ``style`` picks a phrasing (0..N_STYLES-1)."""
+    """One English sentence for an SCD. ``style`` picks a phrasing (0..N_STYLES-1). A v2
+    shot (segments, compound moves, pace, amount, duration, style) is said by
+    ``caption_v2``."""
+    if shot.is_v2:
+        return caption_v2(shot, style)
     start = _setup_clause(shot.initial)
     end = _setup_clause(shot.final)
     move = _MOVE[shot.movement.type] if shot.movement.type else ""
@@ -151,3 +155,125 @@ def captions_for(shot: Shot, rng: np.random.Generator | None = None) -> str:
     """A caption in a randomly chosen style (for dataset rows)."""
     style = 0 if rng is None else int(rng.integers(N_STYLES))
     return caption(shot, style)
+
+
+# --- shot language v2 (DESIGN.md §6) ------------------------------------------------------
+
+#: movement -> third-person verb phrase ("the camera pushes in")
+VERB: dict[str, str] = {
+    "static": "holds", "follow": "follows the subject", "track": "tracks alongside the subject",
+    "dollyIn": "pushes in", "dollyOut": "pulls out", "panLeft": "pans left",
+    "panRight": "pans right", "tiltUp": "tilts up", "tiltDown": "tilts down",
+    "truckLeft": "trucks left", "truckRight": "trucks right", "pedestalUp": "rises",
+    "pedestalDown": "lowers", "arcLeft": "arcs left around the subject",
+    "arcRight": "arcs right around the subject", "craneUp": "cranes up",
+    "craneDown": "cranes down", "dollyOutZoomIn": "dollies out while zooming in",
+    "dollyInZoomOut": "dollies in while zooming out", "dutchLeft": "rolls to the left",
+    "dutchRight": "rolls to the right", "zoomIn": "zooms in", "zoomOut": "zooms out",
+}
+assert set(VERB) == set(V.MOVEMENT_TYPES)
+#: verb phrase in the -ing form, for "while ..."
+_ING = {
+    "holds": "holding", "pushes in": "pushing in", "pulls out": "pulling out", "rises": "rising",
+    "lowers": "lowering", "rolls to the left": "rolling to the left",
+    "rolls to the right": "rolling to the right", "pans left": "panning left",
+    "pans right": "panning right",
+}
+_PACE_WORD = {"slow": "slowly", "normal": "", "fast": "quickly"}
+_AMOUNT_WORD = {"slight": "slightly", "small": "a little", "medium": "", "large": "a long way",
+                "full": "all the way around"}
+_STYLE_WORD = {"locked": "", "steadicam": "On a steadicam", "handheld": "Handheld",
+               "shaky": "With a shaky camera"}
+
+
+def _ing(phrase: str) -> str:
+    if phrase in _ING:
+        return _ING[phrase]
+    verb, _, rest = phrase.partition(" ")
+    stem = verb[:-2] if verb.endswith("es") and verb[-3] in "sxz" or verb.endswith("shes") else verb[:-1]
+    return (stem + "ing" + (" " + rest if rest else "")).strip()
+
+
+def _seconds(d: float) -> str:
+    if abs(d - 1.0) < 1e-9:
+        return "for a second"
+    return f"for {d:g} seconds"
+
+
+def _amount_phrase(amount) -> str:
+    if amount is None:
+        return ""
+    if isinstance(amount, str):
+        return _AMOUNT_WORD[amount]
+    bits = []
+    if amount.angle_deg is not None:
+        bits.append(f"by {amount.angle_deg:g} degrees")
+    if amount.distance_m is not None:
+        bits.append(f"by {amount.distance_m:g} m")
+    if amount.distance_ratio is not None:
+        bits.append(f"by {amount.distance_ratio:.0%} of the distance")
+    if amount.zoom_ratio is not None:
+        bits.append(f"by {amount.zoom_ratio:g}x")
+    return " and ".join(bits)
+
+
+def segment_phrase(seg) -> str:
+    """One beat: "slowly pushes in while panning left a little for 3 seconds"."""
+    names = seg.movement.names() or ("static",)
+    verbs = [VERB[n] for n in names]
+    text = verbs[0]
+    if len(verbs) == 2:
+        text += f" while {_ing(verbs[1])}"
+    elif len(verbs) > 2:
+        text += ", " + ", ".join(_ing(v) for v in verbs[1:-1]) + f" and {_ing(verbs[-1])}"
+    pace = _PACE_WORD[seg.movement.pace] if seg.movement.pace else ""
+    if pace and names != ("static",):
+        text = f"{pace} {text}"
+    amount = _amount_phrase(seg.movement.amount)
+    if amount:
+        text += f" {amount}"
+    if seg.movement.speed and names != ("static",):
+        text += f" {_SPEED[seg.movement.speed]}"
+    if seg.duration_s is not None:
+        text += f" {_seconds(seg.duration_s)}"
+    if seg.final is not None:
+        end = _setup_clause(seg.final)
+        if end:
+            text += f", ending {end}"
+    return text
+
+
+def caption_v2(shot: Shot, style: int = 0) -> str:
+    """English for a v2 shot, every segment said in order: "Handheld, the camera starts in
+    a long shot, slowly pushes in while panning left, then holds for a second; cut to a
+    close-up seen from behind: the camera cranes up by 30 degrees." ``style`` varies the
+    sequence markers."""
+    segs = shot.segment_list()
+    start = _setup_clause(shot.initial)
+    head = "the camera"
+    if start:
+        head += f" starts {start} and"
+    parts: list[str] = []
+    beat = 0
+    for k, seg in enumerate(segs):
+        phrase = segment_phrase(seg)
+        if seg.cut:
+            setup = _setup_clause(seg.initial).removeprefix("in ") or "a new angle"
+            parts.append(f"; cut to {setup}: the camera {phrase}")
+            beat = 0
+            continue
+        if k == 0:
+            parts.append(f"{head} {phrase}")
+        else:
+            last = k == len(segs) - 1 or segs[k + 1].cut
+            marker = ("then", "and finally", "then")[style % 3] if last and beat > 1 else \
+                ("then", "after that", "next")[(beat - 1 + style) % 3]
+            parts.append(f", {marker} {phrase}")
+        beat += 1
+    text = "".join(parts)
+    lead = _STYLE_WORD.get(shot.style or "locked", "")
+    if lead:
+        text = f"{lead}, {text}"
+    if shot.duration_s is not None:
+        text += f", {_seconds(shot.duration_s)} in all"
+    return text[0].upper() + text[1:] + "."
