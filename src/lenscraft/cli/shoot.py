@@ -20,8 +20,12 @@ def register(app: typer.Typer) -> None:
         angle: str | None = typer.Option(None, "--angle", help="Initial camera angle (low, eye, high, overhead, birdsEye)."),
         view: str | None = typer.Option(None, "--view", help="Initial subject view (front, back, left, threeQuarterFrontLeft, ...)."),
         framing: str | None = typer.Option(None, "--framing", help="Initial framing (center, left, topRight, outerLeft, ...)."),
-        movement: str | None = typer.Option(None, "--movement", help="Movement type (dollyIn, panLeft, arcRight, follow, zoomIn, ...)."),
-        speed: str | None = typer.Option(None, "--speed", help="Speed (slowToFast, fastToSlow, constant, smoothStartStop)."),
+        movement: str | None = typer.Option(None, "--movement", help="Movement type (dollyIn, panLeft, arcRight, follow, zoomIn, ...); several at once with commas: truckRight,dollyIn."),
+        speed: str | None = typer.Option(None, "--speed", help="Speed profile (slowToFast, fastToSlow, constant, smoothStartStop)."),
+        pace: str | None = typer.Option(None, "--pace", help="How fast the move goes: slow, normal, fast (physical, scaled to the subject)."),
+        amount: str | None = typer.Option(None, "--amount", help="How far: slight, small, medium, large, full (a whole turn)."),
+        duration: float | None = typer.Option(None, "--duration", help="Seconds the shot lasts (default: as long as its move takes at its pace)."),
+        style: str | None = typer.Option(None, "--style", help="Camera style: locked, steadicam, handheld, shaky."),
         end_shot: str | None = typer.Option(None, "--end-shot", help="Final shot size."),
         end_angle: str | None = typer.Option(None, "--end-angle", help="Final camera angle."),
         end_view: str | None = typer.Option(None, "--end-view", help="Final subject view."),
@@ -46,10 +50,17 @@ def register(app: typer.Typer) -> None:
         data = _spec_dict(spec, {
                 ("initial", "shot_size"): shot_size, ("initial", "camera_angle"): angle,
                 ("initial", "subject_view"): view, ("initial", "subject_framing"): framing,
-                ("movement", "type"): movement, ("movement", "speed"): speed,
+                ("movement", "type"): _names(movement), ("movement", "speed"): speed,
+                ("movement", "pace"): pace, ("movement", "amount"): amount,
                 ("final", "shot_size"): end_shot, ("final", "camera_angle"): end_angle,
                 ("final", "subject_view"): end_view, ("final", "subject_framing"): end_framing,
             }, subject, subject_size, subject_motion, frames, fps)
+        if style is not None:
+            data["style"] = style
+        if duration is not None:
+            if not (math.isfinite(duration) and duration > 0):
+                raise InputError(f"--duration: must be a positive number of seconds, got {duration}")
+            data["duration_s"] = duration
         kf = None if keyframes is None else read_document(keyframes)
         if isinstance(kf, dict) and "keyframes" in kf:
             kf = kf["keyframes"]
@@ -60,8 +71,30 @@ def register(app: typer.Typer) -> None:
             except ImportError:
                 raise InputError("--export: the formats module (lenscraft.formats) is not available") from None
         traj = film(parse_spec(data), prompt=prompt, engine=engine, keyframes=kf, source=src, seed=seed)
+        _say_reading(traj)
         for path in save_shot(traj, out, export=export):
             typer.echo(str(path))
+
+
+def _names(movement: str | None):
+    """``--movement a,b`` -> a list of names done together (one name stays a string)."""
+    if movement is None or "," not in movement:
+        return movement
+    return [m.strip() for m in movement.split(",") if m.strip()]
+
+
+def _say_reading(traj) -> None:
+    """With a prompt: the reading that was filmed, and the phrases it could not film."""
+    import json
+
+    from lenscraft.trajectory import warn
+
+    tr = traj.extra.get("translation")
+    if not tr:
+        return
+    typer.echo(f"filmed reading #{tr.get('rank', 1)}: {json.dumps(tr.get('shot', {}))}", err=True)
+    for phrase in tr.get("unsupported", []) or []:
+        warn(f"the prompt asks for something LensCraft cannot film yet, left out: {phrase!r}")
 
 
 def _spec_dict(spec: Path | None, flags: dict, subject, subject_size, subject_motion, frames, fps) -> dict:
