@@ -13,8 +13,8 @@ over shots or frames):
    duration then scales the durations (the amounts stay).
 2. ``render``: with the real subject track, each segment is planned by ``moves.plan``
    from its start state and carried with a moving subject (translation and heading; a
-   move made only of turns and zoom stays at its fixed point and turns to keep the
-   subject where the plan had it). Position, aim and lens are continuous at a boundary;
+   move made only of turns and zoom, or a hold, stays at its fixed point and pans to keep
+   the subject where the plan had it). Position, aim and lens are continuous at a boundary;
    a cut solves its own setup (``framing.solve_setup``) at its first frame.
 
 Then the ground and the subject's box are kept clear, and the style layer (``style.py``)
@@ -305,8 +305,9 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps):
         d_yaw = yaw_t[i] - yaw0[i, None]
         pos[i] = c_t[i] + moves.turn_world_y_vec(pos[i] - c0[i, None], d_yaw)
         rot[i] = moves.turn_world_y(rot[i], d_yaw)
-    # fixed point: keep the position, pan so a moving pivot stays where the plan had it
-    j = np.flatnonzero(~travels & np.any(sign != 0, -1))
+    # fixed point (turns, zooms and holds): keep the position, pan so that a moving pivot
+    # stays where the plan had it — an operator holding a walking subject in frame
+    j = np.flatnonzero(~travels & subjects.moving[shot])
     if len(j):
         pivot_t = c_t[j] + moves.turn_world_y_vec(
             np.broadcast_to(st.off[shot[j], None], (len(j), tn, 3)), yaw_t[j])
