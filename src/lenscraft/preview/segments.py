@@ -101,6 +101,8 @@ def movement_label(move: Optional[dict[str, Any]]) -> Optional[str]:
         return None
     names = move["type"]
     names = [names] if isinstance(names, str) else [str(n) for n in names]
+    if names == ["static"]:  # a hold has no pace or amount to speak of
+        return "static"
     details = [str(move["pace"])] if move.get("pace") else []
     amount = amount_text(move.get("amount"))
     if amount:

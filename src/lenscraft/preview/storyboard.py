@@ -199,6 +199,9 @@ def _draw_plan(ax, traj: Trajectory, frames: np.ndarray, rows: list) -> None:
         ax.add_collection(lc)
     if len(rows) > 1:
         _plan_boundaries(ax, xz, rows)
+        # the path as points the legend's "best" placement steers clear of (it ignores
+        # the LineCollection above)
+        ax.plot(xz[:, 0], xz[:, 1], lw=0, marker="none")
     ax.scatter(xz[frames, 0], xz[frames, 1], s=42, c=colors, edgecolors="white",
                linewidths=1.2, zorder=6)
     # one label for sampled frames the camera takes at one place (a hold): "45 · 74"
