@@ -10,8 +10,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
+import numbers
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,10 +20,30 @@ import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 from lenscraft.errors import InputError
+from lenscraft.files import read_text, write_text_atomic
 from lenscraft.geometry.lens import DEFAULT_SENSOR_MM
 
 FORMAT_NAME = "lenscraft.trajectory"
 FORMAT_VERSION = 1
+
+# --- limits of a trajectory (one table; the validator, the resampler, the dataset
+# generator and the CLI refuse what lies outside, naming the limit) ---------------------
+#: most frames of one trajectory: 20 minutes at 30 fps
+MAX_FRAMES = 36_000
+#: farthest a camera or subject may be from the origin, metres (float32 keeps ~6 cm here)
+MAX_DISTANCE_M = 1e6
+#: frame rates, frames per second
+FPS_RANGE = (1e-3, 1000.0)
+#: focal length, mm (a 0.1 mm lens on a 36 mm sensor sees ~180 degrees)
+FOCAL_RANGE_MM = (0.1, 1e5)
+#: sensor width and height, mm
+SENSOR_RANGE_MM = (0.1, 1000.0)
+#: a subject's volume-box extents, metres (an ant is 3 mm tall, a building 30 m)
+SUBJECT_SIZE_RANGE_M = (1e-4, 1e4)
+#: |yaw| of the subject, radians (unwrapped headings grow; this only keeps them finite)
+MAX_YAW_RAD = 1e6
+#: a rotation quaternion may be off unit length by this much (it is then re-normalized)
+QUATERNION_TOLERANCE = 1e-3
 
 
 @dataclass
@@ -41,14 +60,17 @@ class SubjectTrack:
     attention_size: Optional[np.ndarray] = None  # None -> the whole VBox
 
     def __post_init__(self):
-        self.center = np.asarray(self.center, float).reshape(-1, 3)
+        self.center = _shaped(self.center, (-1, 3), "subject.center", "[x, y, z] a frame")
         t = len(self.center)
-        self.size = np.broadcast_to(np.asarray(self.size, float), (t, 3)).copy()
-        self.yaw = np.broadcast_to(np.asarray(self.yaw, float), (t,)).copy()
-        self.attention_center = np.asarray(self.attention_center, float).reshape(3)
+        self.size = _broadcast(self.size, (t, 3), "subject.size", "[w, h, d] (or one a frame)")
+        self.yaw = _broadcast(self.yaw, (t,), "subject.yaw", "one number (or one a frame)")
+        self.attention_center = _shaped(self.attention_center, (3,), "subject.attention_box.center",
+                                        "[x, y, z]")
         if self.attention_size is None:
             self.attention_size = self.size[0].copy()
-        self.attention_size = np.asarray(self.attention_size, float).reshape(3)
+        self.attention_size = _shaped(self.attention_size, (3,), "subject.attention_box.size",
+                                      "[w, h, d]")
+        self.class_name = str(self.class_name)
 
     @property
     def n_frames(self) -> int:
@@ -67,28 +89,98 @@ class SubjectTrack:
         }
 
     @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> "SubjectTrack":
+    def from_dict(cls, d: Any) -> "SubjectTrack":
+        if not isinstance(d, dict):
+            raise InputError("trajectory file: subject must be an object {class, center, size, yaw}")
         ab = d.get("attention_box") or {}
+        if not isinstance(ab, dict):
+            raise InputError("trajectory file: subject.attention_box must be an object {center, size}")
+        name = d.get("class", "object")
+        if not isinstance(name, str):
+            raise InputError(f"trajectory file: subject.class must be a name, got {name!r}")
         return cls(
             center=_array(d, "center", "subject.center"),
             size=_array(d, "size", "subject.size"),
             yaw=_array(d, "yaw", "subject.yaw"),
-            class_name=str(d.get("class", "object")),
-            attention_center=np.asarray(ab.get("center", [0.0, 0.0, 0.0]), float),
-            attention_size=None if "size" not in ab else np.asarray(ab["size"], float),
+            class_name=name,
+            attention_center=_array(ab, "center", "subject.attention_box.center", [0.0, 0.0, 0.0]),
+            attention_size=None if "size" not in ab else _array(ab, "size", "subject.attention_box.size"),
         )
 
+    def validate(self) -> None:
+        """``InputError`` naming the field on a value outside the limits of this module."""
+        _check_range(self.center, "subject.center", -MAX_DISTANCE_M, MAX_DISTANCE_M, "m", absolute=True)
+        _check_range(self.size, "subject.size", *SUBJECT_SIZE_RANGE_M, "m")
+        _check_range(self.yaw, "subject.yaw", -MAX_YAW_RAD, MAX_YAW_RAD, "rad", absolute=True)
+        _check_range(self.attention_center, "subject.attention_box.center", -MAX_DISTANCE_M,
+                     MAX_DISTANCE_M, "m", absolute=True)
+        _check_range(self.attention_size, "subject.attention_box.size", 0.0,
+                     SUBJECT_SIZE_RANGE_M[1], "m")
 
-def _array(d: dict, key: str, where: str) -> np.ndarray:
+
+def _array(d: dict, key: str, where: str, default: Any = None) -> np.ndarray:
+    """``d[key]`` as a float array; ``InputError`` naming ``where`` if it is missing, not
+    numbers, or not finite."""
     if key not in d:
+        if default is not None:
+            return np.asarray(default, float)
         raise InputError(f"trajectory file: missing {where}")
+    value = d[key]
+    if isinstance(value, (str, bytes, dict)) or isinstance(value, bool):
+        raise InputError(f"trajectory file: {where} must be numbers, got {type(value).__name__}")
     try:
-        a = np.asarray(d[key], dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"trajectory file: {where} is not an array of numbers") from None
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(f"trajectory file: {where} is not an array of numbers "
+                         "(every row needs the same length)") from None
     if not np.all(np.isfinite(a)):
         raise InputError(f"trajectory file: {where} holds NaN or infinite values")
     return a
+
+
+def _number(d: dict, key: str, where: str, default: float) -> float:
+    """A finite number field of a document (``"fps": "thirty"`` is an ``InputError``)."""
+    value = d.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"trajectory file: {where} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise InputError(f"trajectory file: {where} must be finite, got {value}")
+    return value
+
+
+def _shaped(value: Any, shape: tuple[int, ...], where: str, expected: str) -> np.ndarray:
+    try:
+        a = np.asarray(value, float)
+        return a.reshape(shape)
+    except (TypeError, ValueError, OverflowError):
+        got = np.shape(value) if not isinstance(value, str) else "text"
+        raise InputError(f"trajectory: {where} must be {expected}, got shape {got}") from None
+
+
+def _broadcast(value: Any, shape: tuple[int, ...], where: str, expected: str) -> np.ndarray:
+    try:
+        return np.broadcast_to(np.asarray(value, float), shape).copy()
+    except (TypeError, ValueError, OverflowError):
+        got = np.shape(value) if not isinstance(value, str) else "text"
+        raise InputError(f"trajectory: {where} must be {expected} for {shape[0]} frames, got shape "
+                         f"{got}; the subject track needs as many frames as the camera") from None
+
+
+def _check_range(a: np.ndarray, where: str, lo: float, hi: float, unit: str,
+                 absolute: bool = False) -> None:
+    """``InputError`` naming ``where``, its worst entry and the limit unless every value of
+    ``a`` is finite and in [lo, hi]."""
+    a = np.asarray(a, float)
+    if not np.all(np.isfinite(a)):
+        raise InputError(f"trajectory: {where} holds NaN or infinite values")
+    bad = (a < lo) | (a > hi)
+    if np.any(bad):
+        index = np.unravel_index(int(np.argmax(bad)), a.shape) if a.ndim else ()
+        at = "".join(f"[{int(i)}]" for i in index)
+        limit = f"|value| <= {hi:g}" if absolute else f"{lo:g} to {hi:g}"
+        raise InputError(f"trajectory: {where}{at} = {float(a[index]):g} {unit} is out of range "
+                         f"(limit: {limit} {unit})")
 
 
 @dataclass
@@ -104,51 +196,69 @@ class Trajectory:
     extra: dict[str, Any] = field(default_factory=dict)  # any further top-level keys
 
     def __post_init__(self):
-        self.position = np.asarray(self.position, float).reshape(-1, 3)
+        self.position = _shaped(self.position, (-1, 3), "camera.position", "[x, y, z] a frame")
         t = len(self.position)
-        self.rotation = np.asarray(self.rotation, float).reshape(-1, 4)
-        focal = np.asarray(self.focal_length_mm, float)
-        if focal.ndim == 0:
-            focal = np.full(t, float(focal))
-        self.focal_length_mm = focal.reshape(-1)
-        self.sensor_mm = np.asarray(self.sensor_mm, float).reshape(2)
+        self.rotation = _shaped(self.rotation, (-1, 4), "camera.rotation", "[x, y, z, w] a frame")
+        focal = _shaped(self.focal_length_mm, (-1,), "camera.focal_length_mm", "one number a frame")
+        if focal.size == 1 and t != 1:
+            focal = np.full(t, float(focal[0]))
+        self.focal_length_mm = focal
+        self.sensor_mm = _shaped(self.sensor_mm, (2,), "camera.sensor_mm", "[width, height] in mm")
+        if isinstance(self.fps, bool) or not isinstance(self.fps, numbers.Real):
+            raise InputError(f"trajectory: fps must be a number, got {self.fps!r}")
         self.fps = float(self.fps)
+        if self.shot is not None and not isinstance(self.shot, dict):
+            raise InputError(f"trajectory: shot must be an object (a shot description), "
+                             f"got {type(self.shot).__name__}")
+        self.engine = str(self.engine)
         self.validate()
 
     # --- checks -------------------------------------------------------------------
 
     def validate(self) -> None:
-        """Raise ``InputError`` on inconsistent lengths, NaN, non-positive focal length or
-        fps; re-normalize quaternions that are off unit length by < 1e-3, reject others."""
+        """The one check of a trajectory (every constructor, file, importer and engine
+        output goes through it). ``InputError`` naming the field on: fewer than 2 or more
+        than ``MAX_FRAMES`` frames, per-frame lists of different lengths, NaN or infinite
+        values, values outside this module's limits (positions, focal lengths, sensor,
+        fps, subject sizes), a subject track of another length than the camera, and
+        rotations off unit length by more than ``QUATERNION_TOLERANCE`` (smaller errors
+        are re-normalized)."""
         t = len(self.position)
-        if t < 1:
-            raise InputError("trajectory: no frames")
+        if t < 2:
+            raise InputError(f"trajectory: {t} frame{'s' if t != 1 else ''}; a trajectory needs at "
+                             "least 2 (camera.position holds one [x, y, z] a frame)")
+        if t > MAX_FRAMES:
+            raise InputError(f"trajectory: {t:,} frames is more than the limit of {MAX_FRAMES:,} "
+                             "(20 minutes at 30 fps)")
         if len(self.rotation) != t or len(self.focal_length_mm) != t:
             raise InputError(
                 f"trajectory: {t} positions but {len(self.rotation)} rotations and "
                 f"{len(self.focal_length_mm)} focal lengths; every per-frame list needs one entry a frame"
             )
-        for name in ("position", "rotation", "focal_length_mm"):
-            if not np.all(np.isfinite(getattr(self, name))):
-                raise InputError(f"trajectory: camera.{name} holds NaN or infinite values")
-        if np.any(self.focal_length_mm <= 0):
-            raise InputError("trajectory: camera.focal_length_mm must be positive")
-        if not (math.isfinite(self.fps) and self.fps > 0):
-            raise InputError(f"trajectory: fps must be positive, got {self.fps}")
-        if np.any(self.sensor_mm <= 0):
-            raise InputError("trajectory: camera.sensor_mm must be positive")
+        _check_range(self.position, "camera.position", -MAX_DISTANCE_M, MAX_DISTANCE_M, "m",
+                     absolute=True)
+        if not np.all(np.isfinite(self.rotation)):
+            raise InputError("trajectory: camera.rotation holds NaN or infinite values")
+        _check_range(self.focal_length_mm, "camera.focal_length_mm", *FOCAL_RANGE_MM, "mm")
+        _check_range(self.sensor_mm, "camera.sensor_mm", *SENSOR_RANGE_MM, "mm")
+        _check_range(np.float64(self.fps), "fps", *FPS_RANGE, "frames/s")
         norms = np.linalg.norm(self.rotation, axis=-1)
-        if np.any(np.abs(norms - 1.0) > 1e-3):
+        if np.any(np.abs(norms - 1.0) > QUATERNION_TOLERANCE):
             bad = int(np.argmax(np.abs(norms - 1.0)))
             raise InputError(
-                f"trajectory: camera.rotation[{bad}] has norm {norms[bad]:.4f}; rotations must be "
-                "unit quaternions [x, y, z, w]"
+                f"trajectory: camera.rotation[{bad}] has norm {norms[bad]:.4g}; rotations must be "
+                f"unit quaternions [x, y, z, w] (within {QUATERNION_TOLERANCE:g})"
             )
         self.rotation = self.rotation / norms[:, None]
-        if self.subject is not None and self.subject.n_frames != t:
-            raise InputError(
-                f"trajectory: subject has {self.subject.n_frames} frames, camera has {t}"
-            )
+        if self.subject is not None:
+            if not isinstance(self.subject, SubjectTrack):
+                raise InputError("trajectory: subject must be a SubjectTrack")
+            if self.subject.n_frames != t:
+                raise InputError(
+                    f"trajectory: subject.center has {self.subject.n_frames} frames, the camera "
+                    f"has {t}; the subject track needs one entry a camera frame"
+                )
+            self.subject.validate()
 
     # --- basics -------------------------------------------------------------------
 
@@ -210,17 +320,33 @@ class Trajectory:
         if not isinstance(cam, dict):
             raise InputError("trajectory file: missing camera")
         known = {"format", "version", "fps", "camera", "subject", "shot", "engine"}
-        return cls(
-            position=_array(cam, "position", "camera.position"),
+        shot = d.get("shot")
+        if shot is not None and not isinstance(shot, dict):
+            raise InputError(f"trajectory file: shot must be an object, got {type(shot).__name__}")
+        engine = d.get("engine", "unknown")
+        if not isinstance(engine, str):
+            raise InputError(f"trajectory file: engine must be a name, got {engine!r}")
+        position = _array(cam, "position", "camera.position")
+        subj = d.get("subject")
+        if isinstance(subj, dict) and isinstance(subj.get("center"), list) \
+                and len(subj["center"]) != len(position):
+            raise InputError(f"trajectory file: subject.center has {len(subj['center'])} frames, "
+                             f"camera.position has {len(position)}; the subject track needs one "
+                             "entry a camera frame")
+        traj = cls(
+            position=position,
             rotation=_array(cam, "rotation", "camera.rotation"),
             focal_length_mm=_array(cam, "focal_length_mm", "camera.focal_length_mm"),
-            sensor_mm=np.asarray(cam.get("sensor_mm", DEFAULT_SENSOR_MM), float),
-            fps=float(d.get("fps", 30.0)),
+            sensor_mm=_array(cam, "sensor_mm", "camera.sensor_mm", DEFAULT_SENSOR_MM),
+            fps=_number(d, "fps", "fps", 30.0),
             subject=None if d.get("subject") is None else SubjectTrack.from_dict(d["subject"]),
-            shot=d.get("shot"),
-            engine=str(d.get("engine", "unknown")),
+            shot=shot,
+            engine=engine,
             extra={k: v for k, v in d.items() if k not in known},
         )
+        if "segments" in traj.extra:
+            traj.segments  # noqa: B018 (checks the table against the frame count)
+        return traj
 
     def save(self, path: str | Path) -> Path:
         """Write the JSON file atomically (temporary name in the same folder, then rename)."""
@@ -230,11 +356,11 @@ class Trajectory:
     def load(cls, path: str | Path) -> "Trajectory":
         path = Path(path)
         try:
-            data = json.loads(path.read_text())
-        except OSError as err:
-            raise InputError(f"cannot read {path}: {err.strerror}") from None
+            data = json.loads(read_text(path))
         except json.JSONDecodeError as err:
             raise InputError(f"{path}: not JSON ({err})") from None
+        except RecursionError:
+            raise InputError(f"{path}: JSON nested too deeply") from None
         try:
             return cls.from_dict(data)
         except InputError as err:
@@ -249,13 +375,23 @@ class Trajectory:
         if (n_frames is None) == (fps is None):
             raise InputError("resample: give exactly one of n_frames or fps")
         if fps is not None:
-            if not fps > 0:
-                raise InputError(f"resample: fps must be positive, got {fps}")
-            n_frames = int(round(self.duration * fps)) + 1
+            if isinstance(fps, bool) or not isinstance(fps, numbers.Real) or not (
+                    FPS_RANGE[0] <= fps <= FPS_RANGE[1]):
+                raise InputError(f"--fps: must be a number from {FPS_RANGE[0]:g} to "
+                                 f"{FPS_RANGE[1]:g}, got {fps!r}")
+            count = round(self.duration * fps) + 1
+            if count > MAX_FRAMES:
+                raise InputError(f"--fps: {fps:g} fps over {self.duration:g} s makes {count:,} "
+                                 f"frames, more than the limit of {MAX_FRAMES:,}")
+            n_frames = int(count)
             new_fps = float(fps)
         else:
-            if n_frames < 2:
-                raise InputError(f"resample: need at least 2 frames, got {n_frames}")
+            if isinstance(n_frames, bool) or not isinstance(n_frames, numbers.Integral):
+                raise InputError(f"--frames: expected a whole number of frames, got {n_frames!r}")
+            if not 2 <= n_frames <= MAX_FRAMES:
+                raise InputError(f"--frames: expected 2 to {MAX_FRAMES:,} frames (the limit), "
+                                 f"got {n_frames:,}")
+            n_frames = int(n_frames)
             new_fps = (n_frames - 1) / self.duration if self.duration > 0 else self.fps
         t_old = self.times
         t_new = np.linspace(0.0, self.duration, n_frames)
@@ -283,10 +419,6 @@ class Trajectory:
         )
 
 
-_UMASK = os.umask(0)
-os.umask(_UMASK)
-
-
 def check_segments(table: Any, n_frames: int) -> list[dict[str, Any]]:
     """Validate a segment table against ``n_frames``; ``InputError`` naming the entry."""
     if not isinstance(table, list) or not table:
@@ -310,26 +442,8 @@ def check_segments(table: Any, n_frames: int) -> list[dict[str, Any]]:
     return out
 
 
-def write_text_atomic(path: str | Path, text: str | bytes) -> Path:
-    """Write a file so that readers never see half of it: temporary file in the same
-    folder, fsync, then ``os.replace``. Raises ``InputError`` if the folder is unwritable."""
-    path = Path(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    except OSError as err:
-        raise InputError(f"cannot write to {path.parent}: {err.strerror}") from None
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(text.encode() if isinstance(text, str) else text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file normal permissions
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+__all__ = ["SubjectTrack", "Trajectory", "check_segments", "read_text", "warn",
+           "write_text_atomic"]
 
 
 def warn(message: str) -> None:
