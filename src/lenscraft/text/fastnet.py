@@ -10,7 +10,9 @@ train.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +20,27 @@ import numpy as np
 from lenscraft.text.encoders import MAX_TOKENS
 
 _SQRT2 = math.sqrt(2.0)
+_BLAS: list = []
+
+
+@contextlib.contextmanager
+def one_blas_thread():
+    """Run the matrix products on one BLAS thread: for one prompt's small matrices,
+    OpenBLAS's threads cost more than they give (measured: 11 ms on one thread, 80-1000
+    ms on two, on a loaded 2-core machine). threadpoolctl when installed, else no-op."""
+    if not _BLAS:
+        try:
+            from threadpoolctl import ThreadpoolController
+
+            _BLAS.append(ThreadpoolController())
+        except ImportError:
+            _BLAS.append(None)
+    ctl = _BLAS[0]
+    if ctl is None or os.environ.get("LENSCRAFT_BLAS_THREADS"):
+        yield
+        return
+    with ctl.limit(limits=1, user_api="blas"):
+        yield
 
 
 def _layer_norm(x: np.ndarray, w: np.ndarray, b: np.ndarray, eps: float) -> np.ndarray:
@@ -65,6 +88,7 @@ class MiniLM:
     """all-MiniLM-L6-v2 token features in NumPy: ``encode_tokens`` as ``TextEncoder``'s."""
 
     id = "minilm-l6-v2"
+    precision = "numpy"  # cache keys of token features (training.token_features)
     token_dim = 384
     n_heads = 12
     eps = 1e-12

@@ -169,6 +169,46 @@ def _table() -> tuple[dict[tuple[str, ...], tuple[str, object, str]], int]:
     return table, max(len(k) for k in table)
 
 
+@lru_cache(maxsize=1)
+def _spelling() -> tuple[frozenset[str], dict[str, str]]:
+    """Every word of the phrase tables (4+ letters) and its one-letter deletions."""
+    table, _ = _table()
+    targets = frozenset(w for key in table for w in key if len(w) >= 4 and w.isalpha())
+    index: dict[str, str] = {}
+    for t in sorted(targets):
+        index.setdefault(t, t)
+        for j in range(len(t)):
+            index.setdefault(t[:j] + t[j + 1:], t)
+    return targets, index
+
+
+def respell(ws: list[str], known: set[str] | frozenset[str] = frozenset()) -> list[str]:
+    """Words one typo away (a letter dropped, added, doubled, swapped or replaced) from a
+    word of the phrase tables, and not themselves words of ``known`` (an English word
+    list), become that word: "craane" -> crane, "duch" -> dutch, "wjipping" -> whipping."""
+    targets, index = _spelling()
+    out = []
+    for w in ws:
+        if len(w) < 4 or not w.isalpha() or w in targets or w in known:
+            out.append(w)
+            continue
+        hit = index.get(w)
+        if hit is None:
+            for j in range(len(w)):
+                d = w[:j] + w[j + 1:]
+                if d in targets:
+                    hit = d
+                    break
+            else:
+                for j in range(len(w)):
+                    d = w[:j] + w[j + 1:]
+                    if d in index and len(index[d]) == len(w):
+                        hit = index[d]
+                        break
+        out.append(hit or w)
+    return out
+
+
 def tag(ws: list[str]) -> list[Tag]:
     """Longest-match tags over the words; untagged words become ``Tag("word", w)``,
     digits ``Tag("num", float)``, punctuation ``Tag("punct", p)``."""
@@ -376,9 +416,10 @@ def _number_before(tags: list[Tag], u: int) -> float | None:
     return None
 
 
-def read(text: str) -> Reading:
-    """The grammar's reading of one prompt (see the module docstring)."""
-    ws = words(text)
+def read(text: str, known: set[str] | frozenset[str] = frozenset()) -> Reading:
+    """The grammar's reading of one prompt (see the module docstring). ``known``: English
+    words that are never respelled (``respell``); empty, no word is respelled."""
+    ws = respell(words(text), known) if known else words(text)
     tags = tag(ws)
     beats: list[Beat] = [Beat()]
     unsupported: list[str] = []
@@ -729,7 +770,7 @@ def to_segments(reading: Reading) -> list[dict]:
             mv["type"] = "static"
         else:
             mv["type"] = b.moves[0] if len(b.moves) == 1 else list(b.moves)
-        if b.speed and mv["type"] != "static":
+        if b.speed:
             mv["speed"] = b.speed
         if b.pace and mv["type"] != "static":
             mv["pace"] = b.pace

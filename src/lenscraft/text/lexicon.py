@@ -259,7 +259,7 @@ MOODS: list[str] = [
 #: movement name (``VERB_DIRECTIONS``), none picks the family's default (``VERB_DEFAULT``)
 CAMERA_VERBS: dict[str, tuple[str, ...]] = {
     "translate": ("move", "shift", "go", "travel", "glide", "slide", "drift", "head", "step",
-                  "proceed", "fly", "float", "cruise", "sweep", "veer", "edge", "inch"),
+                  "proceed", "fly", "float", "cruise", "sweep", "veer"),
     "dolly": ("dolly",),
     "push": ("push", "advance", "approach", "creep"),
     "pull": ("pull", "retreat", "recede", "withdraw"),

@@ -215,3 +215,52 @@ __all__ = [
     "token_features",
     "train_translator",
 ]
+
+
+# --- the whole translator (grammar + setup net) on v1 prompts -----------------------------------
+
+
+def v1_codes_of(spec: dict) -> tuple[int, ...] | None:
+    """The 10 v1 codes of a one-segment §6 spec (None when it has more than one segment or
+    a compound move: no v1 description says that)."""
+    segs = spec.get("segments") or [{}]
+    if len(segs) > 1:
+        return None
+    mv = segs[0].get("movement", {})
+    if isinstance(mv.get("type"), list):
+        return None
+    parts = {"initial": spec.get("initial", {}), "movement": mv, "final": segs[0].get("final", {})}
+    codes = []
+    for key, vals in zip(FIELD_KEYS, FIELD_VALUES):
+        section, f = key.split(".")
+        v = parts[section].get(f)
+        codes.append(vals.index(v) if v is not None else -1)
+    return tuple(codes)
+
+
+def evaluate_v1_whole(translator, corpus: Corpus, *, max_k: int = 10) -> dict:
+    """Recall@1..max_k of the complete v1 SCD read by the whole translator (the grammar's
+    moves and profile, the net's setups), per-field accuracy of the first candidate."""
+    import warnings
+
+    from lenscraft.text.translator import _translate
+
+    n = len(corpus.texts)
+    rank = np.full(n, max_k + 1)
+    first = np.full((n, len(FIELD_KEYS)), -2)
+    for i, text in enumerate(corpus.texts):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            cands = _translate(translator, text, max_k)
+        truth = tuple(int(x) for x in corpus.codes[i])
+        for r, c in enumerate(cands):
+            got = v1_codes_of(c.spec)
+            if r == 0 and got is not None:
+                first[i] = got
+            if got == truth:
+                rank[i] = r + 1
+                break
+    recall = {f"R@{k}": round(100 * float(np.mean(rank <= k)), 2) for k in range(1, max_k + 1)}
+    per_field = {key: round(100 * float(np.mean(first[:, f] == corpus.codes[:, f])), 2)
+                 for f, key in enumerate(FIELD_KEYS)}
+    return {"n": n, "recall": recall, "field_accuracy": per_field}

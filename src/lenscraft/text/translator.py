@@ -1,4 +1,11 @@
-"""The translator: free text prompt -> the K most probable shot descriptions (SCDs).
+"""The translator: free text prompt -> the K most probable shot specs (DESIGN.md §6).
+
+Two parts (docs/text.md, "Translator v2"): the v2 grammar (text/grammar.py) reads the
+sequence of beats, compound moves, pace, amount, duration, style, cuts, the subject and
+what cannot be filmed; the trained *setup net* below reads the setups (shot size, angle,
+view, framing at the start and the end), where word order and paraphrase matter. At run
+time both nets run in NumPy (text/fastnet.py: no torch import, ~1 s cold start); torch
+builds and trains them.
 
 Paper, "User Prompt Processing": a trained translator turns a prompt into the SCD's
 fields. Here it reads the frozen MiniLM encoder's *token* features (so word order is
@@ -29,14 +36,16 @@ import numpy as np
 
 from lenscraft.errors import InputError, LensCraftError
 from lenscraft.language import vocabulary as V
-from lenscraft.language.schema import Shot
-from lenscraft.text.encoders import MAX_TOKENS, get_encoder
+from lenscraft.language.schema import Shot, Spec, parse_spec
+from lenscraft.text.encoders import MAX_TOKENS, get_encoder, minilm_path
 from lenscraft.text.paraphrase import FIELD_KEYS, FIELD_VALUES
 
 FORMAT = "lenscraft.translator"
 VERSION = 1
 #: prompts are cut to this many characters before tokenizing (then to MAX_TOKENS tokens)
 MAX_PROMPT_CHARS = 2000
+#: most candidates one call lists (``top_k``)
+MAX_TOP_K = 50
 WEIGHTS_NAME = "translator.safetensors"
 CONFIG_NAME = "translator.json"
 
@@ -101,16 +110,24 @@ def _build_net(cfg: TranslatorConfig):
 
 @dataclass(frozen=True)
 class Candidate:
-    """One complete shot description and its probability under the translator."""
+    """One complete reading of a prompt and its probability under the translator.
+
+    ``spec``: the §6 spec (subject, initial, segments, style, duration_s) as a dict that
+    ``parse_spec`` accepts; ``shot``: its shot part as a ``Shot``; ``unsupported``: the
+    phrases of the prompt it could not map; ``notes``: what it decided where the words
+    were short (an unknown subject, a move without a direction)."""
 
     shot: Shot
     probability: float
     codes: tuple[int, ...] = field(default=(), repr=False)  # (10,) -1 = not specified
+    spec: dict = field(default_factory=dict)
+    unsupported: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
 
     def to_dict(self) -> dict:
-        """``{"shot": SCD without empty sections, "probability": p}``."""
-        shot = {k: v for k, v in self.shot.to_dict().items() if v}
-        return {"shot": shot, "probability": self.probability}
+        """``{"shot": §6 spec, "probability": p, "unsupported": [...], "notes": [...]}``."""
+        return {"shot": self.spec, "probability": self.probability,
+                "unsupported": list(self.unsupported), "notes": list(self.notes)}
 
 
 # --- joint top-k ------------------------------------------------------------------------
@@ -239,23 +256,8 @@ class Translator:
         the weights shipped in the package)."""
         from safetensors.torch import load_file
 
-        folder = Path(path) if path is not None else Path(str(resources.files("lenscraft") / "weights"))
-        cfg_path, w_path = folder / CONFIG_NAME, folder / WEIGHTS_NAME
-        if not cfg_path.exists() or not w_path.exists():
-            raise LensCraftError(f"no translator weights in {folder} (expected {CONFIG_NAME} and "
-                                 f"{WEIGHTS_NAME}); build them with `lenscraft translator train`")
-        meta = json.loads(cfg_path.read_text())
-        if meta.get("format") != FORMAT or meta.get("version") != VERSION:
-            raise LensCraftError(f"{cfg_path}: not a {FORMAT} v{VERSION} config")
-        if meta["vocabulary_hash"] != V.vocabulary_hash():
-            raise LensCraftError(f"{folder}: translator weights were trained for another "
-                                 "vocabulary; rebuild them with `lenscraft translator train`")
-        model = dict(meta["model"])
-        model["field_keys"] = tuple(model["field_keys"])
-        model["field_sizes"] = tuple(model["field_sizes"])
-        cfg = TranslatorConfig(**model)
-        if cfg.field_keys != FIELD_KEYS or cfg.field_sizes != TranslatorConfig().field_sizes:
-            raise LensCraftError(f"{cfg_path}: fields do not match the vocabulary; retrain")
+        folder, cfg, meta = _read_config(path)
+        w_path = folder / WEIGHTS_NAME
         net = _build_net(cfg)
         net.load_state_dict(load_file(str(w_path)))
         return cls(cfg, net, meta)
@@ -288,68 +290,279 @@ class Translator:
             logits = self.net(torch.from_numpy(feats).float(), torch.from_numpy(mask))
         return [torch.softmax(lg.double(), -1).numpy() for lg in logits]
 
+    def encode(self, texts: list[str]) -> tuple[np.ndarray, np.ndarray]:
+        return self.encoder.encode_tokens(texts)
+
+    def n_tokens(self, text: str) -> int:
+        return len(self.encoder.tokenizer(text, truncation=False)["input_ids"])
+
     def prepare(self, prompt: str) -> str:
-        """Check and clean one prompt, warning about truncation and non-English text."""
-        if not isinstance(prompt, str):
-            raise InputError(f"prompt: expected a string, got {type(prompt).__name__}")
-        text = " ".join(prompt.split())
-        if not text:
-            raise InputError("prompt: empty; describe the shot, e.g. "
-                             "\"push in slowly from a wide shot to a close-up\"")
-        n_chars = len(text)
-        if n_chars > MAX_PROMPT_CHARS:
-            text = text[:MAX_PROMPT_CHARS]
-        n_tokens = len(self.encoder.tokenizer(text, truncation=False)["input_ids"])
-        if n_chars > MAX_PROMPT_CHARS or n_tokens > MAX_TOKENS:
-            warnings.warn(f"prompt is {n_chars} characters long; only its first "
-                          f"{MAX_TOKENS} tokens are read (the rest is ignored)", UserWarning,
-                          stacklevel=3)
-        ascii_share, known_share = english_score(text, self._english)
-        n_words = len(_WORD.findall(text))
-        if ascii_share < 0.9 or (n_words >= 3 and known_share < 0.5):
-            warnings.warn("prompt does not look like English; the translator was trained on "
-                          "English and does its best", UserWarning, stacklevel=3)
-        return text
+        return _prepare(prompt, self.n_tokens, self._english)
 
     def __call__(self, prompt: str, top_k: int = 5) -> list[Candidate]:
-        if not isinstance(top_k, (int, np.integer)) or isinstance(top_k, bool) or top_k < 1:
-            raise InputError(f"top_k: expected a positive integer, got {top_k!r}")
-        text = self.prepare(prompt)
-        feats, mask = self.encoder.encode_tokens([text])
-        probs = [p[0] for p in self.field_probs(feats, mask)]
-        out = []
-        for classes, p in self.top_k(probs, int(top_k)):
-            codes = classes_to_codes(classes)
-            out.append(Candidate(shot=codes_to_shot(codes), probability=p, codes=codes))
-        if all(c < 0 for c in out[0].codes):
-            warnings.warn("no camera direction found in the prompt; using the defaults (an "
-                          "empty shot description: the compiler picks every field, see "
-                          "docs/text.md)", UserWarning, stacklevel=2)
-        return out
+        return _translate(self, prompt, top_k)
+
+
+class FastTranslator:
+    """The shipped translator in NumPy (text/fastnet.py): the same weights and answers as
+    ``Translator`` to float32 rounding, without importing torch."""
+
+    def __init__(self, cfg: TranslatorConfig, state: dict[str, np.ndarray], meta: dict) -> None:
+        from lenscraft.text.fastnet import FieldNet, MiniLM
+
+        self.cfg = cfg
+        self.meta = meta
+        if cfg.encoder_id != MiniLM.id:
+            raise LensCraftError(f"the NumPy translator runs MiniLM only; these weights expect "
+                                 f"{cfg.encoder_id!r}")
+        self.net = FieldNet(state, cfg.n_heads, cfg.n_layers)
+        self.encoder = MiniLM(minilm_path())
+        self._english = {w for w in self.encoder.vocab() if w.isalpha()}
+
+    @classmethod
+    def load(cls, path: str | Path | None = None) -> "FastTranslator":
+        from safetensors.numpy import load_file
+
+        folder, cfg, meta = _read_config(path)
+        return cls(cfg, load_file(str(folder / WEIGHTS_NAME)), meta)
+
+    def top_k(self, probs: list[np.ndarray], k: int) -> list[tuple[tuple[int, ...], float]]:
+        return top_k_swap(probs, k, self.cfg.swap_weight)
+
+    def field_probs(self, feats: np.ndarray, mask: np.ndarray) -> list[np.ndarray]:
+        from lenscraft.text.fastnet import one_blas_thread
+
+        with one_blas_thread():
+            return self.net.probs(feats, mask)
+
+    def encode(self, texts: list[str]) -> tuple[np.ndarray, np.ndarray]:
+        from lenscraft.text.fastnet import one_blas_thread
+
+        with one_blas_thread():
+            return self.encoder.encode_tokens(texts)
+
+    def n_tokens(self, text: str) -> int:
+        return self.encoder.n_tokens(text)
+
+    def prepare(self, prompt: str) -> str:
+        return _prepare(prompt, self.n_tokens, self._english)
+
+    def __call__(self, prompt: str, top_k: int = 5) -> list[Candidate]:
+        return _translate(self, prompt, top_k)
+
+
+def _read_config(path) -> tuple[Path, TranslatorConfig, dict]:
+    folder = Path(path) if path is not None else Path(str(resources.files("lenscraft") / "weights"))
+    cfg_path, w_path = folder / CONFIG_NAME, folder / WEIGHTS_NAME
+    if not cfg_path.exists() or not w_path.exists():
+        raise LensCraftError(f"no translator weights in {folder} (expected {CONFIG_NAME} and "
+                             f"{WEIGHTS_NAME}); build them with `lenscraft translator train`")
+    meta = json.loads(cfg_path.read_text())
+    if meta.get("format") != FORMAT or meta.get("version") != VERSION:
+        raise LensCraftError(f"{cfg_path}: not a {FORMAT} v{VERSION} config")
+    if meta["vocabulary_hash"] != V.vocabulary_hash():
+        raise LensCraftError(f"{folder}: translator weights were trained for another "
+                             "vocabulary; rebuild them with `lenscraft translator train`")
+    model = dict(meta["model"])
+    model["field_keys"] = tuple(model["field_keys"])
+    model["field_sizes"] = tuple(model["field_sizes"])
+    cfg = TranslatorConfig(**model)
+    if cfg.field_keys != FIELD_KEYS or cfg.field_sizes != TranslatorConfig().field_sizes:
+        raise LensCraftError(f"{cfg_path}: fields do not match the vocabulary; retrain")
+    return folder, cfg, meta
+
+
+# --- one prompt -> candidates (both runtimes) ---------------------------------------------------
+
+
+def _prepare(prompt, n_tokens, english: set[str]) -> str:
+    """Check and clean one prompt, warning about truncation and non-English text."""
+    if not isinstance(prompt, str):
+        raise InputError(f"prompt: expected a string, got {type(prompt).__name__}")
+    text = " ".join(prompt.split())
+    if not text:
+        raise InputError("prompt: empty; describe the shot, e.g. "
+                         "\"push in slowly from a wide shot to a close-up\"")
+    n_chars = len(text)
+    if n_chars > MAX_PROMPT_CHARS:
+        text = text[:MAX_PROMPT_CHARS]
+    if n_chars > MAX_PROMPT_CHARS or n_tokens(text) > MAX_TOKENS:
+        warnings.warn(f"prompt is {n_chars} characters long; only its first "
+                      f"{MAX_TOKENS} tokens are read (the rest is ignored)", UserWarning,
+                      stacklevel=4)
+        text = _first_tokens(text, n_tokens)
+    ascii_share, known_share = english_score(text, english)
+    n_words = len(_WORD.findall(text))
+    if ascii_share < 0.9 or (n_words >= 3 and known_share < 0.5):
+        warnings.warn("prompt does not look like English; the translator was trained on "
+                      "English and does its best", UserWarning, stacklevel=4)
+    return text
+
+
+def _first_tokens(text: str, n_tokens) -> str:
+    """The longest prefix of whole words that fits MAX_TOKENS (so the grammar and the net
+    read the same words)."""
+    ws = text.split(" ")
+    lo, hi = 1, len(ws)
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if n_tokens(" ".join(ws[:mid])) <= MAX_TOKENS:
+            lo = mid
+        else:
+            hi = mid - 1
+    return " ".join(ws[:lo])
+
+
+def _check_top_k(top_k) -> int:
+    if not isinstance(top_k, (int, np.integer)) or isinstance(top_k, bool) or top_k < 1:
+        raise InputError(f"top_k: expected a positive integer, got {top_k!r}")
+    if top_k > MAX_TOP_K:
+        raise InputError(f"top_k: at most {MAX_TOP_K} candidates, got {top_k}; ask for fewer "
+                         f"(e.g. --top-k {MAX_TOP_K})")
+    return int(top_k)
+
+
+#: one segment whose profile the grammar did not read takes the net's (docs/text.md)
+NET_PROFILE = True
+_MOVE, _SPEED = FIELD_KEYS.index("movement.type"), FIELD_KEYS.index("movement.speed")
+
+
+def _translate(model, prompt: str, top_k: int) -> list[Candidate]:
+    from lenscraft.text import grammar
+
+    k = _check_top_k(top_k)
+    text = model.prepare(prompt)
+    reading = grammar.read(text, model._english)
+    if reading.setup_text.strip():
+        feats, mask = model.encode([reading.setup_text])
+        probs = [p[0] for p in model.field_probs(feats, mask)]
+    else:  # the prompt starts with a cut: no setup before it
+        probs = [np.eye(len(v) + 1)[len(v)] for v in FIELD_VALUES]
+    segments = grammar.to_segments(reading)
+    if segments:
+        # the grammar read the moves: the net's ranking is over the setups (and, for one
+        # segment the grammar gave no profile, the profile)
+        probs[_MOVE] = np.eye(len(probs[_MOVE]))[-1]
+        if not NET_PROFILE or len(segments) > 1 or set(segments[0]["movement"]) & {"speed", "pace"}:
+            probs[_SPEED] = np.eye(len(probs[_SPEED]))[-1]
+    out = []
+    for classes, p in model.top_k(probs, max(k, 1)):
+        codes = classes_to_codes(classes)
+        spec, notes = _spec_of(reading, segments, codes)
+        out.append(Candidate(shot=_shot_of(spec), probability=p, codes=codes, spec=spec,
+                             unsupported=tuple(reading.unsupported), notes=tuple(notes)))
+    first = out[0]
+    if not set(first.spec) - {"subject"}:
+        warnings.warn("no camera direction found in the prompt; using the defaults (an "
+                      "empty shot description: the compiler picks every field, see "
+                      "docs/text.md)", UserWarning, stacklevel=3)
+    if reading.unsupported:
+        warnings.warn("the prompt asks for what cannot be filmed, left out: "
+                      + "; ".join(f"{p!r} ({_what(p)})" for p in reading.unsupported),
+                      UserWarning, stacklevel=3)
+    for note in first.notes:
+        if note.startswith("unknown subject"):
+            warnings.warn(note, UserWarning, stacklevel=3)
+    return out
+
+
+def _what(phrase: str) -> str:
+    from lenscraft.text import grammar
+    from lenscraft.text import lexicon as L
+
+    key = " ".join(grammar.words(phrase))
+    for p, what in L.UNSUPPORTED.items():
+        if " ".join(grammar.words(p)) == key:
+            return what
+    return "two subjects"
+
+
+def _spec_of(reading, segments: list[dict], codes) -> tuple[dict, list[str]]:
+    """The §6 spec of one candidate: the grammar's segments with the net's setups."""
+    import copy
+
+    notes = list(reading.notes)
+    fields = {key: (vals[c] if c >= 0 else None) for key, vals, c in zip(FIELD_KEYS, FIELD_VALUES, codes)}
+    initial = {f: fields[f"initial.{f}"] for f in V.SETUP_FIELDS if fields[f"initial.{f}"]}
+    final = {f: fields[f"final.{f}"] for f in V.SETUP_FIELDS if fields[f"final.{f}"]}
+    segs = copy.deepcopy(segments)
+    if not segs and (fields["movement.type"] or final):
+        segs = [{"movement": {}}]
+    if segs:
+        mv = segs[0]["movement"]
+        if fields["movement.type"] and "type" not in mv:
+            mv["type"] = fields["movement.type"]
+        if fields["movement.speed"] and "speed" not in mv:
+            mv["speed"] = fields["movement.speed"]
+        if final:
+            segs[-1]["final"] = final
+        for seg, setup in zip(segs, reading.cut_setups + [{}] * len(segs)):
+            if seg.get("cut") and setup:
+                seg["initial"] = setup
+    spec: dict = {}
+    subject = dict(reading.subject)
+    rides = any(n in ("follow", "track") for s in segs for n in _names(s))
+    if rides and subject.get("motion") in (None, "static"):
+        subject["motion"] = "linear"
+        notes.append("follow / track ride with a moving subject: its motion is read as linear")
+    if subject:
+        spec["subject"] = subject
+    if initial:
+        spec["initial"] = initial
+    if segs:
+        spec["segments"] = segs
+    if reading.style:
+        spec["style"] = reading.style
+    if reading.duration_s is not None:
+        spec["duration_s"] = reading.duration_s
+    try:
+        parse_spec(spec)
+    except InputError as err:  # e.g. durations beyond the limits: drop the numbers
+        for seg in spec.get("segments", ()):
+            seg.pop("duration_s", None)
+            seg["movement"].pop("amount", None)
+        spec.pop("duration_s", None)
+        notes.append(f"amounts and durations left out: {err}")
+        parse_spec(spec)
+    return spec, notes
+
+
+def _names(seg: dict) -> tuple[str, ...]:
+    t = seg["movement"].get("type")
+    return () if t is None else ((t,) if isinstance(t, str) else tuple(t))
+
+
+def _shot_of(spec: dict) -> Shot:
+    return parse_spec(spec).shot()
 
 
 _LOADED: dict[str, Translator] = {}
 _LOCK = threading.Lock()
 
 
-def load_translator(path: str | Path | None = None) -> Translator:
-    """The translator from ``path`` (default: shipped weights), loaded once per process."""
-    key = str(path)
+def load_translator(path: str | Path | None = None, *, fast: bool = False):
+    """The translator from ``path`` (default: shipped weights), loaded once per process:
+    the torch ``Translator`` (training, evaluation) or, ``fast=True``, the NumPy
+    ``FastTranslator`` that ``translate`` uses."""
+    key = f"{path}|{fast}"
     with _LOCK:
         if key not in _LOADED:
-            _LOADED[key] = Translator.load(path)
+            _LOADED[key] = (FastTranslator if fast else Translator).load(path)
         return _LOADED[key]
 
 
 def translate(prompt: str, top_k: int = 5, *, weights: str | Path | None = None) -> list[Candidate]:
-    """The ``top_k`` most probable shot descriptions for a free-text prompt, best first.
+    """The ``top_k`` (1..50) most probable readings of a free-text prompt, best first.
 
-    Fields predicted "not specified" are left out of each ``Candidate.shot``. Warnings
-    (``warnings.warn``): no camera content (the first candidate is then the empty SCD,
-    i.e. the compiler's defaults), truncation of long prompts, non-English text.
-    Raises ``InputError`` for an empty prompt or a bad ``top_k``.
+    Each ``Candidate.spec`` is a §6 spec: the subject (class, size, motion) where the words
+    name it, the setups, segments with compound moves, pace, amount, duration, cuts and
+    style; ``Candidate.unsupported`` the phrases it could not map. Fields nobody named are
+    left out. Warnings (``warnings.warn``): no camera content (the first candidate is
+    then the empty spec, i.e. the compiler's defaults), unsupported phrases, an unknown
+    subject, truncation of long prompts, non-English text. Raises ``InputError`` for an
+    empty prompt or a bad ``top_k``.
 
     >>> translate("from a wide shot to a close-up", top_k=1)[0].shot.to_dict()  # doctest: +SKIP
     {'initial': {'shot_size': 'longShot'}, 'movement': {}, 'final': {'shot_size': 'closeUp'}}
     """
-    return load_translator(weights)(prompt, top_k)
+    return load_translator(weights, fast=True)(prompt, top_k)
