@@ -280,3 +280,40 @@ def test_blender_markers_in_real_bpy(tmp_path):
     assert [f for f, _ in marks] == [r["first"] + 1 for r in rows]
     assert marks[1][1] == "2 static" and marks[2][1] == "cut 3 craneUp (30°)"
     assert marks[0][1].startswith("1 truckRight + dollyIn + panLeft")
+
+
+# --- through the installed command, on a v2 shot the simulator films ------------------------
+
+
+def test_shoot_a_sequence_then_export_its_markers(tmp_path):
+    """`lenscraft shoot` a three-beat v2 spec with a cut, then `lenscraft export` it to CSV,
+    glTF, USD and Blender: every file marks the simulator's own segment table."""
+    spec = {"subject": {"class": "human"}, "fps": 24,
+            "initial": {"shot_size": "longShot"},
+            "segments": [{"movement": {"type": ["truckRight", "dollyIn"], "pace": "slow"}, "duration_s": 1.0},
+                         {"movement": {"type": "static"}, "duration_s": 0.5},
+                         {"cut": True, "initial": {"shot_size": "closeUp", "subject_view": "back"},
+                          "movement": {"type": "craneUp", "amount": {"angle_deg": 20}}, "duration_s": 1.0}]}
+    (tmp_path / "spec.json").write_text(json.dumps(spec))
+    run = subprocess.run(["lenscraft", "shoot", "--spec", str(tmp_path / "spec.json"), "--out", str(tmp_path / "s")],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    from lenscraft.trajectory import Trajectory
+
+    traj = Trajectory.load(tmp_path / "s" / "trajectory.json")
+    segs = traj.segments
+    assert len(segs) == 3 and [s["cut"] for s in segs] == [False, False, True]
+    assert (tmp_path / "s" / "preview.png").stat().st_size > 10_000
+    for fmt, name in (("csv", "a.csv"), ("gltf", "a.glb"), ("usd", "a.usda")):
+        out = tmp_path / name
+        done = subprocess.run(["lenscraft", "export", str(tmp_path / "s" / "trajectory.json"), "-f", fmt, "-o", str(out)],
+                              capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        assert import_file(out).segments == segs, fmt
+    done = subprocess.run(["lenscraft", "export", str(tmp_path / "s" / "trajectory.json"), "-f", "blender",
+                           "-o", str(tmp_path / "shot.py")], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    text = (tmp_path / "shot.py").read_text()
+    data = json.loads(text[text.index("DATA = ") + 7:text.index("\n", text.index("DATA = "))])
+    assert [m["frame"] for m in data["markers"]] == [s["first"] + 1 for s in segs]
+    assert data["markers"][2]["name"].startswith("cut 3 craneUp")
