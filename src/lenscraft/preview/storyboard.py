@@ -129,7 +129,8 @@ def _header(fig, traj: Trajectory) -> float:
     asked = shot_line(traj.shot)
     if traj.shot is not None:
         asked = f"asked: {asked}" if asked else "asked: nothing (every field at its default)"
-    lines = [s for s in (asked, facts_line(traj)) if s]
+    # a v2 shot's line can be long: at most two lines of the monospaced font's width
+    lines = [w for s in (asked, facts_line(traj)) if s for w in _wrap(s, 190).split("\n")]
     fig.text(0.045, y, "\n".join(lines), fontsize=9.5, color=COLORS["muted"], va="top",
              family="DejaVu Sans Mono", linespacing=1.5)
     return y - 0.027 * len(lines) - 0.01
