@@ -12,35 +12,57 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def translate(
         prompt: str = typer.Argument(..., help="What the shot should be, in words."),
-        top_k: int = typer.Option(5, "--top-k", "-k", help="How many candidate shots to list."),
+        top_k: int = typer.Option(5, "--top-k", "-k", help="How many candidate shots to list (1-50)."),
         as_json: bool = typer.Option(False, "--json", help="Print {\"candidates\": [...]} as JSON."),
         weights: Path | None = typer.Option(None, "--weights",
                                                help="Folder of translator weights (default: shipped)."),
     ) -> None:
-        """Translate a free-text prompt into the most probable shot descriptions."""
+        """Translate a free-text prompt into the most probable shot specs (DESIGN.md §6):
+        subject, setups, segments (compound moves, pace, amount, duration, cuts), style,
+        and the phrases it could not map."""
         from lenscraft.text.translator import translate as run
+        from lenscraft.text.translator import unsupported_reason
+        from lenscraft.trajectory import warn
 
         cands = run(prompt, top_k, weights=weights)
+        for phrase in cands[0].unsupported:
+            warn(f"the prompt asks for what cannot be filmed, left out: {phrase!r} "
+                 f"({unsupported_reason(phrase)})")
         if as_json:
             typer.echo(json.dumps({"candidates": [c.to_dict() for c in cands]}, indent=2))
             return
         from rich.console import Console
         from rich.table import Table
 
-        table = Table(title=f"{len(cands)} most probable shot descriptions")
+        table = Table(title=f"{len(cands)} most probable shot specs")
         table.add_column("#", justify="right")
         table.add_column("p", justify="right")
+        table.add_column("subject")
         table.add_column("initial")
-        table.add_column("movement")
-        table.add_column("final")
+        table.add_column("segments")
+        table.add_column("shot")
         for i, c in enumerate(cands, 1):
-            d = c.shot.to_dict()
-            def cell(part: str, d: dict = d) -> str:
-                return ", ".join(f"{k}={v}" for k, v in d.get(part, {}).items()) or "-"
+            d = c.spec
 
-            table.add_row(str(i), f"{c.probability:.3f}", cell("initial"), cell("movement"),
-                          cell("final"))
+            def kv(part: dict) -> str:
+                return ", ".join(f"{k}={'+'.join(v) if isinstance(v, list) else v}"
+                                 for k, v in part.items()) or "-"
+
+            segs = []
+            for k, seg in enumerate(d.get("segments", ()), 1):
+                text = kv({**seg.get("movement", {}), **{x: seg[x] for x in ("duration_s", "style")
+                                                         if x in seg}})
+                if seg.get("cut"):
+                    text = f"CUT to {kv(seg.get('initial', {}))}: {text}"
+                if seg.get("final"):
+                    text += f" -> {kv(seg['final'])}"
+                segs.append(f"{k}. {text}")
+            shot = kv({x: d[x] for x in ("style", "duration_s") if x in d})
+            table.add_row(str(i), f"{c.probability:.3f}", kv(d.get("subject", {})),
+                          kv(d.get("initial", {})), "\n".join(segs) or "-", shot)
         Console().print(table)
+        for note in cands[0].notes:
+            typer.echo(f"note: {note}", err=True)
 
     translator = typer.Typer(help="Build the translator (prompt -> shot description).",
                              no_args_is_help=True)

@@ -35,9 +35,20 @@ _TOKEN = re.compile(r"\d+(?:\.\d+)?|[a-z]+|[.,;:!?|]|°")
 
 def words(text: str) -> list[str]:
     """The prompt folded into matching units: ``"Close-up, 2.5s"`` -> close up , 2.5 s."""
-    t = text.lower().replace("’", "").replace("'", "").replace("->", " , ")
-    t = re.sub(r"[-/_–—]+", " ", t)
-    return _TOKEN.findall(t)
+    return [w for w, _, _ in word_spans(text)]
+
+
+def word_spans(text: str) -> list[tuple[str, int, int]]:
+    """``words`` with each word's character span [start, end) in ``text``."""
+    kept, where = [], []
+    low = text.lower().replace("->", " ,")
+    for i, c in enumerate(low):
+        if c in "'’":
+            continue
+        kept.append(" " if c in "-/_–—" else c)
+        where.append(i)
+    folded = "".join(kept)
+    return [(m.group(), where[m.start()], where[m.end() - 1] + 1) for m in _TOKEN.finditer(folded)]
 
 
 def _inflections(verb: str) -> dict[str, str]:
@@ -558,10 +569,45 @@ def read(text: str, known: set[str] | frozenset[str] = frozenset()) -> Reading:
         style = styles[0]
         for b in segs:
             b.style = None
-    setup_text = text if first_cut_word is None else " ".join(ws[:first_cut_word])
+    setup_text = _setup_text(text, tags, first_cut_word)
     cut_setups = [read_setup(b.tags, ws) if b.cut else {} for b in segs]
     return Reading(segs, subject, style, shot_duration, list(dict.fromkeys(unsupported)), notes,
                    setup_text, cut_setups, ws)
+
+
+#: what the setup net never saw in training: left out of the text it reads
+_V2_ONLY = {"unit", "amount", "amount_fixed", "style", "unsupported", "pace", "smotion_phrase",
+            "size", "ignore"}
+
+
+def _setup_text(text: str, tags: list[Tag], first_cut_word: int | None) -> str:
+    """The prompt before its first cut, without pace, amount, duration, style and
+    unsupported phrases (the setup net was trained on v1 prompts, and reads "for 2 s" or
+    "slowly" as setups or profiles)."""
+    spans = word_spans(text)
+    drop = [False] * len(spans)
+    for i, t in enumerate(tags):
+        if t.kind in _V2_ONLY:
+            lo = t.start
+            if t.kind == "unit":  # "for 2 seconds": the number and its preposition too
+                k = i - 1
+                while k >= 0 and (tags[k].kind == "num" or tags[k].surface in ("and", "a", "half")):
+                    lo = tags[k].start
+                    k -= 1
+                if k >= 0 and tags[k].surface in ("for", "over", "in", "lasting", "taking",
+                                                  "during", "within", "across"):
+                    lo = tags[k].start
+            for j in range(lo, t.end):
+                drop[j] = True
+    end = len(spans) if first_cut_word is None else first_cut_word
+    out, pos = [], 0
+    for j in range(end):
+        if drop[j]:
+            out.append(text[pos:spans[j][1]])
+            pos = spans[j][2]
+    stop = len(text) if end == len(spans) else spans[end][1]
+    out.append(text[pos:stop])
+    return re.sub(r"\s+([,.;:])", r"\1", re.sub(r"\s+", " ", "".join(out))).strip(" ,;:")
 
 
 def _is_noun_use(tags: list[Tag], i: int) -> bool:

@@ -456,17 +456,14 @@ def _translate(model, prompt: str, top_k: int) -> list[Candidate]:
         warnings.warn("no camera direction found in the prompt; using the defaults (an "
                       "empty shot description: the compiler picks every field, see "
                       "docs/text.md)", UserWarning, stacklevel=3)
-    if reading.unsupported:
-        warnings.warn("the prompt asks for what cannot be filmed, left out: "
-                      + "; ".join(f"{p!r} ({_what(p)})" for p in reading.unsupported),
-                      UserWarning, stacklevel=3)
     for note in first.notes:
         if note.startswith("unknown subject"):
             warnings.warn(note, UserWarning, stacklevel=3)
     return out
 
 
-def _what(phrase: str) -> str:
+def unsupported_reason(phrase: str) -> str:
+    """What an ``unsupported`` phrase asks for ("focus changes", "two subjects", ...)."""
     from lenscraft.text import grammar
     from lenscraft.text import lexicon as L
 
