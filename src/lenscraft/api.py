@@ -147,9 +147,11 @@ def _spec_of(shot: Shot) -> Spec:
 PROMPT_CANDIDATES = 20
 
 
-def _prompt_readings(spec: Spec, prompt: str) -> list[tuple[Spec, float]]:
+def _prompt_readings(spec: Spec, prompt: str) -> list[tuple[Spec, float, dict]]:
     """The translator's most probable readings of ``prompt`` (best first), each merged with
-    the fields given explicitly in ``spec`` (those win), with its probability."""
+    the fields given explicitly in ``spec`` (those win), with its probability and what the
+    translator could not map (``{"unsupported": [...], "notes": [...]}``). The prompt's
+    subject (class, size, motion) is used unless ``spec`` names one."""
     try:
         from lenscraft.text.translator import translate
     except ImportError as err:
@@ -159,39 +161,72 @@ def _prompt_readings(spec: Spec, prompt: str) -> list[tuple[Spec, float]]:
     if not isinstance(prompt, str) or not prompt.strip():
         raise InputError("prompt: expected some text describing the shot")
     given = spec.shot().to_dict()
-    scene = {"subject": spec.subject.model_dump(by_alias=True, exclude_none=True),
-             "frames": spec.frames, "fps": spec.fps}
+    own_subject = "subject" in spec.model_fields_set
     out = []
     for cand in translate(prompt, top_k=PROMPT_CANDIDATES):
-        found = cand.shot.to_dict()
+        found = {k: v for k, v in cand.spec.items() if k != "subject"}
         for section, fields in given.items():
-            found.setdefault(section, {}).update(fields)
-        out.append((parse_spec({**found, **scene}), float(cand.probability)))
+            if section == "segments" or not isinstance(fields, dict):
+                found[section] = fields  # explicit segments, style or duration win whole
+                if section == "segments":
+                    found.pop("movement", None)
+                    found.pop("final", None)
+            elif section in ("movement", "final") and "segments" in found and "segments" not in given:
+                # a v1 flag (--movement, --end-shot) on a v2 reading: the first segment's
+                # movement, the last segment's final
+                seg = found["segments"][0 if section == "movement" else -1]
+                seg.setdefault(section, {}).update(fields)
+            elif fields or section not in found:
+                found.setdefault(section, {}).update(fields)
+        if "segments" in found:
+            for section in ("movement", "final"):
+                if not found.get(section):
+                    found.pop(section, None)
+        subject = (spec.subject.model_dump(by_alias=True, exclude_none=True) if own_subject
+                   else cand.spec.get("subject", {}))
+        scene = {"subject": subject, "frames": spec.frames, "fps": spec.fps}
+        info = {"unsupported": list(cand.unsupported), "notes": list(cand.notes)}
+        out.append((parse_spec({**found, **scene}), float(cand.probability), info))
     return out
 
 
-def _first_fileable(readings: list[tuple[Spec, float]], track: SubjectTrack,
+def _first_fileable(readings: list[tuple[Spec, float, dict]], track: SubjectTrack,
                     prompt: str) -> tuple[Spec, dict]:
     """The most probable reading that can be filmed around this subject (the compiler
     accepts it). A less probable reading is used with a warning naming why the better ones
-    were dropped; none at all -> ``InputError`` with the best reading's contradiction."""
+    were dropped; none at all -> ``InputError`` with the best reading's contradiction.
+
+    Returns (spec, translation): ``translation`` = {rank, probability, shot (the reading
+    filmed), subject, unsupported (phrases of the prompt it could not map), notes}, which
+    ``shoot`` stores as ``traj.extra["translation"]``."""
     from lenscraft.simulate import compile_shot
     from lenscraft.subject import SubjectBatch
 
     moving = bool(SubjectBatch.from_tracks([track]).moving[0])
     first_error = None
-    for rank, (spec, prob) in enumerate(readings, start=1):
+    for rank, (spec, prob, *rest) in enumerate(readings, start=1):
+        shot = spec.shot()
         try:
-            compile_shot(spec.shot(), moving)
+            if shot.is_v2:
+                from lenscraft.simulate.sequence import from_shots
+
+                from_shots([shot], np.array([moving]), spec.fps)
+            else:
+                compile_shot(shot, moving)
         except InputError as err:
             first_error = first_error or err
             continue
         if rank > 1:
             warnings.warn(
                 f"the most probable reading of the prompt cannot be filmed ({first_error}); "
-                f"using reading #{rank} (p = {prob:.3f}): {spec.shot().to_dict()}",
+                f"using reading #{rank} (p = {prob:.3f}): {shot.to_dict()}",
                 UserWarning, stacklevel=3)
-        return spec, {"rank": rank, "probability": prob, "shot": spec.shot().to_dict()}
+        info = rest[0] if rest else {}
+        return spec, {"rank": rank, "probability": prob, "shot": shot.to_dict(),
+                      "subject": spec.subject.model_dump(by_alias=True, exclude_none=True,
+                                                         include={"class_name", "size", "motion"}),
+                      "unsupported": list(info.get("unsupported", ())),
+                      "notes": list(info.get("notes", ()))}
     raise InputError(
         f"prompt: none of the {len(readings)} most probable readings of {prompt[:80]!r} can be "
         f"filmed; the best one fails with: {first_error}. Give the conflicting fields explicitly "
