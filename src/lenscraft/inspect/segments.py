@@ -66,11 +66,14 @@ CUT_RATIO = 8.0
 CUT_MIN = 0.05
 SMOOTH_S = 0.15
 STILL = 0.12
+HOLD_SPEED = 0.02
 MIN_HOLD_S = 0.6
 MIN_SEGMENT_S = 0.4
 SPLIT_COS = 0.85
 WINDOW_S = 0.2
-DIP = 0.35
+DIP = 0.5
+#: a dip is measured against the fastest speed this far (s) either side of it
+DIP_SPAN_S = 3.0
 #: a set explains a segment when its residual is below FIT_ABS + FIT_REL x the motion
 FIT_ABS = 0.06
 FIT_REL = 0.12
@@ -88,13 +91,20 @@ _RATE = {
 PROFILE_RATE = tuple(_RATE[M.SPEED_EASING[s]] for s in V.MOVEMENT_SPEEDS)
 
 
+#: shake on yaw and pitch at the full RMS and on roll at half of it (Cinemachine's
+#: hand-held profiles roll least): the RMS of the three together, over one axis's
+SHAKE_AXES = 1.5
+
+
 def _style_levels() -> np.ndarray:
-    """Expected RMS rotation velocity (vertical FOVs per second) of each style's noise,
-    its power spread evenly over its band: rot x 2 pi x sqrt((f0^2 + f0 f1 + f1^2) / 3)."""
+    """Expected RMS rotation velocity (vertical FOVs per second) of each style's shake, as
+    much energy per octave of its band: rot x 2 pi x sqrt(E[f^2]) x ``SHAKE_AXES``, with
+    E[f^2] = (f1^2 - f0^2) / (2 ln(f1 / f0))."""
     out = []
     for s in V.STYLES:
         f0, f1 = M.STYLE[s]["band_hz"]
-        out.append(M.STYLE[s]["rot"] * 2 * np.pi * np.sqrt((f0 * f0 + f0 * f1 + f1 * f1) / 3))
+        ef2 = (f1 * f1 - f0 * f0) / (2 * np.log(f1 / f0)) if f1 > f0 > 0 else 0.0
+        out.append(M.STYLE[s]["rot"] * 2 * np.pi * np.sqrt(ef2) * SHAKE_AXES)
     return np.array(out)
 
 
@@ -145,7 +155,17 @@ def _solve3(cols, v, eps=1e-9):
     return np.linalg.solve(g, rhs[..., None])[..., 0]
 
 
-def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
+def sight_turn(position, pivot, fps) -> np.ndarray:
+    """World angular velocity (B, N, 3) of the sight line from the camera to the pivot: the
+    turn a camera makes that only keeps a moving subject where it was in the frame."""
+    u = _unit(pivot - position)
+    axis = np.cross(u[:, :-1], u[:, 1:])
+    s = np.linalg.norm(axis, axis=-1, keepdims=True)
+    c = np.sum(u[:, :-1] * u[:, 1:], -1)[..., None]
+    return axis / np.maximum(s, 1e-12) * np.arctan2(s, c) * fps
+
+
+def axis_velocities(position, world_from_cam, logf, pivot, fps, cut, follow=None):
     """Per-pair coefficients in ``BASIS`` (B, N, 7) (fraction of the pivot distance per
     second, rad/s, log ratio/s), the arc and crane directions in the same basis
     (B, N, 7, each per rad/s), and the pivot distance (B, N)."""
@@ -163,6 +183,8 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     turns = np.stack([up, x_cam, z_cam], -1)
     step = np.diff(position, axis=1) * fps
     omega = rotation_steps(world_from_cam) * fps
+    if follow is not None:  # turns relative to the sight line's own
+        omega = omega - follow
     zoom = np.diff(logf, axis=1) * fps
     keep = ~cut[..., None]
     step, omega, zoom = step * keep, omega * keep, zoom * keep[..., 0]
@@ -217,19 +239,21 @@ def change_points(feat, cut, fps) -> list[list[int]]:
     frame i + 1)."""
     b, n, _ = feat.shape
     speed = np.linalg.norm(feat, axis=-1)
-    still = speed < STILL
+    # a hold is where the (shake-free) features stand nearly still, far below a move's
+    # speed: the slow ramp of an eased move is not a hold
+    still = speed < HOLD_SPEED
     w = max(2, int(round(WINDOW_S * fps)))
     left, right = _window_means(feat, w)
     cos = np.sum(left * right, -1) / np.maximum(
         np.linalg.norm(left, axis=-1) * np.linalg.norm(right, axis=-1), 1e-12)
     strong = (np.linalg.norm(left, axis=-1) > STILL) & (np.linalg.norm(right, axis=-1) > STILL)
     turn = strong & (cos < SPLIT_COS) & _local_min(np.where(strong, cos, 1.0), w)
-    span = max(2, int(round(0.5 * fps)))
+    span = max(2, int(round(DIP_SPAN_S * fps)))
     pad = np.pad(speed, ((0, 0), (span, span)), mode="edge")
     win = np.lib.stride_tricks.sliding_window_view(pad, span + 1, axis=1)
     before, after = win[:, :n].max(-1), win[:, span:span + n].max(-1)
     dip = _local_min(speed, w) & (speed < DIP * np.minimum(before, after)) & (
-        np.minimum(before, after) > STILL)
+        np.minimum(before, after) > HOLD_SPEED)
     min_hold = max(2, int(round(MIN_HOLD_S * fps)))
     min_seg = max(3, int(round(MIN_SEGMENT_S * fps)))
     starts_all = []
@@ -388,8 +412,9 @@ def _seg_mean(x, seg_id, weight, s):
 class _Frame:
     """Normalized axis velocities of one frame of reference (world, or the subject's)."""
 
-    def __init__(self, position, world_from_cam, logf, pivot, fps, cut, size_len):
-        self.coef, arc, crane, self.d = axis_velocities(position, world_from_cam, logf, pivot, fps, cut)
+    def __init__(self, position, world_from_cam, logf, pivot, fps, cut, size_len, follow=None):
+        self.coef, arc, crane, self.d = axis_velocities(position, world_from_cam, logf, pivot, fps,
+                                                        cut, follow)
         self.scale = pace_scale(size_len, self.d)
         self.norm = self.coef / self.scale[..., :7]
         self.arc = arc * np.radians(M.NORMAL_PACE["azimuth"]) / self.scale[..., :7]
@@ -478,7 +503,7 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
     world = _Frame(position, world_from_cam, logf, pivot, fps, cut, size_len)
     frames = [world]
     moving_subject = np.zeros(b, bool)
-    carried = None
+    carried = aimed = None
     if subject is not None:
         moving_subject = (np.linalg.norm(subject.center - subject.center[:, :1], axis=-1).max(-1)
                           / np.maximum(d0[:, 0], 1e-9)) > 0.05
@@ -488,6 +513,8 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             to0 = np.einsum("bij,btkj->btik", rs[:, 0], rs)
             cpivot = subject.center[:, :1] + np.einsum("btij,btj->bti", to0, pivot - subject.center)
             carried = _Frame(cpos, crot, logf, cpivot, fps, cut, size_len)
+            aimed = _Frame(position, world_from_cam, logf, pivot, fps, cut, size_len,
+                           follow=sight_turn(position, pivot, fps))
             frames.append(carried)
     feat = world.features
     if carried is not None:
@@ -498,16 +525,16 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
     for _ in range(3):
         table = _segment_table(starts, n)
         result = _read_table(table, starts, world, carried, moving_subject, subject, position,
-                             pivot, keep, fps, n)
+                             pivot, keep, fps, n, aimed)
         merged = _merge_same(starts, table, result["names"], cut)
         if merged == starts:
             break
         starts = merged
-    return _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind)
+    return _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried)
 
 
 def _read_table(table, starts, world, carried, moving_subject, subject, position, pivot, keep,
-                fps, n):
+                fps, n, aimed=None):
     shot, first, end, _ = table
     s = len(shot)
     rw = world.read(table, keep)
@@ -515,8 +542,22 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
     mask, coef, mean_v = rw["mask"].copy(), rw["coef"].copy(), rw["mean_v"].copy()
     if carried is not None:
         rc = carried.read(table, keep)
-        turns_only = ~rw["mask"][:, [_AX[a] for a in AXES if a not in TURNS]].any(-1)
-        world_ok = turns_only & (rw["res"] <= FIT_ABS + FIT_REL * np.linalg.norm(rw["mean_v"], axis=-1))
+        ra = aimed.read(table, keep)
+        moves_axes = [_AX[a] for a in AXES if a not in TURNS]
+
+        def fixed_point(r):  # a set of turns only explaining the segment, or a hold
+            return ~r["mask"][:, moves_axes].any(-1) & (
+                (r["res"] <= FIT_ABS + FIT_REL * np.linalg.norm(r["mean_v"], axis=-1))
+                | ~r["mask"].any(-1))
+
+        world_ok, aimed_ok = fixed_point(rw), fixed_point(ra)
+        # a turn that keeps a moving subject framed is no move of its own: of the two fixed
+        # point readings, the one with fewer axes (the world's on a tie)
+        use_a = moving_subject[shot] & aimed_ok & (
+            ~world_ok | (ra["mask"].sum(-1) < rw["mask"].sum(-1)))
+        for key, arr in (("mask", mask), ("coef", coef), ("mean_v", mean_v)):
+            arr[use_a] = ra[key][use_a]
+        world_ok = world_ok | use_a
         use_c = moving_subject[shot] & ~world_ok
         ride = use_c & ~rc["mask"].any(-1)
         frame_of = np.where(ride, 2, np.where(use_c, 1, 0))
@@ -591,7 +632,24 @@ def _fit_profiles(values, tau, seg_id, w, s):
     return best, np.stack(fits, -1)[np.arange(len(tau)), best[seg_id]]
 
 
-def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind):
+def _shake(values, tau, rate, seg_id, w, s):
+    """What is left of per-pair rates ``values`` (P, C) after fitting, per segment, the
+    segment's easing rate and a cubic in time (slow drift the plan may hold: a ride's
+    smoothed heading, a subject's turns): the shake above ~1 / segment length."""
+    basis = np.stack([rate, np.ones_like(tau), tau, tau * tau, tau ** 3], -1)  # (P, 5)
+    q = basis.shape[1]
+    gram = np.stack([np.bincount(seg_id, w * basis[:, i] * basis[:, j], minlength=s)
+                     for i in range(q) for j in range(q)], -1).reshape(s, q, q)
+    out = np.empty_like(values)
+    for c in range(values.shape[1]):
+        rhs = np.stack([np.bincount(seg_id, w * basis[:, i] * values[:, c], minlength=s)
+                        for i in range(q)], -1)
+        coef = np.linalg.solve(gram + 1e-9 * np.eye(q), rhs[..., None])[..., 0]
+        out[:, c] = values[:, c] - np.einsum("pq,pq->p", basis, coef[seg_id])
+    return out
+
+
+def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried=None):
     shot, first, end, k = table
     s = len(shot)
     b, n = keep.shape
@@ -604,9 +662,13 @@ def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind
     direction = _unit(result["mean_v"])
     along = np.einsum("pc,pc->p", world.norm.reshape(-1, 7), direction[pair_seg])
     profile, rate = _fit_profiles(along, tau, pair_seg, w, s)
-    # style: the rotation velocity the planned motion does not explain, over the vertical FOV
-    mean_raw, _ = _seg_mean(world.coef.reshape(-1, 7), pair_seg, w, s)
-    resid = world.coef.reshape(-1, 7)[:, 3:6] - mean_raw[pair_seg, 3:6] * rate[:, None]
+    # style: the rotation velocity the planned motion does not explain, over the vertical
+    # FOV, in the frame each segment is read in (a carried move turns with its subject)
+    turn_rates = world.coef.reshape(-1, 7)[:, 3:6]
+    if carried is not None:
+        in_carried = (result["frame_of"] > 0)[pair_seg]
+        turn_rates = np.where(in_carried[:, None], carried.coef.reshape(-1, 7)[:, 3:6], turn_rates)
+    resid = _shake(turn_rates, tau, rate, pair_seg, w, s)
     edge = np.minimum(idx - first[pair_seg], end[pair_seg] - 1 - idx) >= 2
     vfov = 2 * np.arctan(sensor[1] / (2 * focal[:, :-1].ravel()))
     r2 = (np.linalg.norm(resid, axis=-1) / vfov) ** 2
