@@ -66,6 +66,9 @@ _MT = {m: i for i, m in enumerate(V.MOVEMENT_TYPES)}
 HANDHELD_ROT_RAD = np.radians(0.35)
 HANDHELD_POS = 0.004
 HANDHELD_HZ = (0.9, 1.7, 2.9)
+#: a camera on a fixed point looking more steeply than this (sine of the view's pitch: 60
+#: degrees) keeps its start orientation and turns the smallest way to hold its framing
+STEEP_VIEW_SIN = np.sin(np.radians(60.0))
 #: visibility constraint: the ROI centre is kept within this NDC range
 VISIBLE_NDC = 0.9
 #: the subject's heading that carries follow / track cameras is smoothed over this
@@ -415,6 +418,12 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     # steeply down at an off-centre subject, docs/simulator.md) keeps its start orientation
     # and only swings to hold the framing; dutch rolls turn about the view axis
     unlevel = np.any(np.abs(rot[:, :, 1, 0]) > 1e-3, axis=1) & ins.static_location & ~fixed
+    # ... and so does one looking steeply down (or up) at a moving subject: there a level horizon
+    # means swinging about the vertical as fast as the subject's bearing turns under it (a
+    # gimbal swing); the smallest turn from the start keeps the up vector continuous
+    steep = (np.any(np.abs(rot[:, :, 1, 2]) > STEEP_VIEW_SIN, axis=1) & ins.static_location
+             & ~fixed & subjects.moving)
+    unlevel = unlevel | steep
     rolled = np.flatnonzero(unlevel | (roll1 != 0.0))
     if len(rolled):
         ref = np.where(unlevel[rolled, None, None, None], rot[rolled, :1], rot[rolled])
