@@ -252,3 +252,26 @@ def test_v2_shot_line():
     assert shot_line(demo_sequence().shot) == (
         "initial: longShot | truckRight + dollyIn (slow, small) ; static, 1 s ; "
         "cut → craneUp (30°), initial: closeUp, back")
+
+
+def test_storyboard_frames_skip_copies_of_a_hold(rng):
+    """Measured by how much the picture changes (segments.view_change): over many tables
+    with random holds, every segment still shows, a hold shows once (its one picture), and
+    a moving segment gets the views the holds leave over."""
+    from lenscraft.preview.segments import MAX_VIEWS, segment_of_frame, storyboard_frames
+
+    for _ in range(600):
+        n = int(rng.integers(3, 400))
+        s = int(rng.integers(2, min(MAX_VIEWS, n) + 1))
+        rows = _table(rng, n, s)
+        still = rng.random(s) < 0.5
+        step = rng.uniform(0.5, 1.5, n - 1) * ~still[segment_of_frame(rows, np.arange(1, n))]
+        step[[r["first"] - 1 for r in rows if r["cut"]]] = 0.0
+        change = np.r_[0.0, np.cumsum(step)]
+        f = storyboard_frames(rows, n, int(rng.integers(1, 9)), change)
+        seg = segment_of_frame(rows, f)
+        assert set(seg.tolist()) == set(range(s)) and np.all(np.diff(f) > 0)
+        for k in np.flatnonzero(still):
+            inside = f[seg == k]
+            assert len(np.unique(change[inside])) == 1  # every view of a hold the same picture ...
+            assert len(inside) == 1 or change[-1] == 0  # ... so it is shown once

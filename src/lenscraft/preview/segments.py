@@ -135,31 +135,68 @@ def even_frames(n_frames: int, n_views: int) -> np.ndarray:
     return np.unique(np.round(np.linspace(0, n_frames - 1, n_views)).astype(int))
 
 
-def storyboard_frames(rows: list[dict[str, Any]], n_frames: int, n_views: int) -> np.ndarray:
+def view_change(traj: Trajectory, rows: list[dict[str, Any]]) -> np.ndarray:
+    """How much the picture has changed by each frame (T,), cumulative from 0: the camera's
+    travel and the subject's, over the camera-subject distance, plus the camera's turn in
+    radians and the log of its zoom; a cut's jump counts nothing (it is a new shot)."""
+    from scipy.spatial.transform import Rotation
+
+    if traj.n_frames < 2:
+        return np.zeros(traj.n_frames)
+    q = Rotation.from_quat(traj.rotation)
+    turn = (q[:-1].inv() * q[1:]).magnitude()  # (T-1,) radians
+    reach = np.full(traj.n_frames, float(np.max(np.ptp(traj.position, axis=0))) or 1.0)
+    moved = np.linalg.norm(np.diff(traj.position, axis=0), axis=-1)
+    if traj.subject is not None:
+        reach = np.maximum(np.linalg.norm(traj.position - traj.subject.center, axis=-1), 1e-9)
+        moved = moved + np.linalg.norm(np.diff(traj.subject.center, axis=0), axis=-1)
+    step = moved / reach[:-1] + turn + np.abs(np.diff(np.log(traj.focal_length_mm)))
+    step[[r["first"] - 1 for r in rows if r["cut"] and r["first"] > 0]] = 0.0
+    return np.r_[0.0, np.cumsum(step)]
+
+
+def storyboard_frames(rows: list[dict[str, Any]], n_frames: int, n_views: int,
+                      change: Optional[np.ndarray] = None) -> np.ndarray:
     """Frames (V,) for the storyboard's camera views, sorted and distinct.
 
     One segment: ``n_views`` frames evenly spaced from first to last. Several: every
     segment's first frame (a cut shows its new setup), the shot's last frame, the last frame
     before each cut (the setup it leaves), then the middles of the longest gaps, ``n_views``
     in all, raised to the segment count when that is larger, never past ``MAX_VIEWS``: a
-    shot of more segments shows ``MAX_VIEWS`` of them, spread evenly."""
+    shot of more segments shows ``MAX_VIEWS`` of them, spread evenly. With ``change``
+    (``view_change``), gaps are measured and split by how much the picture changes, so a
+    hold gets no second view of the same picture (fewer views then, rather than copies)."""
     if len(rows) <= 1:
         return even_frames(n_frames, n_views)
     budget = min(max(n_views, len(rows)), MAX_VIEWS, n_frames)
     if len(rows) > budget:
         keep = np.unique(np.round(np.linspace(0, len(rows) - 1, budget)).astype(int))
         return np.array([rows[k]["first"] for k in keep])
+    frames_apart = change is None or not change[-1] > 0
     chosen = {r["first"] for r in rows}
     for f in [n_frames - 1] + [r["first"] - 1 for r in rows if r["cut"]]:
-        if len(chosen) < budget:
-            chosen.add(f)
+        start = rows[int(segment_of_frame(rows, f))]["first"]
+        if len(chosen) < budget and (frames_apart or change[f] - change[start] >= 0.02 * change[-1]):
+            chosen.add(f)  # the setup a segment ends on, unless it is the one it began with
+    dead: set[int] = set()  # gaps (by their first frame) that no new frame splits
     while len(chosen) < budget:
         pts = np.array(sorted(chosen))
-        gaps = np.diff(pts)
+        room = (np.diff(pts) >= 2) & ~np.isin(pts[:-1], list(dead))
+        gaps = np.diff(pts) if frames_apart else np.diff(change[pts])
+        gaps = np.where(room, gaps, -1.0)
         k = int(np.argmax(gaps))
-        if gaps[k] < 2:
+        if not room[k] or (not frames_apart and gaps[k] < 0.02 * change[-1]):
             break
-        chosen.add(int(pts[k] + gaps[k] // 2))
+        a, b = int(pts[k]), int(pts[k + 1])
+        if frames_apart:
+            chosen.add(a + (b - a) // 2)
+            continue
+        # the frame halfway in change; it must differ from both neighbours' pictures
+        mid = a + 1 + int(np.argmin(np.abs(change[a + 1:b] - 0.5 * (change[a] + change[b]))))
+        if min(change[mid] - change[a], change[b] - change[mid]) < 0.01 * change[-1]:
+            dead.add(a)
+        else:
+            chosen.add(mid)
     return np.array(sorted(chosen))
 
 

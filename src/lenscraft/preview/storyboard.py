@@ -31,7 +31,7 @@ from lenscraft.preview.describe import (
     facts_line, format_length, resolved_shot, shot_caption, shot_line,
 )
 from lenscraft.preview.segments import (
-    MAX_VIEWS, even_frames, segment_of_frame, segment_rows, storyboard_frames,
+    MAX_VIEWS, even_frames, segment_of_frame, segment_rows, storyboard_frames, view_change,
 )
 from lenscraft.trajectory import Trajectory, write_text_atomic
 
@@ -72,7 +72,8 @@ def render_storyboard(traj: Trajectory, path, *, n_views: int = 5, dpi: int = DP
     if not (isinstance(n_views, (int, np.integer)) and 1 <= n_views <= MAX_VIEWS):
         raise InputError(f"render_storyboard: n_views must be an integer from 1 to {MAX_VIEWS}, got {n_views!r}")
     rows = segment_rows(traj)
-    fig = _figure(traj, storyboard_frames(rows, traj.n_frames, int(n_views)), dpi, rows)
+    frames = storyboard_frames(rows, traj.n_frames, int(n_views), view_change(traj, rows))
+    fig = _figure(traj, frames, dpi, rows)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, facecolor="white")
     return write_text_atomic(path, buf.getvalue())
