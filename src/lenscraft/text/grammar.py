@@ -320,7 +320,7 @@ def _is_particle(t: Tag) -> bool:
                                                                     "around", "along")
 
 
-def _resolve_verb(tags: list[Tag], i: int, family: str, base: str) -> list[str]:
+def _resolve_verb(tags: list[Tag], i: int, family: str, base: str, noun: bool = False) -> list[str]:
     """Movement names of the camera verb at ``tags[i]`` from the directions after it (and,
     for nouns, before it), else its own direction or its family's default."""
     table = L.VERB_DIRECTIONS[family]
@@ -330,6 +330,8 @@ def _resolve_verb(tags: list[Tag], i: int, family: str, base: str) -> list[str]:
         t = tags[j]
         steps += 1
         if t.kind == "dir":
+            if t.surface in ("in", "over") and j + 1 < len(tags) and tags[j + 1].kind == "num":
+                break  # "in 3 seconds"
             if _is_particle(t) and steps > 3 and not (tags[j - 1].kind == "word" and tags[j - 1].value == "and"):
                 break
             d = t.value
@@ -355,7 +357,7 @@ def _resolve_verb(tags: list[Tag], i: int, family: str, base: str) -> list[str]:
         if t.kind == "word" and t.value in ("crane", "jib", "boom") and family == "vertical":
             family, table = "crane", L.VERB_DIRECTIONS["crane"]
         j += 1
-    if not names:
+    if not names and noun:  # "a left pan", "continued backward movement"
         for k in (i - 1, i - 2):
             if (k >= 0 and tags[k].kind == "dir" and tags[k].value in table
                     and tags[k].surface not in _LOOSE):
@@ -373,6 +375,7 @@ def _resolve_verb(tags: list[Tag], i: int, family: str, base: str) -> list[str]:
 def _clause_actor(tags: list[Tag], i: int, prev_actor: str) -> str:
     """"camera" or "subject": who does the verb at ``tags[i]``, from the nearest noun
     before it in its clause (a camera word, a subject noun or pronoun, or "the X")."""
+    crossed_and = False
     for k in range(i - 1, -1, -1):
         t = tags[k]
         if t.kind in ("punct", "seq", "conc", "cut"):
@@ -380,18 +383,33 @@ def _clause_actor(tags: list[Tag], i: int, prev_actor: str) -> str:
         if t.kind == "camera":
             return "camera"
         if t.kind in ("subject", "pronoun"):
+            if crossed_and and _object_of_verb(tags, k):
+                return prev_actor  # "circle the dog and push in": the dog was the object
             return "subject"
         if t.kind in ("verb", "move", "sverb"):
             return prev_actor if _joined_by_and(tags, k, i) else "camera"
         if t.kind == "word" and t.value in _CLAUSE_BREAK:
             if t.value == "and":
+                crossed_and = True
                 continue
             return "camera"
         if (t.kind == "word" and t.value not in _NOT_SUBJECT and t.value not in _DETERMINERS
-                and t.value not in L.SUBJECT_ADJECTIVES and k > 0 and tags[k - 1].kind in ("word", "num")
-                and tags[k - 1].value in _DETERMINERS | {1.0} and k == i - 1):
+                and t.value not in L.SUBJECT_ADJECTIVES and k > 0
+                and tags[k - 1].surface in _DETERMINERS and k == i - 1):
             return "subject"  # "the robot moves left": an unknown noun right before the verb
     return "camera"
+
+
+def _object_of_verb(tags: list[Tag], k: int) -> bool:
+    """Is the noun at ``k`` the object of a verb before it in its clause?"""
+    for t in reversed(tags[:k]):
+        if t.kind in ("verb", "move"):
+            return True
+        if t.kind in ("punct", "seq", "conc", "cut", "camera", "subject", "pronoun", "sverb"):
+            return False
+        if t.kind == "word" and t.value in _CLAUSE_BREAK:
+            return False
+    return False
 
 
 def _joined_by_and(tags: list[Tag], k: int, i: int) -> bool:
@@ -420,10 +438,12 @@ def _number_before(tags: list[Tag], u: int) -> float | None:
     """The number of a unit at ``tags[u]`` ("2.5 seconds", "one and a half seconds")."""
     k = u - 1
     half = 0.0
-    if k >= 2 and [tags[x].value for x in range(k - 2, k + 1)] == ["and", 1.0, "half"]:
+    if k >= 2 and [tags[x].surface for x in range(k - 2, k + 1)] == ["and", "a", "half"]:
         half, k = 0.5, k - 3
     if k >= 0 and tags[k].kind == "num":
         return float(tags[k].value) + half
+    if k >= 0 and tags[k].surface in ("a", "an"):  # "for a second"
+        return 1.0 + half
     return None
 
 
@@ -431,7 +451,7 @@ def read(text: str, known: set[str] | frozenset[str] = frozenset()) -> Reading:
     """The grammar's reading of one prompt (see the module docstring). ``known``: English
     words that are never respelled (``respell``); empty, no word is respelled."""
     ws = respell(words(text), known) if known else words(text)
-    tags = tag(ws)
+    tags = _nouns(tag(ws))
     beats: list[Beat] = [Beat()]
     unsupported: list[str] = []
     notes: list[str] = []
@@ -464,8 +484,6 @@ def read(text: str, known: set[str] | frozenset[str] = frozenset()) -> Reading:
             continue
         beat = beats[-1]
         beat.tags.append(t)
-        if t.kind == "verb" and t.value[1] == "truck" and _is_noun_use(tags, i):
-            t = Tag("subject", "truck", t.start, t.end, surface=t.surface)
         if t.kind == "unsupported":
             unsupported.append(t.text(ws))
         elif t.kind == "speed":
@@ -476,7 +494,7 @@ def read(text: str, known: set[str] | frozenset[str] = frozenset()) -> Reading:
             beat.style = beat.style or t.value
         elif t.kind == "amount":
             nxt = tags[i + 1] if i + 1 < len(tags) else None
-            if nxt is not None and nxt.kind == "subject" and t.value in ("small", "large"):
+            if nxt is not None and nxt.kind == "subject" and ws[t.end - 1] in L.SUBJECT_SIZE_WORDS:
                 subject_hits.append((i + 1, nxt.value, L.SUBJECT_SIZE_WORDS.get(ws[t.end - 1])))
             elif beat.amount is None:
                 beat.amount = t.value
@@ -521,7 +539,8 @@ def read(text: str, known: set[str] | frozenset[str] = frozenset()) -> Reading:
             base = t.value[1] if t.kind == "verb" else ws[t.start]
             pace = t.value[1] if t.kind == "move" else None
             nxt = tags[i + 1] if i + 1 < len(tags) else None
-            ends_setup = nxt is not None and nxt.kind == "word" and nxt.value in L.HOLD_END_MARKERS
+            ends_setup = nxt is not None and nxt.kind == "word" and nxt.value in (
+                L.HOLD_END_MARKERS if what == "hold" else ("on", "onto", "into", "upon"))
             actor = _clause_actor(tags, i, prev_actor)
             prev_actor = actor
             if actor == "subject":
@@ -540,7 +559,8 @@ def read(text: str, known: set[str] | frozenset[str] = frozenset()) -> Reading:
                         and not (nxt is not None and nxt.kind in ("dir", "subject")))
                 names = ["static"] if still or bare else []
             else:
-                names = _resolve_verb(tags, i, what, base)
+                names = _resolve_verb(tags, i, what, base,
+                                      noun=t.form == "noun" or what == "translate_noun")
                 if not names:
                     notes.append(f"{t.text(ws)!r}: no direction given, so no move was read")
             for n in names:
@@ -610,13 +630,33 @@ def _setup_text(text: str, tags: list[Tag], first_cut_word: int | None) -> str:
     return re.sub(r"\s+([,.;:])", r"\1", re.sub(r"\s+", " ", "".join(out))).strip(" ,;:")
 
 
-def _is_noun_use(tags: list[Tag], i: int) -> bool:
-    """"the truck", "a red truck": the class, not the camera verb."""
-    k = i - 1
-    while k >= 0 and tags[k].kind in ("word", "size") and tags[k].value in L.SUBJECT_ADJECTIVES:
-        k -= 1
-    return k >= 0 and ((tags[k].kind == "word" and tags[k].value in _DETERMINERS)
-                       or tags[k].kind == "size")
+@lru_cache(maxsize=1)
+def _noun_verbs() -> dict[str, str]:
+    """Verb forms that are also subject nouns ("truck", "rose") -> class."""
+    table, _ = _table()
+    out = {}
+    for cls, nouns in L.SUBJECT_WORDS.items():
+        for noun in nouns:
+            for w in (noun, noun + "s"):
+                e = table.get((w,))
+                if e is not None and e[0] in ("verb", "sverb"):
+                    out[w] = cls
+    return out
+
+
+def _nouns(tags: list[Tag]) -> list[Tag]:
+    """"the truck", "a small red rose": the class, not the verb (truck, rise)."""
+    nv = _noun_verbs()
+    out = list(tags)
+    for i, t in enumerate(tags):
+        if t.kind in ("verb", "sverb") and t.surface in nv:
+            k = i - 1
+            while k >= 0 and (tags[k].surface in L.SUBJECT_ADJECTIVES or tags[k].kind == "size"
+                              or tags[k].surface in L.SUBJECT_SIZE_WORDS):
+                k -= 1
+            if k >= 0 and tags[k].surface in _DETERMINERS and k < i:
+                out[i] = Tag("subject", nv[t.surface], t.start, t.end, surface=t.surface)
+    return out
 
 
 def _det_before(tags: list[Tag], i: int) -> int:

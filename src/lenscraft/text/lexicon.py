@@ -513,7 +513,7 @@ UNITS: dict[str, tuple[str, float]] = {
     "minutes": ("seconds", 60.0), "min": ("seconds", 60.0), "mins": ("seconds", 60.0),
 }
 NUMBER_WORDS: dict[str, float] = {
-    "zero": 0, "half a": 0.5, "half": 0.5, "a": 1, "an": 1, "one": 1, "two": 2, "three": 3,
+    "zero": 0, "half a": 0.5, "half": 0.5, "one": 1, "two": 2, "three": 3,
     "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9, "ten": 10,
     "eleven": 11, "twelve": 12, "thirteen": 13, "fourteen": 14, "fifteen": 15, "sixteen": 16,
     "seventeen": 17, "eighteen": 18, "nineteen": 19, "twenty": 20, "thirty": 30, "forty": 40,
@@ -689,3 +689,78 @@ SUBJECT_ADJECTIVES: tuple[str, ...] = (
     "entire", "famous", "rusty", "classic", "fluffy", "stray", "wild", "majestic", "empty",
     "distant", "nearby", "other", "first",
 )
+
+# --- v2 paraphrase lexicon (paraphrase.py, the v2 families) ----------------------------------
+
+#: caption-style verb phrases (DataDoP / E.T.) added to ``MOVE_VP`` for the v2 corpus
+MOVE_VP_V2: dict[str, list[str]] = {
+    "truckLeft": ["move left", "shift left", "glide left", "truck left", "slide to the left"],
+    "truckRight": ["move right", "shift right", "glide right", "truck right", "slide to the right"],
+    "dollyIn": ["move forward", "push forward", "advance", "shift forward", "push in"],
+    "dollyOut": ["move backward", "pull back", "retreat", "shift backward", "dolly out"],
+    "panLeft": ["yaw left", "pan left", "turn to the left", "swivel left"],
+    "panRight": ["yaw right", "pan right", "turn to the right", "swivel right"],
+    "tiltUp": ["pitch up", "tilt up", "tilt upward"],
+    "tiltDown": ["pitch down", "tilt down", "tilt downward"],
+    "pedestalUp": ["move up", "rise", "pedestal up", "ascend"],
+    "pedestalDown": ["move down", "descend", "pedestal down", "sink"],
+    "arcLeft": ["orbit left around {o}", "arc left", "circle {o} to the left"],
+    "arcRight": ["orbit right around {o}", "arc right", "circle {o} to the right"],
+    "craneUp": ["crane up", "boom up", "jib up"],
+    "craneDown": ["crane down", "boom down", "jib down"],
+    "dutchLeft": ["roll left", "cant the camera left", "roll counterclockwise"],
+    "dutchRight": ["roll right", "cant the camera right", "roll clockwise"],
+    "zoomIn": ["zoom in", "zoom in on {o}", "punch in"],
+    "zoomOut": ["zoom out", "zoom out from {o}", "widen the lens"],
+    "follow": ["follow {o}", "follow behind {o}", "trail {o}"],
+    "track": ["track alongside {o}", "travel beside {o}", "keep pace with {o}"],
+    "static": ["hold still", "remain static", "stay still", "hold the frame", "stay locked off"],
+    "dollyOutZoomIn": ["do a dolly zoom", "do a vertigo shot"],
+    "dollyInZoomOut": ["do a reverse dolly zoom"],
+}
+#: pace phrases the v2 corpus writes (adverbs before or after the verb)
+PACE_ADV: dict[str, list[str]] = {
+    "slow": ["slowly", "gently", "gradually", "at a slow pace", "leisurely"],
+    "normal": ["at a normal pace", "at a moderate pace", "at normal speed"],
+    "fast": ["quickly", "fast", "rapidly", "swiftly", "at speed"],
+}
+AMOUNT_ADV: dict[str, list[str]] = {
+    "slight": ["slightly", "a touch", "just a little"],
+    "small": ["a little", "a bit", "a little bit"],
+    "large": ["a lot", "a long way", "dramatically"],
+}
+STYLE_PHRASES: dict[str, list[str]] = {
+    "handheld": ["handheld", "hand-held", "shot handheld", "on the shoulder"],
+    "shaky": ["shaky cam", "with camera shake", "jittery, found-footage style", "shaky"],
+    "steadicam": ["on a steadicam", "on a gimbal", "steadicam", "smooth and floating"],
+    "locked": ["on a tripod", "tripod-mounted", "rock steady on a tripod"],
+}
+#: (noun, class) the v2 corpus names subjects with; unknown nouns have class None
+SUBJECT_NOUNS: list[tuple[str, str | None]] = [
+    ("woman", "human"), ("man", "human"), ("actor", "human"), ("dancer", "human"),
+    ("person", "human"), ("kid", "child"), ("boy", "child"), ("puppy", "dog"), ("dog", "dog"),
+    ("kitten", "cat"), ("cat", "cat"), ("pony", "horse"), ("horse", "horse"), ("SUV", "car"),
+    ("sedan", "car"), ("car", "car"), ("truck", "truck"), ("bus", "truck"), ("bike", "bicycle"),
+    ("cyclist", "bicycle"), ("skyscraper", "building"), ("cathedral", "building"),
+    ("cottage", "house"), ("house", "house"), ("oak tree", "tree"), ("tree", "tree"),
+    ("rose", "flower"), ("sunflower", "flower"), ("book", "book"), ("laptop", "laptop"),
+    ("armchair", "chair"), ("desk", "table"), ("ant", "ant"), ("beetle", "ant"),
+    ("robot", None), ("statue", None), ("sailboat", None), ("scarecrow", None),
+]
+SUBJECT_MOTION_CLAUSES: dict[str, list[str]] = {
+    "linear": ["walks", "runs", "drives by", "strolls along", "moves forward"],
+    "circular": ["runs in circles", "goes round and round", "circles"],
+    "zigzag": ["zigzags", "weaves from side to side"],
+    "static": ["stands still", "waits", "sits"],
+    "figureEight": ["moves in a figure eight"],
+    "wave": ["sways"],
+    "spiral": ["spirals"],
+}
+#: (phrase, what) of things it cannot film, written into the negative families
+NEGATIVE_PHRASES: list[str] = [
+    "with a rack focus to the background", "over the shoulder", "in slow motion",
+    "then fade to black", "with a shallow depth of field", "from her point of view",
+    "as a split screen", "in time lapse", "pulling focus onto the face", "with lens flare",
+    "as two people talk to each other", "through a fisheye lens", "ending on a freeze frame",
+    "as a shot reverse shot", "in black and white", "with a dissolve", "as a POV shot",
+]

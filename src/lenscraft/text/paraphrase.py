@@ -522,3 +522,250 @@ def caption_corpus(n: int, seed: int) -> Corpus:
     texts = [captions.caption(Shot.from_fields(codes_to_fields(c)), i % captions.N_STYLES)
              for i, c in enumerate(codes)]
     return Corpus(texts=texts, codes=codes, family=["caption"] * len(texts))
+
+
+# ======================================================================================
+# v2 corpus (DESIGN.md §6): subjects, sequences of beats, compound moves, pace, amount,
+# duration, style, cuts, and negative families (things it cannot film). The truth is a
+# dict per prompt (``V2Corpus.truth``); train and test use disjoint template families
+# (different sequence and concurrency connectives and sentence frames).
+# ======================================================================================
+
+#: movement names a v2 beat may combine (one per axis; no dolly-zoom pairs, which the
+#: reader merges into the dolly-zoom names, and no rides with other moves)
+_V2_SINGLE = tuple(n for n in V.MOVEMENT_TYPES if n not in ("static",))
+_V2_COMBINABLE = tuple(n for n in V.MOVEMENT_TYPES if n not in ("static", "follow", "track",
+                                                                 "dollyOutZoomIn", "dollyInZoomOut"))
+_DZ_PAIRS = ({"dollyOut", "zoomIn"}, {"dollyIn", "zoomOut"})
+
+#: family -> (sequence connectives between beats, concurrency frames, sentence style)
+#: a concurrency frame joins two verb phrases: {A} imperative / third person, {B} gerund
+#: or the same form as {A}
+V2_FAMILIES: dict[str, dict] = {
+    # --- train
+    "v2_then": {"seq": [", then ", ". Then ", ", and then "], "conc": ["{A} while {Bing}", "{A} and {B}"],
+                "person": "imperative"},
+    "v2_camera_then": {"seq": [", then ", ", and then ", ". After that, it "],
+                       "conc": ["{A} while {Bing}", "{A} and {B}", "{A} as it {B}"],
+                       "person": "third"},
+    "v2_next": {"seq": [". Next, ", "; next, ", ", and next "],
+                "conc": ["{A} and at the same time {B}", "{A}, {Bing} at the same time"],
+                "person": "imperative"},
+    "v2_caption": {"seq": [", then ", ", and finally ", ", then "],
+                   "conc": ["{A} while {Bing}", "{A} and {B}"], "person": "third"},
+    "v2_list": {"seq": ["; ", ". ", "; then "], "conc": ["{A} and simultaneously {B}", "{A} while {Bing}"],
+                "person": "imperative"},
+    # --- test (held out)
+    "v2_followed_by": {"seq": [", followed by ", ", followed by "], "conc": ["{A} whilst {Bing}", "{A} and {B}"],
+                       "person": "third", "gerund_after_seq": True},
+    "v2_afterwards": {"seq": [". Afterwards, ", "; afterwards ", ". Afterwards, "],
+                      "conc": ["{A}, and meanwhile {B}", "{A} as you {B}"], "person": "imperative"},
+    "v2_finally": {"seq": [", after which it ", ", and lastly "],
+                   "conc": ["{A} while also {Bing}", "{A} in tandem with {Bing}"], "person": "third"},
+}
+V2_TEST_FAMILIES: tuple[str, ...] = ("v2_followed_by", "v2_afterwards", "v2_finally")
+V2_TRAIN_FAMILIES: tuple[str, ...] = tuple(f for f in V2_FAMILIES if f not in V2_TEST_FAMILIES)
+#: how each family says a duration, a whole-shot duration and a cut
+_V2_DURATION = {"train": ["for {d} seconds", "over {d} seconds", "for {d} s", "in {d} seconds"],
+                "test": ["over the course of {d} seconds", "lasting {d} seconds", "for {d} secs"]}
+_V2_TOTAL = {"train": ["The whole shot lasts {d} seconds.", "Make it a {d} second shot."],
+             "test": ["The shot is {d} seconds long in total.", "{d} seconds overall."]}
+_V2_CUT = {"train": ["cut to {S}", "then cut to {S}"], "test": ["smash cut to {S}", "hard cut to {S}"]}
+_V2_NUM_WORDS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 8: "eight",
+                 10: "ten"}
+
+
+@dataclass(frozen=True)
+class V2Corpus:
+    """v2 prompts, their truth and family. ``truth[i]``: {"subject": {"class", "size_word",
+    "motion"}, "segments": [{"moves": [...], "pace", "amount", "duration_s", "cut"}],
+    "style", "duration_s", "unsupported": bool}."""
+
+    texts: list[str]
+    truth: list[dict]
+    family: list[str]
+
+
+def _v2_truth(rng: np.random.Generator) -> dict:
+    n_seg = int(rng.choice([1, 2, 3, 4], p=[0.3, 0.35, 0.25, 0.1]))
+    segs = []
+    for k in range(n_seg):
+        r = rng.random()
+        if r < 0.12:
+            moves = ["static"]
+        elif r < 0.55:
+            moves = [str(_pick(rng, _V2_SINGLE))]
+        else:
+            a = str(_pick(rng, _V2_COMBINABLE))
+            rest = [b for b in _V2_COMBINABLE
+                    if not {x for x, _ in V.MOVEMENT_AXIS[b]} & {x for x, _ in V.MOVEMENT_AXIS[a]}
+                    and {a, b} not in _DZ_PAIRS]
+            moves = [a, str(_pick(rng, rest))]
+        moving = moves != ["static"]
+        seg = {"moves": moves, "cut": k > 0 and rng.random() < 0.15,
+               "pace": str(_pick(rng, V.PACES)) if moving and rng.random() < 0.4 else None,
+               "amount": None, "duration_s": None}
+        if moving and rng.random() < 0.2:
+            seg["amount"] = str(_pick(rng, ("slight", "small", "large")))
+        elif moving and rng.random() < 0.1 and all(V.AXIS_UNIT[x] == "angle"
+                                                  for n in moves for x, _ in V.MOVEMENT_AXIS[n]):
+            seg["amount"] = {"angle_deg": float(_pick(rng, (15, 30, 45, 90)))}
+        if rng.random() < 0.3:
+            seg["duration_s"] = float(_pick(rng, (1, 1.5, 2, 3, 4, 5, 6, 8)))
+        segs.append(seg)
+    noun, cls = _pick(rng, L.SUBJECT_NOUNS) if rng.random() < 0.85 else (None, None)
+    subject = {"noun": noun, "class": cls, "size_word": None, "motion": None}
+    if noun and cls and rng.random() < 0.2:
+        subject["size_word"] = str(_pick(rng, ("tiny", "small", "giant", "huge")))
+    rides = any(n in ("follow", "track") for s in segs for n in s["moves"])
+    if noun and (rides or rng.random() < 0.35):
+        options = [m for m in L.SUBJECT_MOTION_CLAUSES if m != "static"] if rides else list(L.SUBJECT_MOTION_CLAUSES)
+        subject["motion"] = str(_pick(rng, options))
+    total = None
+    if not any(s["duration_s"] for s in segs) and rng.random() < 0.15:
+        total = float(_pick(rng, (5, 6, 8, 10)))
+    return {"subject": subject, "segments": segs,
+            "style": str(_pick(rng, V.STYLES)) if rng.random() < 0.3 else None,
+            "duration_s": total, "unsupported": rng.random() < 0.15}
+
+
+def _v2_vp(name: str, rng: np.random.Generator, o: str) -> str:
+    forms = list(L.MOVE_VP.get(name, [])) + list(L.MOVE_VP_V2.get(name, []))
+    forms = [f for f in forms if "whip" not in f]  # "whip" also says the pace
+    return _pick(rng, forms).replace("{o}", o).replace("{p}", "its")
+
+
+def _v2_num(d: float, rng: np.random.Generator) -> str:
+    if d == int(d) and int(d) in _V2_NUM_WORDS and rng.random() < 0.4:
+        return _V2_NUM_WORDS[int(d)]
+    return f"{d:g}"
+
+
+def _v2_beat(seg: dict, fam: dict, split: str, rng: np.random.Generator, o: str, form: str) -> str:
+    """One beat as a verb phrase in ``form`` (imperative, third or gerund)."""
+    names = seg["moves"]
+    vps = [_v2_vp(n, rng, o) for n in names]
+
+    def conj(vp: str, f: str) -> str:
+        if f == "imperative":
+            return vp
+        return _conjugate(vp.replace(" the camera", " itself" if f == "third" else " the camera"),
+                          "third" if f == "third" else "gerund")
+
+    if len(vps) == 1:
+        text = conj(vps[0], form)
+    else:
+        frame = _pick(rng, fam["conc"])
+        text = frame.replace("{A}", conj(vps[0], form)).replace("{Bing}", conj(vps[1], "gerund"))
+        text = text.replace("{B}", conj(vps[1], form if "{A} as" not in frame else
+                                        ("third" if "as it" in frame else "imperative")))
+    mods = []
+    if seg["pace"]:
+        mods.append(_pick(rng, L.PACE_ADV[seg["pace"]]))
+    if isinstance(seg["amount"], str):
+        mods.append(_pick(rng, L.AMOUNT_ADV[seg["amount"]]))
+    elif isinstance(seg["amount"], dict):
+        mods.append(f"{seg['amount']['angle_deg']:g} degrees")
+    if seg["duration_s"]:
+        mods.append(_pick(rng, _V2_DURATION[split]).replace("{d}", _v2_num(seg["duration_s"], rng)))
+    rng.shuffle(mods)
+    if mods:
+        text = f"{text} {' '.join(mods)}" if len(vps) == 1 or rng.random() < 0.5 else f"{text}, {', '.join(mods)}"
+    return text
+
+
+def _v2_setup(rng: np.random.Generator) -> tuple[str, dict]:
+    size = str(_pick(rng, V.SHOT_SIZES))
+    text = _pick(rng, L.SHOT_NP[size])
+    setup = {"shot_size": size}
+    if rng.random() < 0.4:
+        view = str(_pick(rng, ("front", "back", "left", "right")))
+        text += " " + _pick(rng, [f for f in L.VIEW_ADV[view] if "{" not in f])
+        setup["subject_view"] = view
+    return text, setup
+
+
+def render_v2(truth: dict, family: str, rng: np.random.Generator, *, noise: bool = True) -> str:
+    """One v2 prompt for ``truth`` (``_v2_truth``) in a v2 template family."""
+    if family not in V2_FAMILIES:
+        raise InputError(f"family: unknown v2 template family {family!r}; "
+                         f"allowed: {', '.join(V2_FAMILIES)}")
+    fam = V2_FAMILIES[family]
+    split = "test" if family in V2_TEST_FAMILIES else "train"
+    subj = truth["subject"]
+    det = "the"
+    if subj["noun"]:
+        noun = f"{subj['size_word']} {subj['noun']}" if subj["size_word"] else subj["noun"]
+        o = f"{det} {noun}"
+    else:
+        o = "it"
+    intro = ""
+    if subj["motion"]:
+        clause = _pick(rng, L.SUBJECT_MOTION_CLAUSES[subj["motion"]])
+        intro = f"{o[0].upper() + o[1:]} {clause}."
+    parts = []
+    person = fam["person"]
+    for k, seg in enumerate(truth["segments"]):
+        if k == 0:
+            form = person
+        else:
+            form = "gerund" if fam.get("gerund_after_seq") else person
+        beat = _v2_beat(seg, fam, split, rng, o if (k == 0 and not intro) else
+                        ("it" if o == "it" else o), form)
+        if seg["cut"]:
+            setup_text, setup = _v2_setup(rng)
+            seg["initial"] = setup
+            cut = _pick(rng, _V2_CUT[split]).replace("{S}", setup_text)
+            beat = f"{cut} and {beat}" if person == "imperative" or form == "gerund" else \
+                f"{cut}, where the camera {beat}"
+            parts.append(("cut", beat))
+        else:
+            parts.append(("seq", beat))
+    text = ""
+    for k, (kind, beat) in enumerate(parts):
+        if k == 0:
+            text = ("The camera " + beat) if person == "third" else beat
+        elif kind == "cut":
+            text += ". " + beat[0].upper() + beat[1:]
+        else:
+            sep = _pick(rng, fam["seq"])
+            if person == "third" and sep.strip().endswith(("it", "Afterwards,")) is False and sep.startswith(". "):
+                beat = "the camera " + beat
+            text += sep + beat
+    if truth["segments"] and subj["noun"] and o not in text and not intro:
+        text += f", framing {o}"
+    text = text.strip()
+    if intro:
+        text = f"{intro} {text[0].upper() + text[1:]}" if rng.random() < 0.6 else f"{text}. {intro}"
+    if truth["style"]:
+        st = _pick(rng, L.STYLE_PHRASES[truth["style"]])
+        text = f"{text}, {st}" if rng.random() < 0.5 else f"{st[0].upper() + st[1:]}: {text}"
+    if truth["duration_s"]:
+        text += ". " + _pick(rng, _V2_TOTAL[split]).replace("{d}", f"{truth['duration_s']:g}")
+    if truth["unsupported"]:
+        text += " " + _pick(rng, L.NEGATIVE_PHRASES)
+    text = _tidy(text.replace(" .", ".").replace("..", "."))
+    if not text.endswith((".", "?", "!")):
+        text += "."
+    if noise:
+        if rng.random() < 0.15:
+            text = misspell(text, rng, rate=0.08, most=1)
+        if rng.random() < 0.3:
+            text = text.lower()
+    return text
+
+
+def generate_v2_corpus(n: int, seed: int, split: str = "test", *, noise: bool = True) -> V2Corpus:
+    """``n`` v2 prompts from the ``split`` template families with their truth."""
+    if split not in ("train", "test"):
+        raise InputError(f"split: expected 'train' or 'test', got {split!r}")
+    rng = np.random.default_rng([seed, 10 if split == "train" else 11])
+    families = V2_TRAIN_FAMILIES if split == "train" else V2_TEST_FAMILIES
+    texts, truths, fams = [], [], []
+    for _ in range(n):
+        truth = _v2_truth(rng)
+        fam = families[int(rng.integers(len(families)))]
+        texts.append(render_v2(truth, fam, rng, noise=noise))
+        truths.append(truth)
+        fams.append(fam)
+    return V2Corpus(texts=texts, truth=truths, family=fams)

@@ -264,3 +264,74 @@ def evaluate_v1_whole(translator, corpus: Corpus, *, max_k: int = 10) -> dict:
     per_field = {key: round(100 * float(np.mean(first[:, f] == corpus.codes[:, f])), 2)
                  for f, key in enumerate(FIELD_KEYS)}
     return {"n": n, "recall": recall, "field_accuracy": per_field}
+
+
+# --- the v2 held-out families -----------------------------------------------------------------
+
+
+def _moves_of(seg: dict) -> frozenset[str]:
+    t = seg.get("movement", {}).get("type")
+    if t is None:
+        return frozenset()
+    return frozenset([t] if isinstance(t, str) else t)
+
+
+def evaluate_v2(translate_one, corpus) -> dict:
+    """What the translator gets right of v2 prompts (``paraphrase.generate_v2_corpus``):
+    ``translate_one(text) -> spec dict, unsupported list`` (the first candidate).
+
+    - segment count: the number of segments equals the truth's;
+    - movement sets: per truth segment, the segment at the same index has the same set of
+      movement names (a wrong count costs the segments it shifts);
+    - subject class: equal (an unknown noun must stay open);
+    - pace / duration: per truth segment at the same index, equal (None = not said);
+      the shot's duration (``duration_s``) too;
+    - style: the shot's style (or every segment's) equals the truth's;
+    - unsupported: flagged on negative prompts, not flagged on the others.
+    Plus the share of first candidates that ``parse_spec`` accepts.
+    """
+    from lenscraft.language.schema import parse_spec
+
+    hits = {k: [] for k in ("segment_count", "movement_sets", "subject_class", "pace",
+                            "duration", "style", "unsupported_flagged",
+                            "unsupported_false_alarm", "subject_motion", "cut", "parses")}
+    misses = []
+    for text, truth in zip(corpus.texts, corpus.truth):
+        spec, unsupported = translate_one(text)
+        try:
+            parse_spec(spec)
+            hits["parses"].append(True)
+        except Exception:  # noqa: BLE001 - counted, not raised
+            hits["parses"].append(False)
+        segs = spec.get("segments", [])
+        tsegs = truth["segments"]
+        hits["segment_count"].append(len(segs) == len(tsegs))
+        ok_all = len(segs) == len(tsegs)
+        for k, ts in enumerate(tsegs):
+            ps = segs[k] if k < len(segs) else {}
+            same = _moves_of(ps) == frozenset(ts["moves"])
+            hits["movement_sets"].append(same)
+            ok_all &= same
+            hits["pace"].append(ps.get("movement", {}).get("pace") == ts["pace"] if ps else False)
+            hits["duration"].append(ps.get("duration_s") == ts["duration_s"] if ps else False)
+            if k > 0:
+                hits["cut"].append(bool(ps.get("cut")) == ts["cut"] if ps else False)
+        hits["duration"].append(spec.get("duration_s") == truth["duration_s"])
+        cls = spec.get("subject", {}).get("class")
+        hits["subject_class"].append(cls == truth["subject"]["class"])
+        if truth["subject"]["motion"]:
+            hits["subject_motion"].append(spec.get("subject", {}).get("motion") == truth["subject"]["motion"])
+        styles = {spec.get("style")} if spec.get("style") or not segs else {s.get("style") for s in segs}
+        hits["style"].append(styles == {truth["style"]})
+        flagged = bool(unsupported)
+        if truth["unsupported"]:
+            hits["unsupported_flagged"].append(flagged)
+        else:
+            hits["unsupported_false_alarm"].append(flagged)
+        if not ok_all:
+            misses.append({"text": text, "truth": [sorted(s["moves"]) for s in tsegs],
+                           "got": [sorted(_moves_of(s)) for s in segs]})
+    out = {k: round(100 * float(np.mean(v)), 2) if v else None for k, v in hits.items()}
+    out["n"] = len(corpus.texts)
+    out["counts"] = {k: len(v) for k, v in hits.items()}
+    return {"metrics": out, "misses": misses}
