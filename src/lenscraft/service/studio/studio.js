@@ -10,7 +10,7 @@ const SCENE_KEYS = ['subject', 'frames', 'fps'];
 const S = {
   schema: null, defs: {}, classes: [],
   spec: { frames: 30, fps: 30, subject: { class: 'human', motion: 'static' } },
-  take: null, takes: [], lastPrompt: '', seq: 0, viewerSeq: 0, unhook: [], timer: 0,
+  take: null, takes: [], lastPrompt: '', lastKey: null, seq: 0, viewerSeq: 0, unhook: [], timer: 0,
 };
 
 // --- the service ----------------------------------------------------------------------
@@ -235,6 +235,9 @@ async function film({ prompt = null } = {}) {
   const engine = $('engine').value, seed = Number($('seed').value) || 0;
   const body = { spec: clean(prompt ? scene(S.spec) : S.spec), engine, seed };
   if (prompt) body.prompt = prompt;
+  const key = JSON.stringify(body);
+  if (key === S.lastKey) return; // the same request films the same shot: nothing to do
+  S.lastKey = key;
   status(prompt ? 'reading the prompt and filming…' : 'filming…');
   const t0 = performance.now();
   try {
@@ -244,11 +247,12 @@ async function film({ prompt = null } = {}) {
       S.spec = { ...doc.translation.shot, ...scene(S.spec) };
       render();
     }
-    const take = { n: S.takes.length + 1, spec: structuredClone(clean(S.spec)), prompt, engine, doc,
+    const take = { n: S.takes.length + 1, spec: structuredClone(clean(S.spec)), prompt, engine, seed, doc,
                    ms: performance.now() - t0 };
     S.takes.push(take);
     await show(take);
   } catch (err) {
+    S.lastKey = null;
     if (seq === S.seq) status(`could not film: ${err.message}`, true);
   }
 }
@@ -272,6 +276,7 @@ function listTakes() {
     if (take === S.take) li.className = 'now';
     li.addEventListener('click', () => {
       S.spec = structuredClone(take.spec);
+      S.lastKey = JSON.stringify({ spec: take.spec, engine: take.engine, seed: take.seed });
       render();
       show(take).catch((err) => status(`could not show take ${take.n}: ${err.message}`, true));
     });
