@@ -352,7 +352,7 @@ def test_corrupt_or_foreign_shard_is_named(tmp_path):
     with pytest.raises(InputError, match="shard-00001.parquet"):
         read_rows(root)
     pq.write_table(pa.table({"x": list(range(50))}), bad)
-    with pytest.raises(InputError, match="shard-00001.parquet.*not a lenscraft.dataset shard"):
+    with pytest.raises(InputError, match="shard-00001.parquet.*does not match the manifest"):
         read_rows(root)
     with pytest.raises(InputError, match="shard-00001.parquet"):
         TrajectoryDataset(root, split=None)[99]

@@ -27,7 +27,7 @@ def round_trip(root: str | Path, split: str | None = None) -> dict:
     from lenscraft.dataset.readers import open_dataset, read_rows
     from lenscraft.inspect import inspect_batch
 
-    info = open_dataset(root)
+    info = open_dataset(root, verify=False)  # read_rows verifies every shard
     rows = read_rows(root, split=split)
     subject = {k: rows[f"subject.{k}"].astype(float) for k in ("center", "size", "yaw", "abox_offset", "abox_size")}
     prefer = np.full(rows["camera.position"].shape[:2], -1)

@@ -30,9 +30,15 @@ from lenscraft.dataset.captions import high_level_captions, low_level_captions
 from lenscraft.dataset.sampling import FIELD_KEYS, sample_shots, sampler_config
 from lenscraft.errors import InputError, LensCraftError, MissingDependencyError
 from lenscraft.language import vocabulary as V
-from lenscraft.trajectory import write_text_atomic
+from lenscraft.files import write_text_atomic
+from lenscraft.trajectory import FPS_RANGE, MAX_FRAMES
 
 MANIFEST = "manifest.json"
+#: most frame-rows (shots x frames) of one shard: making a shard peaks at about 1 kB of
+#: memory a frame-row (measured: 100 shots x 3,000 frames, 224 MB), so about 2 GB a worker
+MAX_SHARD_FRAMES = 2_000_000
+#: most frame-rows of a whole dataset: shards store about 22 bytes a frame-row, ~22 GB
+MAX_DATASET_FRAMES = 1_000_000_000
 #: least seconds between two rewrites of the manifest while shards finish
 MANIFEST_EVERY_S = 1.0
 ENGINES = ("local", "ray")
@@ -67,8 +73,21 @@ class GenerateSettings:
         need(self.samples > 0, f"--samples: must be a positive number of shots, got {self.samples}")
         need(self.seed >= 0, f"--seed: must be >= 0, got {self.seed}")
         need(self.frames >= 2, f"--frames: need at least 2 frames, got {self.frames}")
-        need(np.isfinite(self.fps) and self.fps > 0, f"--fps: must be positive, got {self.fps}")
+        need(self.frames <= MAX_FRAMES,
+             f"--frames: {self.frames:,} frames is more than the limit of {MAX_FRAMES:,}")
+        need(isinstance(self.fps, (int, float, np.number)) and not isinstance(self.fps, bool)
+             and FPS_RANGE[0] <= self.fps <= FPS_RANGE[1],
+             f"--fps: must be a number from {FPS_RANGE[0]:g} to {FPS_RANGE[1]:g}, got {self.fps!r}")
         need(self.shard_size > 0, f"--shard-size: must be positive, got {self.shard_size}")
+        total = self.samples * self.frames
+        need(total <= MAX_DATASET_FRAMES,
+             f"--samples x --frames: {self.samples:,} x {self.frames:,} = {total:,} frames is more "
+             f"than the limit of {MAX_DATASET_FRAMES:,} (about 22 GB of shards)")
+        rows = min(self.shard_size, self.samples)
+        need(rows * self.frames <= MAX_SHARD_FRAMES,
+             f"--shard-size x --frames: {rows:,} x {self.frames:,} = {rows * self.frames:,} frames "
+             f"a shard is more than the limit of {MAX_SHARD_FRAMES:,} (about 2 GB of memory a "
+             f"worker); give --shard-size {max(1, MAX_SHARD_FRAMES // self.frames)} or less")
         return self
 
     @property
@@ -336,9 +355,43 @@ def _single_threaded_children():
                 os.environ[k] = v
 
 
-def _one_blas_thread() -> None:
-    """Worker start: one BLAS thread (a forked worker keeps the parent's thread pool size,
-    which the environment variables of ``_single_threaded_children`` cannot change)."""
+_PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
+
+def end_with_parent(parent_pid: int) -> None:
+    """Make this (worker) process end when ``parent_pid`` does, however the parent dies
+    (SIGKILL included): on Linux the kernel sends SIGKILL on the parent's death
+    (``prctl(PR_SET_PDEATHSIG)``); elsewhere a daemon thread polls the parent's pid."""
+    import signal
+    import sys
+    import threading
+
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            if libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0:
+                if os.getppid() != parent_pid:  # the parent died before prctl took hold
+                    os._exit(1)
+                return
+        except (OSError, AttributeError):
+            pass  # no prctl: fall back to the watchdog
+
+    def watch() -> None:
+        while True:
+            if os.getppid() != parent_pid:
+                os._exit(1)
+            time.sleep(0.5)
+
+    threading.Thread(target=watch, name="lenscraft-parent-watchdog", daemon=True).start()
+
+
+def _worker_start(parent_pid: int) -> None:
+    """Worker start: end with the parent (a killed run leaves no process writing shards),
+    and one BLAS thread (a forked worker keeps the parent's thread pool size, which the
+    environment variables of ``_single_threaded_children`` cannot change)."""
+    end_with_parent(parent_pid)
     try:
         from threadpoolctl import threadpool_limits
     except ImportError:  # optional: without it, spawned workers still read the variables
@@ -365,7 +418,8 @@ def _run_local(settings: GenerateSettings, todo: list[int], out: Path, workers: 
             done(_write_shard(sd, i, str(out)))
         return
     with _single_threaded_children(), ProcessPoolExecutor(
-        max_workers=min(workers, len(todo)), mp_context=_mp_context(), initializer=_one_blas_thread,
+        max_workers=min(workers, len(todo)), mp_context=_mp_context(), initializer=_worker_start,
+        initargs=(os.getpid(),),
     ) as pool:
         pending = {pool.submit(_write_shard, sd, i, str(out)) for i in todo}
         try:

@@ -54,13 +54,44 @@ class DatasetInfo:
     def n_rows(self) -> int:
         return int(sum(self.rows))
 
+    def verify(self, shards: list[int] | None = None) -> None:
+        """Check shards (default: every one) against the SHA-256 and size in the manifest;
+        ``InputError`` naming the first damaged shard and the command that remakes it."""
+        entries = [self.manifest["shards"][k] for k in sorted(self.manifest["shards"], key=int)]
+        for s in range(len(self.shards)) if shards is None else shards:
+            path, entry = self.shards[s], entries[s]
+            want = entry.get("sha256")
+            try:
+                size = path.stat().st_size
+                got = S.sha256_file(path)
+            except OSError as err:
+                raise InputError(f"cannot read shard {path}: {err.strerror}") from None
+            if "bytes" in entry and size != int(entry["bytes"]):
+                why = f"{size:,} bytes, {MANIFEST} says {int(entry['bytes']):,} (truncated or changed)"
+            elif got != want:
+                why = f"SHA-256 {got[:12]}..., {MANIFEST} says {str(want)[:12]}... (damaged or changed)"
+            else:
+                continue
+            raise InputError(f"{path}: shard {s} does not match the manifest: {why}; remake it with "
+                             f"`{regenerate_command(self.root, self.manifest)}` (a rerun keeps the "
+                             "intact shards and remakes the others)")
+
+
+def regenerate_command(root: Path, manifest: dict[str, Any]) -> str:
+    """The ``lenscraft dataset generate`` line that remakes a dataset's damaged shards."""
+    st = manifest.get("settings", {})
+    return (f"lenscraft dataset generate --out {root} --samples {st.get('samples')} "
+            f"--seed {st.get('seed')} --frames {st.get('frames')} --fps {st.get('fps'):g} "
+            f"--shard-size {st.get('shard_size')}")
+
 
 def _schema_names(path: Path) -> list[str]:
     return list(S.open_shard(path).schema_arrow.names)
 
 
-def open_dataset(root: str | Path) -> DatasetInfo:
-    """Check a dataset folder (manifest present and complete, shards present) and list it."""
+def open_dataset(root: str | Path, verify: bool = True) -> DatasetInfo:
+    """Check a dataset folder (manifest present and complete, shards present and, with
+    ``verify``, matching the SHA-256s of the manifest) and list it."""
     root = Path(root)
     if not root.is_dir():
         raise InputError(f"{root}: no such dataset directory")
@@ -73,9 +104,13 @@ def open_dataset(root: str | Path) -> DatasetInfo:
     entries = [manifest["shards"][k] for k in sorted(manifest["shards"], key=int)]
     shards = [root / e["file"] for e in entries]
     for p in shards:
-        if not p.exists():
-            raise InputError(f"{p}: shard listed in {MANIFEST} is missing")
-    return DatasetInfo(root, manifest, shards, [int(e["rows"]) for e in entries])
+        if not p.is_file():
+            raise InputError(f"{p}: shard listed in {MANIFEST} is missing; remake it with "
+                             f"`{regenerate_command(root, manifest)}`")
+    info = DatasetInfo(root, manifest, shards, [int(e["rows"]) for e in entries])
+    if verify:
+        info.verify()
+    return info
 
 
 def _split_code(split: str | None) -> int | None:
@@ -148,8 +183,9 @@ def row_trajectory(root: str | Path, index: int):
     seed, captions, resolved shot, instruction) under the extra top-level key ``dataset``."""
     from lenscraft.trajectory import SubjectTrack, Trajectory
 
-    info = open_dataset(root)
+    info = open_dataset(root, verify=False)
     s, r = locate(info, index)
+    info.verify([s])  # only the shard read
     table = S.read_table(info.shards[s]).slice(r, 1)
     row = {name: S.column_numpy(table, name)[0] for name in table.schema.names}
     subject = SubjectTrack(

@@ -1,4 +1,5 @@
-"""Counts and histograms of a dataset, from its manifest (no shard is read)."""
+"""Counts and histograms of a dataset, from its manifest (the shards are only checked
+against their SHA-256s, not decoded)."""
 
 from __future__ import annotations
 
