@@ -11,12 +11,12 @@ import sys
 
 import numpy as np
 import pytest
+from test_formats_tools import _bpy_python, fake_bpy, random_shot, validate_gltf
 
 from lenscraft.cli import main
 from lenscraft.formats import export, import_file
 from lenscraft.preview.demo import demo_sequence, demo_trajectory
 from lenscraft.preview.segments import remap_segments, segment_rows
-from test_formats_tools import _bpy_python, fake_bpy, random_shot, validate_gltf
 
 
 def random_table(rng, n_frames: int, max_segments: int = 5) -> list[dict]:

@@ -82,8 +82,8 @@ def demo_sequence(fps: float = 30.0, *, subject: bool = True) -> Trajectory:
     if subject:
         track = SubjectTrack(center, size, np.zeros(n_frames), "human", np.array(human.abox_offset),
                              np.array(human.abox_size))
-    table = [{"first": int(f), "last": int(l), "cut": cut}
-             for f, l, cut in zip(first, np.r_[first[1:] - 1, n_frames - 1], [b[2] for b in SEQUENCE_BEATS])]
+    table = [{"first": int(a), "last": int(b), "cut": cut}
+             for a, b, cut in zip(first, np.r_[first[1:] - 1, n_frames - 1], [b[2] for b in SEQUENCE_BEATS])]
     resolved = {"initial": {"shot_size": "longShot", "camera_angle": "eye", "subject_view": "front"},
                 "segments": [{"movement": dict(m), "duration_s": d, "cut": c} for m, d, c in SEQUENCE_BEATS]}
     resolved["segments"][2]["initial"] = {"shot_size": "closeUp", "subject_view": "back"}

@@ -28,10 +28,19 @@ from lenscraft.errors import InputError
 from lenscraft.geometry.lens import box_corners, project
 from lenscraft.preview import geometry as G
 from lenscraft.preview.describe import (
-    facts_line, format_length, resolved_shot, shot_caption, shot_line,
+    facts_line,
+    format_length,
+    resolved_shot,
+    shot_caption,
+    shot_line,
 )
 from lenscraft.preview.segments import (
-    MAX_VIEWS, even_frames, segment_of_frame, segment_rows, storyboard_frames, view_change,
+    MAX_VIEWS,
+    even_frames,
+    segment_of_frame,
+    segment_rows,
+    storyboard_frames,
+    view_change,
 )
 from lenscraft.trajectory import Trajectory, write_text_atomic
 

@@ -25,7 +25,13 @@ from lenscraft.errors import LensCraftError
 from lenscraft.preview import geometry as G
 from lenscraft.preview.describe import facts_line, format_length, shot_caption, shot_line
 from lenscraft.preview.segments import segment_rows
-from lenscraft.preview.storyboard import COLORS, SAFE_AREA, sample_frames, segment_color, time_colors
+from lenscraft.preview.storyboard import (
+    COLORS,
+    SAFE_AREA,
+    sample_frames,
+    segment_color,
+    time_colors,
+)
 from lenscraft.trajectory import Trajectory, write_text_atomic
 
 N_SAMPLED_PYRAMIDS = 5  # as many as the storyboard's camera views
