@@ -120,14 +120,18 @@ def _camera_path(path, doc, width, marker):
     if any(f is None for f in fov):
         focal = default_focal("camera_path.json", path, "some cameras have no fov")
     else:
+        bad = next((i for i, f in enumerate(fov) if isinstance(f, bool) or not isinstance(f, (int, float))), None)
+        if bad is not None:
+            raise InputError(f"{path} camera_path[{bad}].fov: expected a vertical field of view in "
+                             f"degrees (a number in (0, 180)), got {fov[bad]!r}")
         fov = np.asarray(fov, float)
-        if np.any((fov <= 0) | (fov >= 180)):
+        if np.any(~np.isfinite(fov) | (fov <= 0) | (fov >= 180)):
             raise InputError(f"{path}: fov must be a vertical field of view in degrees, in (0, 180)")
         focal = focal_from_vertical_fov(np.radians(fov), sensor[1])
-    fps = float(doc.get("fps", 30.0))
-    if not (math.isfinite(fps) and fps > 0):
-        raise InputError(f"{path}: fps must be positive, got {fps}")
-    return np.stack(c2w), focal, sensor, fps, "camera_path"
+    fps = doc.get("fps", 30.0)
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not (math.isfinite(fps) and fps > 0):
+        raise InputError(f"{path}: fps must be a positive number, got {fps!r}")
+    return np.stack(c2w), focal, sensor, float(fps), "camera_path"
 
 
 def _transforms(path, doc, width):

@@ -87,6 +87,10 @@ def read_re10k(path: Path, **opts) -> Trajectory:
     w2c[:, :, :3] = rot
     position, world_from_camera = cv.pose_from_opencv_w2c(w2c)
     focal, sensor = lens_from_normalized(data[:, 0], data[:, 1], float(opts.get("sensor_width_mm", DEFAULT_SENSOR_MM[0])))
+    if stamps is not None and len(stamps) > 1 and np.any(np.diff(stamps) <= 0):
+        k = int(np.flatnonzero(np.diff(stamps) <= 0)[0])
+        raise InputError(f"{path}: timestamp_us must increase frame to frame; pose {k + 2} has "
+                         f"{stamps[k + 1]:.0f} after {stamps[k]:.0f}")
     fps = check_fps(opts.get("fps"))
     if fps is None:
         fps = 30.0

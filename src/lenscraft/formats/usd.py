@@ -112,7 +112,10 @@ def read_usd(path: Path, **opts):
     Options: fps (default: timeCodesPerSecond), unit_scale."""
     Gf, Sdf, Usd, UsdGeom = _pxr()
     check_options("usd", opts, ("fps", "unit_scale"))
-    stage = Usd.Stage.Open(str(path))
+    try:
+        stage = Usd.Stage.Open(str(path))
+    except Exception:  # noqa: BLE001 — pxr raises Tf.ErrorException on a bad layer
+        raise InputError(f"{path}: not a readable USD file (empty, truncated or not USD)") from None
     if stage is None:
         raise InputError(f"{path}: not a readable USD file")
     cams = [p for p in stage.Traverse() if p.IsA(UsdGeom.Camera)]
