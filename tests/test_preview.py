@@ -275,3 +275,17 @@ def test_storyboard_frames_skip_copies_of_a_hold(rng):
             inside = f[seg == k]
             assert len(np.unique(change[inside])) == 1  # every view of a hold the same picture ...
             assert len(inside) == 1 or change[-1] == 0  # ... so it is shown once
+
+
+def test_resolved_shot_of_v1_and_v2_trajectories():
+    """The storyboard's title describes what was filmed: a v2 shot's shot_resolved (with
+    its segments), a v1 shot's fuller instruction."""
+    import lenscraft
+    from lenscraft.preview.describe import resolved_shot
+
+    v2 = lenscraft.shoot({"movement": {"type": ["truckRight", "dollyIn"], "pace": "slow"}, "frames": 30})
+    got = resolved_shot(v2)
+    assert got is v2.extra["shot_resolved"] and got["segments"][0]["movement"]["pace"] == "slow"
+    v1 = lenscraft.shoot({"initial": {"shot_size": "longShot"}, "movement": {"type": "arcLeft"}, "frames": 30})
+    got = resolved_shot(v1)
+    assert got["movement"]["speed"] == "smoothStartStop" and "subject_view" in got["final"]

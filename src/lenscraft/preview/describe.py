@@ -24,14 +24,16 @@ def shot_caption(shot: dict[str, Any] | None) -> str | None:
 
 def resolved_shot(traj) -> dict[str, Any] | None:
     """The shot as the compiler resolved it (every default filled in): the trajectory's
-    ``shot_resolved`` (DESIGN.md §6) when it has one, else the ``instruction`` a v1
-    simulator trajectory carries, else the shot that was asked for."""
+    ``shot_resolved`` (DESIGN.md §6) when it has segments (a v2 shot), else the
+    ``instruction`` a v1 simulator trajectory carries (fuller than its ``shot_resolved``),
+    else whichever of ``shot_resolved`` and the asked-for shot it has."""
     extra = traj.extra if isinstance(traj.extra, dict) else {}
-    if isinstance(extra.get("shot_resolved"), dict):
-        return extra["shot_resolved"]
+    resolved = extra.get("shot_resolved")
+    if isinstance(resolved, dict) and resolved.get("segments"):
+        return resolved
     ins = extra.get("instruction")
     if not isinstance(ins, dict) or "initial" not in ins:
-        return traj.shot
+        return resolved if isinstance(resolved, dict) else traj.shot
     shot = {"initial": ins.get("initial"),
             "movement": {"type": ins.get("movement_type"), "speed": ins.get("speed")},
             "final": ins.get("final")}
