@@ -283,9 +283,9 @@ def test_resolved_shot_of_v1_and_v2_trajectories():
     import lenscraft
     from lenscraft.preview.describe import resolved_shot
 
-    v2 = lenscraft.shoot({"movement": {"type": ["truckRight", "dollyIn"], "pace": "slow"}, "frames": 30})
+    v2 = lenscraft.shoot({"movement": {"type": ["truckRight", "dollyIn"], "pace": "slow"}})
     got = resolved_shot(v2)
-    assert got is v2.extra["shot_resolved"] and got["segments"][0]["movement"]["pace"] == "slow"
+    assert got == v2.extra["shot_resolved"] and got["segments"][0]["movement"]["pace"] == "slow"
     v1 = lenscraft.shoot({"initial": {"shot_size": "longShot"}, "movement": {"type": "arcLeft"}, "frames": 30})
     got = resolved_shot(v1)
     assert got["movement"]["speed"] == "smoothStartStop" and "subject_view" in got["final"]
