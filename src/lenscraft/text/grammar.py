@@ -508,8 +508,7 @@ def read(text: str, known: set[str] | frozenset[str] = frozenset()) -> Reading:
                 continue
             value = n * factor
             if key == "seconds":
-                near = " ".join(x.text(ws) for x in tags[max(0, i - 5):i + 4])
-                whole = any(re.search(rf"\b{w}\b", near) for w in L.WHOLE_SHOT_WORDS)
+                whole = _whole_shot(tags, i)
                 if value > 600:
                     notes.append(f"duration {value:g} s ignored (a shot lasts at most 600 s)")
                 elif whole:
@@ -667,6 +666,20 @@ def _det_before(tags: list[Tag], i: int) -> int:
     if k >= 0 and tags[k].kind == "word" and tags[k].value in _DETERMINERS:
         return k
     return 0
+
+
+def _whole_shot(tags: list[Tag], u: int) -> bool:
+    """Is the duration whose unit is ``tags[u]`` the whole shot's? "in total", "overall",
+    "the whole shot lasts 8 s", "a 10 second shot", "the clip is 6 s"."""
+    near = " ".join(t.surface for t in tags[max(0, u - 6):u + 4]
+                    if t.kind in ("word", "camera", "num", "unit", "punct"))
+    if any(re.search(rf"\b{w}\b", near) for w in L.WHOLE_SHOT_WORDS):
+        return True
+    after = tags[u + 1] if u + 1 < len(tags) else None
+    if after is not None and after.surface in L.SHOT_NOUNS:
+        return True
+    before = " ".join(t.surface for t in tags[max(0, u - 5):u])
+    return bool(re.search(rf"\b({'|'.join(L.SHOT_NOUNS)}) (lasts|runs|is|should last|takes)\b", before))
 
 
 def _has_still(tags: list[Tag], i: int) -> bool:

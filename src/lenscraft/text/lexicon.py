@@ -523,8 +523,10 @@ NUMBER_WORDS: dict[str, float] = {
     "a couple": 2, "a few": 3, "twice": 2, "double": 2,
 }
 #: a duration near these words is the whole shot's (``Shot.duration_s``), not one beat's
-WHOLE_SHOT_WORDS: tuple[str, ...] = ("shot", "clip", "take", "total", "in total", "in all",
-                                     "overall", "whole", "entire", "altogether", "long")
+WHOLE_SHOT_WORDS: tuple[str, ...] = ("total", "in all", "overall", "whole", "entire",
+                                     "altogether", "all together")
+#: ... and so is one right after or before these ("a 10 second shot", "the clip lasts 8 s")
+SHOT_NOUNS: tuple[str, ...] = ("shot", "clip", "take", "sequence", "scene")
 
 #: camera styles (``style``)
 STYLE_WORDS: dict[str, str] = {
@@ -591,7 +593,7 @@ UNSUPPORTED: dict[str, str] = {
 #: subject classes (``lenscraft.subject.classes``) and the words that name them
 SUBJECT_WORDS: dict[str, tuple[str, ...]] = {
     "human": ("human", "person", "man", "woman", "actor", "actress", "character",
-              "main character", "guy", "lady", "gentleman", "people", "figure", "protagonist",
+              "main character", "guy", "lady", "gentleman", "people", "protagonist",
               "hero", "heroine", "villain", "knight", "dancer", "singer", "soldier",
               "detective", "chef", "astronaut", "boxer", "runner", "hiker", "driver",
               "worker", "officer", "cop", "doctor", "nurse", "student", "teacher", "king",
