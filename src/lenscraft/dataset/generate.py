@@ -177,6 +177,18 @@ def _array_columns(camera, subjects, index: int) -> dict[str, np.ndarray]:
     return {k: np.asarray(v) for k, v in arrays.items()}
 
 
+def _label_filmed_speed(draw, camera) -> None:
+    """The speed labels say the profile filmed: an acceleration limit that the drawn
+    profile cannot meet flattens it (``simulate.CameraBatch.speed_filmed``), and the row is
+    then labelled (resolved and, where asked, asked) with the class it has."""
+    filmed = np.asarray(camera.speed_filmed, dtype=np.int64)
+    resolved = draw.compiled.resolved_codes
+    changed = filmed != resolved["movement.speed"]
+    resolved["movement.speed"] = filmed
+    asked = np.asarray(draw.codes["movement.speed"])
+    draw.codes["movement.speed"] = np.where(changed & (asked >= 0), filmed, asked)
+
+
 def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], bytes]:
     """Generate shard ``index``: returns (summary, Parquet bytes). The summary holds the row
     count, SHA-256, value counts, rejection counts and normalization sums."""
@@ -192,6 +204,7 @@ def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], 
     draw = sample_shots(n, r_shot)
     subjects = sample_subjects(draw.class_index, draw.motion_index, settings.frames, settings.fps, r_subject)
     camera = simulate(draw.compiled.instruction, subjects, settings.frames, settings.fps, rng=r_sim)
+    _label_filmed_speed(draw, camera)
     ids = index * settings.shard_size + np.arange(n, dtype=np.int64)
     instr = draw.compiled.instruction.to_columns()
     low_values = _low_level_vocab()

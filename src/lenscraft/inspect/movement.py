@@ -426,26 +426,5 @@ def _relative_travel(position, world_from_cam, axes0, anchor, rot, ride, th: Thr
     return mtype, channel, values, series
 
 
-def speed_class(series) -> np.ndarray:
-    """Speed class (B,) index into MOVEMENT_SPEEDS of channel series (B, T) from the shape of
-    their per-frame speed |d series / dt|; -1 where the series does not move.
-
-    Centroid of the speed over normalized time t in [0, 1]: > 7/12 slowToFast (easeInQuad
-    gives 2/3), < 5/12 fastToSlow; otherwise the share of the motion in t in [1/4, 3/4]:
-    > 0.6 smoothStartStop (a sine ease gives 0.71, linear 0.5), else constant."""
-    series = np.asarray(series, float)
-    t = series.shape[1]
-    speed = np.abs(np.diff(series, axis=1))  # (B, T-1)
-    total = speed.sum(-1)
-    w = speed / np.maximum(total, 1e-300)[:, None]
-    lo = np.arange(t - 1) / (t - 1)
-    hi = lo + 1.0 / (t - 1)
-    centroid = np.sum(w * 0.5 * (lo + hi), -1)
-    middle = np.clip(np.minimum(hi, 0.75) - np.maximum(lo, 0.25), 0, None) * (t - 1)
-    mid_share = np.sum(w * middle, -1)
-    out = np.select(
-        [centroid > 7 / 12, centroid < 5 / 12, mid_share > 0.6],
-        [SPEED["slowToFast"], SPEED["fastToSlow"], SPEED["smoothStartStop"]],
-        SPEED["constant"],
-    )
-    return np.where(total > 1e-9, out, -1)
+#: the speed words' one definition lives with the other meanings
+speed_class = M.speed_class

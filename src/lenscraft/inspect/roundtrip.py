@@ -76,7 +76,10 @@ class RoundTrip:
         if key != "movement.speed":
             return np.ones(len(self.moving), bool)
         mt = self.asked["movement.type"]
-        return (mt != V.MOVEMENT_TYPES.index("static")) & (self.measured("movement.type", blind) == mt)
+        # a hold has no speed; a follow or track rides with its subject at the subject's
+        # own speed, so the asked profile is not the camera's to keep
+        own = ~np.isin(mt, [V.MOVEMENT_TYPES.index(m) for m in ("static", "follow", "track")])
+        return own & (self.measured("movement.type", blind) == mt)
 
     def rates(self, blind: bool = False) -> dict[str, float]:
         out = {}
@@ -123,7 +126,7 @@ def run(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float = 30.0) -
     motion_index = np.where(moving, rng.integers(1, len(V.SUBJECT_MOTIONS), shots), 0)
     subjects = sample_subjects(class_index, motion_index, frames, fps, rng)
     camera = simulate(instruction, subjects, frames, fps, rng)
-
+    asked["movement.speed"] = np.asarray(camera.speed_filmed)  # see run_uniform
     reading, blind = _read_back(camera, subjects, asked, fps)
     return RoundTrip(asked, moving, subjects, camera, reading, blind, dict(rejected), instruction)
 
@@ -154,6 +157,9 @@ def run_uniform(shots: int = 2000, seed: int = 0, frames: int = 30, fps: float =
     instruction = draw.compiled.instruction
     subjects = sample_subjects(draw.class_index, draw.motion_index, frames, fps, rng)
     camera = simulate(instruction, subjects, frames, fps, rng)
+    # the speed class held to is the one filmed: an acceleration limit that the asked
+    # profile cannot meet flattens it (simulator.CameraBatch.speed_filmed)
+    asked["movement.speed"] = np.asarray(camera.speed_filmed)
     reading, blind = _read_back(camera, subjects, asked, fps)
     return RoundTrip(asked, np.asarray(draw.moving), subjects, camera, reading, blind,
                      dict(draw.rejections), instruction)

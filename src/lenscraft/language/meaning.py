@@ -171,6 +171,34 @@ SPEED_EASING: dict[str, str] = {
 assert set(SPEED_EASING) == set(V.MOVEMENT_SPEEDS)
 
 
+def speed_class(series) -> np.ndarray:
+    """Speed class (B,) index into MOVEMENT_SPEEDS of progress-like series (B, T) from the
+    shape of their per-frame speed |d series / dt|; -1 where the series does not move.
+    The one definition of the speed words: the inspector reads a measured channel with it,
+    the simulator a planned progress.
+
+    Centroid of the speed over normalized time t in [0, 1]: > 7/12 slowToFast (easeInQuad
+    gives 2/3), < 5/12 fastToSlow; otherwise the share of the motion in t in [1/4, 3/4]:
+    > 0.6 smoothStartStop (a sine ease gives 0.71, linear 0.5), else constant."""
+    series = np.asarray(series, float)
+    t = series.shape[1]
+    speed = np.abs(np.diff(series, axis=1))  # (B, T-1)
+    total = speed.sum(-1)
+    w = speed / np.maximum(total, 1e-300)[:, None]
+    lo = np.arange(t - 1) / (t - 1)
+    hi = lo + 1.0 / (t - 1)
+    centroid = np.sum(w * 0.5 * (lo + hi), -1)
+    middle = np.clip(np.minimum(hi, 0.75) - np.maximum(lo, 0.25), 0, None) * (t - 1)
+    mid_share = np.sum(w * middle, -1)
+    code = {s: i for i, s in enumerate(V.MOVEMENT_SPEEDS)}
+    out = np.select(
+        [centroid > 7 / 12, centroid < 5 / 12, mid_share > 0.6],
+        [code["slowToFast"], code["fastToSlow"], code["smoothStartStop"]],
+        code["constant"],
+    )
+    return np.where(total > 1e-9, out, -1)
+
+
 # --- shot language v2: pace, amount, duration, style (DESIGN.md §6) ----------------------
 #
 # Pace is the *mean* speed of a move over its segment (so amount / pace = duration, and

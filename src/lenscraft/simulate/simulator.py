@@ -93,6 +93,9 @@ class CameraBatch:
     rotation: np.ndarray
     focal_length_mm: np.ndarray
     sensor_mm: np.ndarray
+    #: (B,) the speed class each shot was filmed with (index into MOVEMENT_SPEEDS): the
+    #: asked one, unless an acceleration limit flattened the profile past it
+    speed_filmed: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.position)
@@ -374,6 +377,7 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
 
     p = _eased(ins.easing, tt)
     pos = positions(p)
+    speed_filmed = codes["movement.speed"].copy()
     # maximum acceleration: blend the progress towards linear until the path's peak
     # acceleration (relative to the subject's own translation) fits the limit
     limited = np.flatnonzero(np.isfinite(ins.max_acceleration) & ~(mt == _MT["static"]))
@@ -401,6 +405,9 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
             q = (1 - mu[:, None]) * q + mu[:, None] * tt[None, :]
         p[limited] = q
         pos = positions(p)
+        # the profile actually filmed, by the speed words' own definition (meaning.speed_class)
+        filmed = M.speed_class(q)
+        speed_filmed[limited] = np.where(filmed >= 0, filmed, speed_filmed[limited])
     # ground clearance and the subject's box, every frame
     pos[..., 1] = np.maximum(pos[..., 1], clear[:, None])
     pos = push_out(pos, c, np.broadcast_to(box_half[:, None], (b, t_n, 3)) * 1.0001, (cy, sy))
@@ -492,4 +499,4 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         pos[sub] = pos[sub] + (HANDHELD_POS * free[:, None] * dist)[..., None] * waves[..., 2:5]
         pos[sub, :, 1] = np.maximum(pos[sub, :, 1], clear[sub, None])
     quat = matrix_to_quat_fast(rot)
-    return CameraBatch(pos, quat, focal, SENSOR.copy())
+    return CameraBatch(pos, quat, focal, SENSOR.copy(), speed_filmed)
