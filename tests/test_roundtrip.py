@@ -86,3 +86,18 @@ def test_uniform_movements_read_back(uniform):
         assert rates[f"initial.{f}"] >= 0.98, f
     assert rates["movement.type"] >= 0.95, (
         f"movement.type: {100 * rates['movement.type']:.2f}%\n{roundtrip.per_movement(uniform)}")
+
+
+def test_uniform_speed_profiles_read_back(uniform):
+    """The speed class reads back on >= 97% of the moving shots of the uniform sample, held
+    to the class filmed (an acceleration limit can flatten the drawn profile; the dataset
+    labels what was filmed), follow and track left out (they move at their subject's speed)."""
+    rate = uniform.rates()["movement.speed"]
+    assert uniform.scored("movement.speed").sum() > 0.8 * SHOTS
+    assert rate >= 0.97, f"movement.speed: {100 * rate:.2f}%\n{roundtrip.report(uniform)}"
+
+
+def test_filmed_speed_is_the_asked_one_without_an_acceleration_limit(uniform):
+    free = ~np.isfinite(uniform.instruction.max_acceleration)
+    drawn = np.asarray(uniform.instruction.codes["movement.speed"])
+    assert np.array_equal(uniform.camera.speed_filmed[free], drawn[free])
