@@ -202,15 +202,18 @@ def _first_fileable(readings: list[tuple[Spec, float, dict]], track: SubjectTrac
     from lenscraft.simulate import compile_shot
     from lenscraft.subject import SubjectBatch
 
-    moving = bool(SubjectBatch.from_tracks([track]).moving[0])
+    subjects = SubjectBatch.from_tracks([track])
+    moving = bool(subjects.moving[0])
     first_error = None
     for rank, (spec, prob, *rest) in enumerate(readings, start=1):
         shot = spec.shot()
         try:
             if shot.is_v2:
-                from lenscraft.simulate.sequence import from_shots
+                from lenscraft.simulate.sequence import from_shots, resolve
 
-                from_shots([shot], np.array([moving]), spec.fps)
+                why = resolve(from_shots([shot], np.array([moving]), spec.fps), subjects, spec.fps)[2][0]
+                if why:
+                    raise InputError(why)
             else:
                 compile_shot(shot, moving)
         except InputError as err:
