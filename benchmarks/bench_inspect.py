@@ -2,9 +2,13 @@
 per shot) in one batched call and print shots/second.
 
     python benchmarks/bench_inspect.py [--shots 10000] [--frames 30] [--repeat 3]
+    python benchmarks/bench_inspect.py --v2 [--shots 2000] [--segments 3] [--seconds 4]
 
 The cameras orbit random subjects at random distances (the inspector's cost does not
-depend on what the shot is); no simulator needed.
+depend on what the shot is); no simulator needed. ``--v2`` times the v2 reading
+(``inspect.read_segments``: segments, cuts, sets, pace, amount, profile, style) of v2
+shots the sequence simulator films (``dataset.sequences`` mix, every duration scaled to
+``--seconds``), alone and after the per-frame readings it takes its ROI from.
 """
 
 from __future__ import annotations
@@ -36,12 +40,61 @@ def shots(n: int, t: int, seed: int = 0):
     return pos, rot, np.full((n, t), 37.52), subject
 
 
+def cpu_name() -> str:
+    for line in open("/proc/cpuinfo"):
+        if line.startswith("model name"):
+            return line.split(":", 1)[1].strip()
+    return "unknown CPU"
+
+
+def bench_v2(args) -> None:
+    from lenscraft.dataset.sequences import sample_sequences
+    from lenscraft.inspect import read_segments
+    from lenscraft.inspect.frames import SubjectArrays, measure_frames
+    from lenscraft.simulate import sequence as S
+    from lenscraft.subject import sample_subjects
+
+    rng = np.random.default_rng(0)
+    seq, cls, mot = sample_sequences(args.shots, rng, segments=args.segments)
+    seq.total_s[:] = args.seconds
+    t = int(round(args.seconds * 30.0)) + 1
+    subjects = sample_subjects(cls, mot, t, 30.0, np.random.default_rng(0))
+    out = S.film(seq, subjects, 30.0, np.random.default_rng(1))
+    pos, rot, foc = out.position[:, :t], out.rotation[:, :t], out.focal_length_mm[:, :t]
+    subj = SubjectArrays.from_any(subjects, args.shots, t)
+    sensor = np.array([36.0, 20.25])
+    roi = measure_frames(pos, rot, foc, sensor, subj)["roi_offset"]
+    best = best_all = best_cpu = np.inf
+    for _ in range(args.repeat):
+        start, start_cpu = time.perf_counter(), time.process_time()
+        read_segments(pos, rot, foc, sensor, 30.0, subj, roi)
+        best = min(best, time.perf_counter() - start)
+        best_cpu = min(best_cpu, time.process_time() - start_cpu)
+        start = time.perf_counter()
+        arrays = inspect_batch(pos, rot, foc, sensor, 30.0, subjects)
+        read_segments(pos, rot, foc, sensor, 30.0, subj, arrays["roi_offset"])
+        best_all = min(best_all, time.perf_counter() - start)
+    print(f"{cpu_name()}; {args.shots} v2 shots x {args.segments} segments, {args.seconds:g} s at 30 fps "
+          f"({t} frames): v2 reading {args.shots / best:,.0f} shots/s wall ({best:.2f} s), "
+          f"{args.shots / best_cpu:,.0f} shots/s per CPU second; with the "
+          f"per-frame readings {args.shots / best_all:,.0f} shots/s ({best_all:.2f} s) "
+          f"(best of {args.repeat}; load average {os.getloadavg()[0]:.1f})")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--shots", type=int, default=10000)
+    ap.add_argument("--shots", type=int, default=None)
     ap.add_argument("--frames", type=int, default=30)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--v2", action="store_true", help="time the v2 reading of filmed v2 shots")
+    ap.add_argument("--segments", type=int, default=3)
+    ap.add_argument("--seconds", type=float, default=4.0)
     args = ap.parse_args()
+    if args.v2:
+        args.shots = args.shots or 2000
+        bench_v2(args)
+        return
+    args.shots = args.shots or 10000
     pos, rot, focal, subject = shots(args.shots, args.frames)
     best, best_cpu = np.inf, np.inf
     for _ in range(args.repeat):

@@ -239,3 +239,72 @@ def test_cli_tags_et_json_and_summary(tmp_path):
     assert text.returncode == 0 and "et: pairs 0-" in text.stdout and "trucking_right" in text.stdout
     bad = subprocess.run(["lenscraft", "inspect", str(path), "--tags", "cam"], capture_output=True, text=True)
     assert bad.returncode == 2 and "--tags" in bad.stderr
+
+
+def _real(path, **opts):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return inspect_trajectory(import_file(path, **opts)).v2["segments"]
+
+
+def _names(seg):
+    return set(seg["names"])
+
+
+RIGHTWARD = {"truckRight", "arcRight"}  # the camera goes to its own right
+LEFTWARD = {"truckLeft", "arcLeft"}
+
+
+# the E.T. samples read as camera paths (E.T. captions the camera's own translation)
+def test_et_truck_right_and_push_in():
+    """'The camera trucks right and pushes in': one segment, forward and to the right."""
+    name = "2011_F_EuMeT2wBo_00014_00001"
+    segs = _real(THIRD / "et" / "traj" / f"{name}.txt", fmt="kitti",
+                 intrinsics=THIRD / "et" / "intrinsics" / f"{name}.npy")
+    assert len(segs) == 1
+    assert "dollyIn" in _names(segs[0]) and _names(segs[0]) & RIGHTWARD
+
+
+def test_et_truck_left():
+    """'The camera trucks left': one segment to the camera's left (with the pan the other
+    way it makes, an arc)."""
+    name = "2011_KAeAqaA0Llg_00005_00001"
+    segs = _real(THIRD / "et" / "traj" / f"{name}.txt", fmt="kitti",
+                 intrinsics=THIRD / "et" / "intrinsics" / f"{name}.npy")
+    assert len(segs) == 1 and _names(segs[0]) & LEFTWARD
+
+
+def test_et_truck_right_then_static():
+    """'The camera trucks right ... once the character stops, the camera remains static':
+    a move to the right first, a hold last."""
+    name = "2011_MCkKihQrNA4_00014_00000"
+    segs = _real(THIRD / "et" / "traj" / f"{name}.txt", fmt="kitti",
+                 intrinsics=THIRD / "et" / "intrinsics" / f"{name}.npy")
+    assert _names(segs[0]) & RIGHTWARD
+    assert segs[-1]["names"] == ("static",) and segs[-1]["first"] < 160
+
+
+DATADOP = THIRD / "datadop"
+
+
+def test_datadop_case1_yaw_left_then_static():
+    """'Moves right while yawing left, then shifts right and forward, and finally remains
+    static': the yaw left and the final hold read; the translations (scene units, no
+    subject to scale them) fall under the reference person's pace (docs/inspector.md)."""
+    segs = _real(DATADOP / "text_rgbd_case1_transforms_cleaning.json")
+    assert "panLeft" in _names(segs[0])
+    assert segs[-1]["names"] == ("static",) and len(segs) >= 2
+
+
+def test_datadop_case2_static_then_moves():
+    """'Remains static, then moves left and forward, and finally holds': the opening hold
+    and the move after it read (the move as the pan it holds; the final hold is missed)."""
+    segs = _real(DATADOP / "text_rgbd_case2_transforms_cleaning.json")
+    assert segs[0]["names"] == ("static",) and len(segs) >= 2
+    assert segs[1]["names"] != ("static",)
+
+
+def test_datadop_case3_forward_throughout():
+    """'The camera steadily moves forward throughout the entire sequence'."""
+    segs = _real(DATADOP / "text_rgbd_case3_transforms_cleaning.json")
+    assert [s["names"] for s in segs] == [("dollyIn",)]

@@ -77,6 +77,8 @@ DIP_SPAN_S = 3.0
 #: a set explains a segment when its residual is below FIT_ABS + FIT_REL x the motion
 FIT_ABS = 0.06
 FIT_REL = 0.12
+#: sets whose columns' Gram matrix has det / prod(diag) below this are dependent
+HADAMARD_MIN = 0.05
 #: an axis of a set carries at least this many normal paces
 AXIS_MIN = 0.08
 PACE_EDGES = np.sqrt(np.array([M.PACE_FACTOR[p] for p in V.PACES])[:-1]
@@ -149,10 +151,39 @@ def convergence_point(position, forward):
 
 
 def _solve3(cols, v, eps=1e-9):
-    """Coefficients (..., 3) of v (..., 3) in the basis whose columns are ``cols`` (..., 3, 3)."""
-    g = np.swapaxes(cols, -1, -2) @ cols + eps * np.eye(3)
-    rhs = np.einsum("...ji,...j->...i", cols, v)
-    return np.linalg.solve(g, rhs[..., None])[..., 0]
+    """Coefficients (..., 3) of v (..., 3) in the basis whose columns are ``cols`` (..., 3, 3):
+    the inverse from cross products, a regularized solve where the columns are near flat."""
+    a, b, c = cols[..., :, 0], cols[..., :, 1], cols[..., :, 2]
+    bc, ca, ab = np.cross(b, c), np.cross(c, a), np.cross(a, b)
+    det = np.sum(a * bc, -1)
+    out = np.stack([np.sum(bc * v, -1), np.sum(ca * v, -1), np.sum(ab * v, -1)], -1) / np.where(
+        np.abs(det) > 1e-3, det, 1.0)[..., None]
+    flat = np.abs(det) <= 1e-3
+    if flat.any():
+        g = np.swapaxes(cols[flat], -1, -2) @ cols[flat] + eps * np.eye(3)
+        rhs = np.einsum("...ji,...j->...i", cols[flat], v[flat])
+        out[flat] = np.linalg.solve(g, rhs[..., None])[..., 0]
+    return out
+
+
+def _solve_small(g, rhs):
+    """Solve batches of k x k systems (k <= 3) in closed form: (..., k, k), (..., k) -> (..., k)
+    and det / prod(diag), the Hadamard ratio (1 for orthogonal columns, 0 when they are
+    dependent)."""
+    k = g.shape[-1]
+    diag = np.prod(np.diagonal(g, axis1=-2, axis2=-1), -1)
+    if k == 1:
+        return rhs / g[..., 0], np.ones(g.shape[:-2])
+    if k == 2:
+        det = g[..., 0, 0] * g[..., 1, 1] - g[..., 0, 1] * g[..., 1, 0]
+        x0 = (g[..., 1, 1] * rhs[..., 0] - g[..., 0, 1] * rhs[..., 1]) / det
+        x1 = (g[..., 0, 0] * rhs[..., 1] - g[..., 1, 0] * rhs[..., 0]) / det
+        return np.stack([x0, x1], -1), det / diag
+    c0, c1, c2 = g[..., :, 0], g[..., :, 1], g[..., :, 2]
+    r0, r1, r2 = np.cross(c1, c2), np.cross(c2, c0), np.cross(c0, c1)
+    det = np.sum(c0 * r0, -1)
+    x = np.stack([np.sum(r0 * rhs, -1), np.sum(r1 * rhs, -1), np.sum(r2 * rhs, -1)], -1) / det[..., None]
+    return x, det / diag
 
 
 def sight_turn(position, pivot, fps) -> np.ndarray:
@@ -323,39 +354,41 @@ def explain(mean_v, arc, crane, noise=None):
     for sub in SUBSETS[1:]:
         by_size.setdefault(len(sub), []).append(sub)
     for k in sorted(by_size):
+        open_rows = np.flatnonzero(~done)  # only segments no smaller set explains
+        if not len(open_rows):
+            break
         subs = np.array(by_size[k])  # (Q, k)
-        g = cols[:, :, subs]  # (S, 7, Q, k)
-        g = np.moveaxis(g, 2, 1)  # (S, Q, 7, k)
+        g = np.moveaxis(cols[open_rows][:, :, subs], 2, 1)  # (S', Q, 7, k)
+        mv = mean_v[open_rows]
         gtg = np.swapaxes(g, -1, -2) @ g + 1e-9 * np.eye(k)
-        rhs = np.einsum("sqji,sj->sqi", g, mean_v)
-        coef = np.linalg.solve(gtg, rhs[..., None])[..., 0]  # (S, Q, k)
-        res = np.linalg.norm(mean_v[:, None] - np.einsum("sqjk,sqk->sqj", g, coef), axis=-1)
-        weak = (np.abs(coef) < floor[:, subs]).any(-1)
+        rhs = np.einsum("sqji,sj->sqi", g, mv)
+        coef, hadamard = _solve_small(gtg, rhs)  # (S', Q, k)
+        res = np.linalg.norm(mv[:, None] - np.einsum("sqjk,sqk->sqj", g, coef), axis=-1)
+        weak = (np.abs(coef) < floor[open_rows][:, subs]).any(-1)
         # sets whose axes can cancel one another (a truck, a pan and the arc they make)
         # explain noise with large opposite amounts: not a reading
-        if k > 1:
-            ev = np.linalg.eigvalsh(gtg)
-            weak |= ev[..., 0] < 0.02 * ev[..., -1]
+        weak |= hadamard < HADAMARD_MIN
         res = np.where(weak, np.inf, res)
         # between sets of one size that both fit, the one without turns about the pivot:
         # a truck with a pan is that, unless an arc alone explains it (a smaller set)
         pivot_turns = np.isin(subs, [_AX["azimuth"], _AX["elevation"]]).sum(-1)
-        q = np.argmin(res + 0.5 * tol[:, None] * pivot_turns[None], -1)
-        r = res[np.arange(s), q]
-        take = (~done) & (r <= tol)
-        idx = np.flatnonzero(take)
+        q = np.argmin(res + 0.5 * tol[open_rows, None] * pivot_turns[None], -1)
+        r = res[np.arange(len(open_rows)), q]
+        take = r <= tol[open_rows]
+        local = np.flatnonzero(take)
+        idx = open_rows[local]
         for j in range(k):
-            best_mask[idx, subs[q[idx], j]] = True
-            best_coef[idx, subs[q[idx], j]] = coef[idx, q[idx], j]
-        best_res[idx] = r[idx]
-        done |= take
+            best_mask[idx, subs[q[local], j]] = True
+            best_coef[idx, subs[q[local], j]] = coef[local, q[local], j]
+        best_res[idx] = r[local]
+        done[idx] = True
     # nothing fits within tolerance: the best three
     rest = np.flatnonzero(~done)
     if len(rest):
         subs = np.array(by_size[3])
         g = np.moveaxis(cols[rest][:, :, subs], 2, 1)
         gtg = np.swapaxes(g, -1, -2) @ g + 1e-9 * np.eye(3)
-        coef = np.linalg.solve(gtg, np.einsum("sqji,sj->sqi", g, mean_v[rest])[..., None])[..., 0]
+        coef, _ = _solve_small(gtg, np.einsum("sqji,sj->sqi", g, mean_v[rest]))
         res = np.linalg.norm(mean_v[rest][:, None] - np.einsum("sqjk,sqk->sqj", g, coef), axis=-1)
         q = np.argmin(res, -1)
         for j in range(3):
