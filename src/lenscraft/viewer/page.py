@@ -24,11 +24,10 @@ import numpy as np
 from lenscraft.errors import LensCraftError
 from lenscraft.preview import geometry as G
 from lenscraft.preview.describe import facts_line, format_length, shot_caption, shot_line
-from lenscraft.preview.segments import segment_rows
+from lenscraft.preview.segments import segment_rows, storyboard_frames, view_change
 from lenscraft.preview.storyboard import (
     COLORS,
     SAFE_AREA,
-    sample_frames,
     segment_color,
     time_colors,
 )
@@ -89,7 +88,9 @@ def payload(traj: Trajectory) -> dict[str, Any]:
         pts.append(s.center + 0.5 * s.size)
         pts.append(s.center - 0.5 * s.size)
     depth = [G.view_depth(traj, i) for i in range(traj.n_frames)]
-    sampled = sample_frames(traj.n_frames, N_SAMPLED_PYRAMIDS)
+    rows = segment_rows(traj)
+    # the storyboard's views (evenly spaced for one segment; one a segment at least)
+    sampled = storyboard_frames(rows, traj.n_frames, N_SAMPLED_PYRAMIDS, view_change(traj, rows))
     for i in sampled:  # the drawn pyramids belong in the world view's first framing
         pts.append(G.frustum_points(traj.position[i], traj.rotation[i],
                                     traj.focal_length_mm[i], traj.sensor_mm, depth[i]))
@@ -109,7 +110,7 @@ def payload(traj: Trajectory) -> dict[str, Any]:
         "sampled_frames": sampled.tolist(),
         "segments": [{"number": r["number"], "first": r["first"], "last": r["last"], "cut": r["cut"],
                       "start_s": r["start_s"], "end_s": r["end_s"], "label": r["label"],
-                      "color": segment_color(k)} for k, r in enumerate(segment_rows(traj))],
+                      "color": segment_color(k)} for k, r in enumerate(rows)],
         "frustum_depth": depth,
         "scene": {"center": ((lo + hi) / 2).tolist(), "radius": radius},
         "scale": G.scene_scale(traj), "ground_step": step, "ground_step_label": format_length(step),
