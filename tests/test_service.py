@@ -269,12 +269,15 @@ def test_alive_after_every_kind_of_bad_request(client):
 # --- the process --------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
-def test_signal_ends_it_cleanly(sig):
+@pytest.mark.parametrize("sig, workers", [(signal.SIGTERM, 1), (signal.SIGINT, 1), (signal.SIGTERM, 2)])
+def test_signal_ends_it_cleanly(sig, workers):
     port = free_port()
-    proc = subprocess.Popen(serve_command(port), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(serve_command(port, workers=workers), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        wait_healthy(f"http://127.0.0.1:{port}", proc)
+        base = f"http://127.0.0.1:{port}"
+        wait_healthy(base, proc)
+        for _ in range(4):  # every worker answers shots
+            assert httpx.post(base + "/shoot", json={"spec": {"frames": 10}}, timeout=60).status_code == 200
         proc.send_signal(sig)
         out, err = proc.communicate(timeout=30)
     finally:
@@ -304,3 +307,21 @@ def test_a_taken_port_is_a_clear_error(url):
     port = int(url.rsplit(":", 1)[1])
     done = subprocess.run(serve_command(port), capture_output=True, text=True, timeout=60)
     assert done.returncode == 1 and f"could not serve on 127.0.0.1:{port}" in done.stderr
+
+
+def test_each_request_hears_its_own_warnings(client):
+    """The library's warnings reach the client (X-LensCraft-Warnings), every time, and only
+    the request that raised them, even with other requests running beside it."""
+    body = {"spec": {"frames": 10}, "prompt": "a bowl of soup on a table"}
+
+    def pair(_):
+        noisy = client.post("/shoot", json=body)
+        quiet = client.post("/shoot", json={"spec": {"frames": 10}})
+        return noisy, quiet
+
+    with ThreadPoolExecutor(4) as pool:
+        for noisy, quiet in pool.map(pair, range(8)):
+            assert noisy.status_code == 200 and quiet.status_code == 200
+            notes = json.loads(noisy.headers["x-lenscraft-warnings"])
+            assert any("no camera direction" in n for n in notes)
+            assert "x-lenscraft-warnings" not in quiet.headers

@@ -19,6 +19,7 @@ import logging
 import math
 import re
 import tempfile
+import threading
 import time
 import warnings
 import zipfile
@@ -191,12 +192,34 @@ def _install_errors(app: FastAPI) -> None:
                             status_code=500)
 
 
+_LOCAL = threading.local()
+
+
+def _install_warning_sink() -> None:
+    """Route warnings raised while a request runs to that request (``_warned``); others go
+    where they went before. Thread-local, unlike ``warnings.catch_warnings``."""
+    if getattr(warnings.showwarning, "_lenscraft_sink", False):
+        return
+    previous = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        sink = getattr(_LOCAL, "sink", None)
+        if sink is None:
+            return previous(message, category, filename, lineno, file, line)
+        sink.append(str(message))
+
+    show._lenscraft_sink = True
+    warnings.showwarning = show
+
+
 def _warned(call):
     """Run ``call()``; return (its value, the warnings it raised as one-line strings)."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
+    _LOCAL.sink = []
+    try:
         value = call()
-    return value, [str(w.message) for w in caught]
+    finally:
+        notes, _LOCAL.sink = _LOCAL.sink, None
+    return value, notes
 
 
 def _json(value: Any, notes: list[str] | None = None, elapsed: float | None = None) -> Response:
@@ -215,6 +238,7 @@ def _json(value: Any, notes: list[str] | None = None, elapsed: float | None = No
 
 def create_app() -> FastAPI:
     """The FastAPI app of DESIGN.md §7 (plus /schema and /view, which the studio reads)."""
+    _install_warning_sink()
     app = FastAPI(title="LensCraft", version=lenscraft.__version__,
                   description="Describe a shot, get a camera trajectory. The studio is at /.")
     _install_errors(app)
@@ -366,5 +390,7 @@ def _install_studio(app: FastAPI) -> None:
 
 
 def build_app(limit: int = MAX_BODY_BYTES):
-    """The ASGI app ``lenscraft serve`` runs: the FastAPI app behind the body limit."""
+    """The ASGI app ``lenscraft serve`` runs: the FastAPI app behind the body limit. Every
+    warning is shown every time (not once per place), so each request hears its own."""
+    warnings.simplefilter("always")
     return BodyLimit(create_app(), limit)

@@ -30,11 +30,12 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def serve_command(port: int, host: str = "127.0.0.1") -> list[str]:
+def serve_command(port: int, host: str = "127.0.0.1", workers: int = 1) -> list[str]:
     """The ``lenscraft serve`` command line (the installed script, else ``python -m lenscraft``)."""
     exe = shutil.which("lenscraft")
     head = [exe] if exe else [sys.executable, "-m", "lenscraft"]
-    return head + ["serve", "--host", host, "--port", str(port)]
+    return head + ["serve", "--host", host, "--port", str(port)] + (
+        ["--workers", str(workers)] if workers > 1 else [])
 
 
 def wait_healthy(url: str, proc: subprocess.Popen | None = None, timeout: float = 60.0) -> dict:
@@ -53,12 +54,12 @@ def wait_healthy(url: str, proc: subprocess.Popen | None = None, timeout: float 
 
 
 @contextlib.contextmanager
-def served(port: int | None = None, timeout: float = 60.0) -> Iterator[str]:
-    """Start ``lenscraft serve`` on ``port`` (default: a free one), yield its base URL once
-    /health answers, and stop it with SIGTERM at the end."""
+def served(port: int | None = None, timeout: float = 60.0, workers: int = 1) -> Iterator[str]:
+    """Start ``lenscraft serve`` on ``port`` (default: a free one) with ``workers``
+    processes, yield its base URL once /health answers, and stop it with SIGTERM at the end."""
     port = free_port() if port is None else port
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    proc = subprocess.Popen(serve_command(port), env=env, stdout=subprocess.PIPE,
+    proc = subprocess.Popen(serve_command(port, workers=workers), env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
     url = f"http://127.0.0.1:{port}"
     try:

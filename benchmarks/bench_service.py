@@ -1,0 +1,103 @@
+"""Throughput and latency of `lenscraft serve`: 30-frame simulator shots at 1, 8 and 32
+concurrent clients, prompt shots (translator + simulator), and the simulator shots again
+with several server processes (`lenscraft serve --workers N`).
+
+    python benchmarks/bench_service.py [--requests 400] [--prompt-requests 40] [--workers 2]
+
+The server is a real `lenscraft serve` child process on a free loopback port; each client
+is a thread with its own keep-alive HTTP connection. Clients and server share the machine's
+cores, as they would on a workstation. Latency is the client's (request sent -> answer
+parsed); shots/s is answers / wall time. Targets (issue 15): p50 <= 20 ms at one client,
+>= 100 shots/s at 8 clients.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import httpx
+import numpy as np
+
+from lenscraft.service.process import served
+
+SPECS = [{"frames": 30, "initial": {"shot_size": s}, "movement": {"type": m}}
+         for s, m in (("closeUp", "dollyOut"), ("longShot", "dollyIn"), ("mediumShot", "arcLeft"),
+                      ("fullShot", "panRight"))]
+PROMPTS = ["a slow dolly in to a close-up", "start wide and crane up over her",
+           "pan left across the street from a low angle", "orbit around him to the right",
+           "a medium shot that pushes in fast", "track alongside the runner from the side"]
+
+
+def cpu_model() -> str:
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def run(url: str, bodies: list[dict], clients: int) -> dict:
+    """Send ``bodies`` from ``clients`` threads; shots/s and latency percentiles (ms)."""
+    chunks = [bodies[k::clients] for k in range(clients)]
+
+    def client(part: list[dict]) -> list[float]:
+        out = []
+        with httpx.Client(base_url=url, timeout=300) as c:
+            for body in part:
+                t0 = time.perf_counter()
+                res = c.post("/shoot", json=body)
+                res.json()
+                out.append(time.perf_counter() - t0)
+                if res.status_code != 200:
+                    raise RuntimeError(f"{res.status_code}: {res.text[:200]}")
+        return out
+
+    t0 = time.perf_counter()
+    with ThreadPoolExecutor(clients) as pool:
+        lat = np.array([x for part in pool.map(client, chunks) for x in part]) * 1e3
+    wall = time.perf_counter() - t0
+    return {"clients": clients, "requests": len(bodies), "shots_per_s": len(bodies) / wall,
+            "p50_ms": float(np.percentile(lat, 50)), "p95_ms": float(np.percentile(lat, 95))}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--requests", type=int, default=400, help="simulator shots per concurrency level")
+    ap.add_argument("--prompt-requests", type=int, default=40, help="prompt shots (one client)")
+    ap.add_argument("--workers", type=int, default=2, help="server processes of the last rows")
+    ap.add_argument("--json", action="store_true", help="print the rows as JSON")
+    args = ap.parse_args()
+    print(f"CPU: {cpu_model()} ({os.cpu_count()} cores); load average before: "
+          f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    rows = []
+    sim = [{"spec": SPECS[k % len(SPECS)]} for k in range(args.requests)]
+    prompts = [{"spec": {"frames": 30}, "prompt": PROMPTS[k % len(PROMPTS)]} for k in range(args.prompt_requests)]
+    with served() as url:
+        run(url, sim[:40], 4)  # warm: imports, first compiles
+        for clients in (1, 8, 32):
+            rows.append({"shot": "simulator, 30 frames", "workers": 1, **run(url, sim, clients)})
+        run(url, prompts[:2], 1)  # the translator loads once, on the first prompt
+        for clients in (1, 8):
+            rows.append({"shot": "prompt + simulator, 30 frames", "workers": 1, **run(url, prompts, clients)})
+    with served(workers=args.workers) as url:  # one process per core: past the GIL
+        run(url, sim[:80], 8)
+        for clients in (8, 32):
+            rows.append({"shot": "simulator, 30 frames", "workers": args.workers, **run(url, sim, clients)})
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    print(f"{'shot':32s} {'workers':>7s} {'clients':>7s} {'requests':>8s} {'shots/s':>8s} {'p50 ms':>7s} {'p95 ms':>7s}")
+    for r in rows:
+        print(f"{r['shot']:32s} {r['workers']:7d} {r['clients']:7d} {r['requests']:8d} {r['shots_per_s']:8.1f} "
+              f"{r['p50_ms']:7.1f} {r['p95_ms']:7.1f}")
+
+
+if __name__ == "__main__":
+    main()
