@@ -76,6 +76,16 @@ def main() -> None:
     args = ap.parse_args()
     print(f"CPU: {cpu_model()} ({os.cpu_count()} cores); load average before: "
           f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    import lenscraft
+    from lenscraft.language.schema import parse_spec
+
+    for spec in SPECS:
+        lenscraft.shoot(parse_spec(spec))
+    n, w0, c0 = 200, time.perf_counter(), time.process_time()
+    for k in range(n):  # the floor: the library alone, in this process, no HTTP
+        lenscraft.shoot(parse_spec(SPECS[k % len(SPECS)]))
+    print(f"lenscraft.shoot in-process, 30 frames: {(time.perf_counter() - w0) / n * 1e3:.1f} ms wall, "
+          f"{(time.process_time() - c0) / n * 1e3:.1f} ms CPU per shot")
     rows = []
     sim = [{"spec": SPECS[k % len(SPECS)]} for k in range(args.requests)]
     prompts = [{"spec": {"frames": 30}, "prompt": PROMPTS[k % len(PROMPTS)]} for k in range(args.prompt_requests)]

@@ -285,13 +285,12 @@ function listTakes() {
 }
 
 function shotWords(spec) {
-  const bits = [];
   const setup = (s) => (s ? [s.shot_size, s.camera_angle, s.subject_view].filter(Boolean).join(' ') : '');
-  if (spec.initial) bits.push(setup(spec.initial));
-  const moves = spec.segments ? spec.segments.map((g) => g.movement && g.movement.type) : [spec.movement && spec.movement.type];
-  bits.push(moves.filter(Boolean).map((m) => [].concat(m).join('+')).join(' → ') || 'static');
-  if (spec.final) bits.push(`→ ${setup(spec.final)}`);
-  return bits.filter(Boolean).join(' · ');
+  const move = (m) => (m && m.type ? [].concat(m.type).join('+') : 'static');
+  const beats = spec.segments || [{ movement: spec.movement, final: spec.final }];
+  const words = beats.map((g) => [g.cut ? 'cut' : '', move(g.movement), g.final ? `→ ${setup(g.final)}` : '']
+    .filter(Boolean).join(' '));
+  return [setup(spec.initial), ...words].filter(Boolean).join(' · ');
 }
 
 // --- the viewer: its own code, run once per take ----------------------------------------
