@@ -231,6 +231,9 @@ def test_absurd_frame_counts_are_422(client):
     for path in ("/inspect", "/export?format=csv", "/view"):
         res = client.post(path, json=doc)
         assert res.status_code == 422 and "camera.position" in res.json()["detail"], path
+    many = [{"movement": {"type": "panLeft"}}] * 65
+    res = client.post("/shoot", json={"spec": {"segments": many}})
+    assert res.status_code == 422 and "segments: at most 64 segments" in res.json()["detail"]
     res = client.post("/shoot", json={"spec": {"frames": MAX_FRAMES}})  # the limit itself is filmed
     assert res.status_code == 200 and len(res.json()["camera"]["position"]) == MAX_FRAMES
 
