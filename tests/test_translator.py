@@ -24,6 +24,17 @@ def _top(prompt, k=1):
         return translate(prompt, top_k=k)
 
 
+def _get(cand, key):
+    """A v1 field of a candidate's §6 spec: initial.* from the spec, movement.* from its
+    first segment, final.* from its last."""
+    section, f = key.split(".")
+    spec = cand.spec
+    segs = spec.get("segments") or [{}]
+    part = {"initial": spec.get("initial", {}), "movement": segs[0].get("movement", {}),
+            "final": segs[-1].get("final", {})}[section]
+    return part.get(f)
+
+
 def test_shipped_weights_small_and_described():
     from importlib import resources
 
@@ -37,8 +48,8 @@ def test_shipped_weights_small_and_described():
 @pytest.mark.parametrize("a,b", [("longShot", "closeUp"), ("closeUp", "longShot")])
 def test_order_from_to(tr, a, b):
     words = {"longShot": "a wide shot", "closeUp": "a close-up"}
-    shot = _top(f"from {words[a]} to {words[b]}")[0].shot
-    assert shot.get("initial", "shot_size") == a and shot.get("final", "shot_size") == b
+    cand = _top(f"from {words[a]} to {words[b]}")[0]
+    assert _get(cand, "initial.shot_size") == a and _get(cand, "final.shot_size") == b
 
 
 @pytest.mark.parametrize("prompt,expect", [
@@ -52,9 +63,9 @@ def test_order_from_to(tr, a, b):
      {"movement.type": "panLeft", "initial.camera_angle": "low", "initial.subject_framing": "right"}),
 ])
 def test_informal_prompts(tr, prompt, expect):
-    shot = _top(prompt)[0].shot
+    cand = _top(prompt)[0]
     for key, value in expect.items():
-        assert shot.get(*key.split(".")) == value, (prompt, shot.to_dict())
+        assert _get(cand, key) == value, (prompt, cand.spec)
 
 
 def test_candidates_joint_best_first(tr):
@@ -62,7 +73,7 @@ def test_candidates_joint_best_first(tr):
     assert len(cands) == 10
     p = [c.probability for c in cands]
     assert all(a >= b for a, b in zip(p, p[1:])) and sum(p) <= 1 + 1e-9
-    assert len({json.dumps(c.shot.to_dict(), sort_keys=True) for c in cands}) == 10
+    assert len({json.dumps(c.spec, sort_keys=True) for c in cands}) == 10
     assert all(isinstance(c.shot, Shot) for c in cands)
 
 
@@ -81,8 +92,9 @@ def test_empty_prompt_is_input_error(tr):
     for bad in ("", "   \n "):
         with pytest.raises(InputError, match="prompt"):
             translate(bad)
-    with pytest.raises(InputError, match="top_k"):
-        translate("push in", top_k=0)
+    for bad in (0, -1, 51, 10**6, True, 2.5):
+        with pytest.raises(InputError, match="top_k"):
+            translate("push in", top_k=bad)
 
 
 def test_no_camera_content_gives_defaults_with_warning(tr):
@@ -96,7 +108,7 @@ def test_long_prompt_truncated_with_warning(tr):
     assert len(prompt) >= 10000
     with pytest.warns(UserWarning, match="only its first"):
         cands = translate(prompt, top_k=2)
-    assert cands[0].shot.get("movement", "type") == "dollyIn"
+    assert _get(cands[0], "movement.type") == "dollyIn"
 
 
 def test_non_english_warns(tr):

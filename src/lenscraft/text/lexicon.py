@@ -438,7 +438,7 @@ SEQUENCE_MARKERS: tuple[str, ...] = (
 NOT_VERBS: tuple[str, ...] = (
     "lower third", "the lower", "lower left", "lower right", "lower corner", "lower half",
     "lower part", "lower edge", "raised", "elevated", "lowered", "head and shoulders",
-    "head on", "head to toe", "high rise", "the end", "the start", "the finish",
+    "head on", "head to toe", "the end", "the start", "the finish",
     "the beginning", "track record",
 )
 #: "A while B": done at the same time (one compound segment)
