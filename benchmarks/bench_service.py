@@ -7,7 +7,8 @@ with several server processes (`lenscraft serve --workers N`).
 The server is a real `lenscraft serve` child process on a free loopback port; each client
 is a thread with its own keep-alive HTTP connection. Clients and server share the machine's
 cores, as they would on a workstation. Latency is the client's (request sent -> answer
-parsed); shots/s is answers / wall time. Targets (issue 15): p50 <= 20 ms at one client,
+parsed); shots/s is answers / wall time; server CPU is the server processes' user + system
+time per answer (from /proc), which moves less with the machine's load than wall time. Targets (issue 15): p50 <= 20 ms at one client,
 >= 100 shots/s at 8 clients.
 """
 
@@ -43,7 +44,22 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
-def run(url: str, bodies: list[dict], clients: int) -> dict:
+def tree_cpu_s(pid: int) -> float:
+    """CPU seconds (user + system) used so far by process ``pid`` and its live children."""
+    total, todo, tick = 0.0, [pid], os.sysconf("SC_CLK_TCK")
+    while todo:
+        p = todo.pop()
+        try:
+            fields = open(f"/proc/{p}/stat").read().rsplit(")", 1)[1].split()
+            total += (int(fields[11]) + int(fields[12])) / tick
+            for task in os.listdir(f"/proc/{p}/task"):
+                todo += [int(c) for c in open(f"/proc/{p}/task/{task}/children").read().split()]
+        except (OSError, ValueError):
+            continue
+    return total
+
+
+def run(url, bodies: list[dict], clients: int) -> dict:
     """Send ``bodies`` from ``clients`` threads; shots/s and latency percentiles (ms)."""
     chunks = [bodies[k::clients] for k in range(clients)]
 
@@ -59,12 +75,13 @@ def run(url: str, bodies: list[dict], clients: int) -> dict:
                     raise RuntimeError(f"{res.status_code}: {res.text[:200]}")
         return out
 
-    t0 = time.perf_counter()
+    cpu0, t0 = tree_cpu_s(url.pid), time.perf_counter()
     with ThreadPoolExecutor(clients) as pool:
         lat = np.array([x for part in pool.map(client, chunks) for x in part]) * 1e3
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, tree_cpu_s(url.pid) - cpu0
     return {"clients": clients, "requests": len(bodies), "shots_per_s": len(bodies) / wall,
-            "p50_ms": float(np.percentile(lat, 50)), "p95_ms": float(np.percentile(lat, 95))}
+            "p50_ms": float(np.percentile(lat, 50)), "p95_ms": float(np.percentile(lat, 95)),
+            "server_cpu_ms": cpu / len(bodies) * 1e3}
 
 
 def main() -> None:
@@ -103,10 +120,10 @@ def main() -> None:
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     if args.json:
         print(json.dumps(rows, indent=1))
-    print(f"{'shot':32s} {'workers':>7s} {'clients':>7s} {'requests':>8s} {'shots/s':>8s} {'p50 ms':>7s} {'p95 ms':>7s}")
+    print(f"{'shot':32s} {'workers':>7s} {'clients':>7s} {'requests':>8s} {'shots/s':>8s} {'p50 ms':>7s} {'p95 ms':>7s} {'server CPU ms/shot':>18s}")
     for r in rows:
         print(f"{r['shot']:32s} {r['workers']:7d} {r['clients']:7d} {r['requests']:8d} {r['shots_per_s']:8.1f} "
-              f"{r['p50_ms']:7.1f} {r['p95_ms']:7.1f}")
+              f"{r['p50_ms']:7.1f} {r['p95_ms']:7.1f} {r['server_cpu_ms']:18.1f}")
 
 
 if __name__ == "__main__":

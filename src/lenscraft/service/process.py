@@ -53,15 +53,23 @@ def wait_healthy(url: str, proc: subprocess.Popen | None = None, timeout: float 
     raise LensCraftError(f"{url}/health did not answer within {timeout:g} s")
 
 
+class ServedURL(str):
+    """The base URL of a started server, with the server's process id as ``.pid``."""
+
+    pid: int
+
+
 @contextlib.contextmanager
 def served(port: int | None = None, timeout: float = 60.0, workers: int = 1) -> Iterator[str]:
     """Start ``lenscraft serve`` on ``port`` (default: a free one) with ``workers``
-    processes, yield its base URL once /health answers, and stop it with SIGTERM at the end."""
+    processes, yield its base URL (a ``ServedURL``: ``.pid`` is the process) once /health
+    answers, and stop it with SIGTERM at the end."""
     port = free_port() if port is None else port
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     proc = subprocess.Popen(serve_command(port, workers=workers), env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
-    url = f"http://127.0.0.1:{port}"
+    url = ServedURL(f"http://127.0.0.1:{port}")
+    url.pid = proc.pid
     try:
         wait_healthy(url, proc, timeout)
         yield url
