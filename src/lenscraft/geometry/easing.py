@@ -1,6 +1,7 @@
 """Easing curves: progress p(t) for t in [0, 1], vectorized over any array shape.
 
-Every name of ``vocabulary.EASINGS`` has a function here (a test checks it). All satisfy
+Every name of ``language.vocabulary.EASINGS`` has a function here (tests/test_geometry.py
+checks it; ``geometry/`` imports nothing of LensCraft's, so the check is a test). All satisfy
 p(0) = 0 and p(1) = 1. Back, Elastic and ``anticipation`` overshoot [0, 1] on purpose.
 ``handHeld`` is a smooth progress; the simulator adds the hand-held shake on top.
 Formulas are the standard Penner easings (easings.net).
@@ -11,8 +12,6 @@ from __future__ import annotations
 from typing import Callable
 
 import numpy as np
-
-from lenscraft.language.vocabulary import EASINGS
 
 _C1 = 1.70158
 _C3 = _C1 + 1.0
@@ -71,8 +70,6 @@ EASING_FUNCTIONS["easeOutBounce"] = _bounce_out
 EASING_FUNCTIONS["smooth"] = lambda t: t * t * t * (t * (6 * t - 15) + 10)  # smootherstep
 EASING_FUNCTIONS["handHeld"] = lambda t: t * t * (3 - 2 * t)  # smoothstep; shake added later
 EASING_FUNCTIONS["anticipation"] = lambda t: t**2 * ((2.2 + 1) * t - 2.2)  # small wind-up
-
-assert set(EASING_FUNCTIONS) == set(EASINGS), set(EASINGS) ^ set(EASING_FUNCTIONS)
 
 
 def ease(name: str, t) -> np.ndarray:
