@@ -11,6 +11,10 @@ from pathlib import Path
 
 from lenscraft.errors import InputError
 
+#: the shipped weights (package data: model, judge, baselines, translator), the one home of
+#: this folder's location
+WEIGHTS_DIR = Path(__file__).resolve().parent / "weights"
+
 #: the largest file LensCraft reads as a document (spec, trajectory, keyframes, camera
 #: file): 36,000 frames of a trajectory file are about 15 MB of JSON
 MAX_READ_BYTES = 256 * 1024 * 1024

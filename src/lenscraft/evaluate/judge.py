@@ -30,12 +30,12 @@ import numpy as np
 
 from lenscraft.errors import InputError, MissingDependencyError
 from lenscraft.evaluate.features import N_FEATURES, ShotArrays, canonical_features, resample_frames
+from lenscraft.files import WEIGHTS_DIR
 
 #: Seed of the judge's own training data. The generators' training sets are made with the
 #: dataset command's default seed (0) and its derived streams; 7919 (the 1000th prime) is
 #: used nowhere else.
 JUDGE_SEED = 7919
-WEIGHTS_DIR = Path(__file__).resolve().parents[1] / "weights"
 DEFAULT_WEIGHTS = WEIGHTS_DIR / "judge_v2.safetensors"
 
 
@@ -516,10 +516,11 @@ def _check_judge_seed(data_dir) -> None:
 
     from lenscraft.dataset import open_dataset
 
-    seed = open_dataset(Path(data_dir)).manifest.get("settings", {}).get("seed")
+    seed = open_dataset(Path(data_dir), verify=False).manifest.get("settings", {}).get("seed")
     if seed == 0:
         warnings.warn(f"--data {data_dir}: made with seed 0, the generators' default; train the judge on a "
-                      f"dataset of its own (e.g. `lenscraft dataset generate --seed {JUDGE_SEED}`)")
+                      f"dataset of its own (e.g. `lenscraft dataset generate --seed {JUDGE_SEED}`)",
+                      stacklevel=2)
 
 
 def train_judge(out: str | Path | None = DEFAULT_WEIGHTS, data_dir: str | Path | None = None,

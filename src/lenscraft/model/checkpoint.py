@@ -14,12 +14,14 @@ from pathlib import Path
 import numpy as np
 
 from lenscraft.errors import InputError
+from lenscraft.files import WEIGHTS_DIR
 from lenscraft.language.captions import phrase_table_hash
 from lenscraft.language.vocabulary import vocabulary_hash
 from lenscraft.model.config import ModelConfig
 from lenscraft.model.network import LensCraftNet
 from lenscraft.model.phrases import PhraseTable
 from lenscraft.model.representation import Normalization
+
 
 def _low_phrase_hash() -> str:
     try:
@@ -31,7 +33,6 @@ def _low_phrase_hash() -> str:
 
 FORMAT = "lenscraft.model"
 VERSION = "1"
-WEIGHTS_DIR = Path(__file__).resolve().parents[1] / "weights"
 DEFAULT_WEIGHTS = WEIGHTS_DIR / "model_small.safetensors"
 
 

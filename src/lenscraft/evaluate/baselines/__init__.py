@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 
 from lenscraft.errors import InputError
+from lenscraft.files import WEIGHTS_DIR
 
 KINDS = ("et", "ccd")
-WEIGHTS_DIR = Path(__file__).resolve().parents[2] / "weights"
 _LOADED: dict[str, object] = {}
 
 
