@@ -15,10 +15,6 @@ import pyarrow.parquet as pq
 import pytest
 
 from lenscraft.cli import main
-from lenscraft.errors import InputError
-from lenscraft.language import vocabulary as V
-from lenscraft.subject.classes import SUBJECT_CLASSES
-
 from lenscraft.dataset import (
     Normalization,
     TrajectoryDataset,
@@ -30,6 +26,9 @@ from lenscraft.dataset import (
 )
 from lenscraft.dataset import shard as S
 from lenscraft.dataset.sampling import FIELD_KEYS, UNSPECIFIED_RATE, sample_shots
+from lenscraft.errors import InputError
+from lenscraft.language import vocabulary as V
+from lenscraft.subject.classes import SUBJECT_CLASSES
 from lenscraft.trajectory import Trajectory
 
 

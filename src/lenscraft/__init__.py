@@ -13,10 +13,10 @@ try:
 except PackageNotFoundError:  # running from a source tree
     __version__ = "0.0.0+local"
 
-from lenscraft.errors import InputError, LensCraftError  # noqa: E402
-from lenscraft.language.schema import Setup, Movement, Shot, Spec  # noqa: E402
-from lenscraft.trajectory import SubjectTrack, Trajectory  # noqa: E402
 from lenscraft.api import shoot  # noqa: E402
+from lenscraft.errors import InputError, LensCraftError  # noqa: E402
+from lenscraft.language.schema import Movement, Setup, Shot, Spec  # noqa: E402
+from lenscraft.trajectory import SubjectTrack, Trajectory  # noqa: E402
 
 __all__ = [
     "InputError", "LensCraftError", "Setup", "Movement", "Shot", "Spec",

@@ -82,7 +82,8 @@ def regenerate_command(root: Path, manifest: dict[str, Any]) -> str:
     st = manifest.get("settings", {})
     return (f"lenscraft dataset generate --out {root} --samples {st.get('samples')} "
             f"--seed {st.get('seed')} --frames {st.get('frames')} --fps {st.get('fps'):g} "
-            f"--shard-size {st.get('shard_size')}")
+            f"--shard-size {st.get('shard_size')}"
+            + (f" --mix {st['mix']}" if st.get("mix", "paper") != "paper" else ""))
 
 
 def _schema_names(path: Path) -> list[str]:
@@ -187,6 +188,10 @@ def row_trajectory(root: str | Path, index: int):
     s, r = locate(info, index)
     info.verify([s])  # only the shard read
     table = S.read_table(info.shards[s]).slice(r, 1)
+    if "n_frames" in table.schema.names:  # a v2 row (variable length: generate_v2)
+        from lenscraft.dataset.generate_v2 import row_trajectory_v2
+
+        return row_trajectory_v2(table, index)
     row = {name: S.column_numpy(table, name)[0] for name in table.schema.names}
     subject = SubjectTrack(
         center=row["subject.center"], size=row["subject.size"], yaw=row["subject.yaw"],

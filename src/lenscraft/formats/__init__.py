@@ -120,7 +120,7 @@ def guess_format(path) -> str:
         raise InputError(f"{path}: JSON that is neither nerfstudio nor MotionCtrl; give --format ({', '.join(IMPORT_FORMATS)})")
     if path.name == "images.txt":
         return "colmap"
-    counts = [len(l.split()) for l in text.splitlines() if l.strip() and not l.lstrip().startswith("#")]
+    counts = [len(line.split()) for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")]
     rows = counts[1:] if counts and counts[0] == 1 else counts  # a URL line first, or not
     if rows and set(rows) <= {18, 19}:
         return "re10k"
