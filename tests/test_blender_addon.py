@@ -65,6 +65,7 @@ def curves(idblock, path, n):
         f = fc[(path, k)] if n > 1 else fc[(path, 0)]
         out.append({"keys": len(f.keyframe_points),
                     "interp": sorted({p.interpolation for p in f.keyframe_points}),
+                    "held": [round(p.co[0]) for p in f.keyframe_points if p.interpolation == "CONSTANT"],
                     "values": [f.evaluate(t) for t in range(scene.frame_start, scene.frame_end + 1)]})
     return out
 
@@ -119,8 +120,11 @@ def _assert_keys_equal(out: dict, traj: Trajectory) -> None:
     assert out["range"] == [1, t]
     assert out["fps"] == pytest.approx(traj.fps, rel=1e-6)
     assert out["fit"] == "VERTICAL" and out["sensor"] == pytest.approx(traj.sensor_mm.tolist(), rel=1e-6)
+    # LINEAR keys, held (CONSTANT) on the last frame before each cut: no slide through a cut
+    held = [seg["first"] for seg in traj.segments if seg["cut"]]  # Blender frame = frame + 1
     for channels in (out["location"], out["rotation"], out["lens"]):
-        assert all(c["keys"] == t and c["interp"] == ["LINEAR"] for c in channels)
+        assert all(c["keys"] == t and c["held"] == held for c in channels)
+        assert all(set(c["interp"]) == ({"LINEAR", "CONSTANT"} if held else {"LINEAR"}) for c in channels)
     np.testing.assert_allclose(_values(out["location"]), cv.blender_from_world_points(traj.position), atol=1e-5)
     want = cv.blender_from_world_rotation(Rotation.from_quat(traj.rotation).as_matrix())
     got = cv.rotation_from_blender_euler(_values(out["rotation"]))
@@ -147,10 +151,15 @@ def _tumbling(seed: int, n: int) -> Trajectory:
 
 def test_zip_installs_and_imports_trajectories_exactly(addon_zip, tmp_path):
     exe = _bpy_python()
-    shot = lenscraft.shoot({"initial": {"shot_size": "mediumShot"}, "movement": {"type": "arcLeft"},
-                            "subject": {"class": "human", "motion": "linear"}, "frames": 45})
-    shot.extra["segments"] = [{"first": 0, "last": 14, "cut": False}, {"first": 15, "last": 29, "cut": True},
-                              {"first": 30, "last": 44, "cut": False}]
+    # a v2 shot as the simulator films it: three segments, the second a cut, a walking subject
+    shot = lenscraft.shoot({"initial": {"shot_size": "mediumShot"},
+                            "segments": [{"movement": {"type": "arcLeft"}, "duration_s": 1.0},
+                                         {"movement": {"type": "dollyIn"}, "duration_s": 0.5, "cut": True,
+                                          "initial": {"shot_size": "closeUp"}},
+                                         {"movement": {"type": "panRight"}, "duration_s": 0.6}],
+                            "subject": {"class": "human", "motion": "linear"}})
+    segments = shot.segments
+    assert len(segments) == 3 and [s["cut"] for s in segments] == [False, True, False]
     trajs = [shot] + [_tumbling(seed, n) for seed, n in ((1, 60), (2, 7), (3, 121))]
     paths = [t.save(tmp_path / f"shot{k}.json") for k, t in enumerate(trajs)]
     steps = [{"op": "import", "path": str(p)} for p in paths] + [{"op": "import", "path": str(paths[0])}]
@@ -161,8 +170,10 @@ def test_zip_installs_and_imports_trajectories_exactly(addon_zip, tmp_path):
         _assert_keys_equal(out, traj)
         assert out["cameras"] == ["LensCraftCamera"]  # a second import updates, never duplicates
     # one marker per segment, at the segment's first frame (Blender frame = frame + 1)
+    want = [[f"LensCraft {k + 1}" + (" cut" if seg["cut"] else ""), seg["first"] + 1]
+            for k, seg in enumerate(segments)]
     for out in (outs[0], outs[-1]):
-        assert out["markers"] == [["LensCraft 1", 1], ["LensCraft 2 cut", 16], ["LensCraft 3", 31]]
+        assert out["markers"] == sorted(want)
     assert outs[1]["markers"] == [["LensCraft 1", 1]]  # a file without segments is one
     # the subject proxy follows the subject: its centre and (Blender-axis) size every frame
     np.testing.assert_allclose(_values(outs[0]["box_location"]),

@@ -83,11 +83,21 @@ def _key(idblock, values, frame):
         idblock.keyframe_insert(data_path=path, frame=frame)
 
 
-def _linear(*idblocks):
+def _linear(*idblocks, held=()):
+    """LINEAR keys, except CONSTANT on the Blender frames in ``held`` (the last frame before
+    a cut: the camera jumps there, it must not slide through the scene between frames)."""
+    held = set(held)
     for idblock in idblocks:
         for fc in _fcurves(idblock):
             for key in fc.keyframe_points:
-                key.interpolation = "LINEAR"
+                key.interpolation = "CONSTANT" if int(round(key.co[0])) in held else "LINEAR"
+
+
+def _cut_frames(doc, t):
+    """Blender frames of the last frame before each cut of the file's segment table."""
+    segments = doc.get("segments") or []
+    return [FRAME_START + int(seg["first"]) - 1 for seg in segments
+            if seg.get("cut") and 0 < int(seg["first"]) < t]
 
 
 class TrajectoryError(ValueError):
@@ -123,8 +133,8 @@ def _object(scene, name, data):
 
 def key_trajectory(context, doc, name=CAMERA_NAME):
     """Create or update the camera ``name`` (and the subject proxy) from a trajectory
-    document: keyed location, rotation and lens every frame, the sensor, the scene's fps and
-    frame range, a timeline marker per segment. Returns the camera object."""
+    document: keyed location, rotation and lens every frame (held across each cut), the sensor,
+    the scene's fps and frame range, a timeline marker per segment. Returns the camera object."""
     t = _check(doc)
     scene = context.scene
     cam_doc = doc["camera"]
@@ -156,7 +166,7 @@ def key_trajectory(context, doc, name=CAMERA_NAME):
         frame = FRAME_START + i
         _key(obj, {"location": blender_point(cam_doc["position"][i]), "rotation_euler": euler}, frame)
         _key(lens, {"lens": float(cam_doc["focal_length_mm"][i])}, frame)
-    _linear(obj, lens)
+    _linear(obj, lens, held=_cut_frames(doc, t))
 
     subject = doc.get("subject")
     if isinstance(subject, dict) and subject.get("center"):
