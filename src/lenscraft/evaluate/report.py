@@ -42,6 +42,17 @@ class EngineMissing(LensCraftError):
 # --------------------------------------------------------------------------- runners
 
 
+
+def _save_png(fig, path) -> None:
+    """A figure as PNG through a temporary name (a killed report leaves no half image)."""
+    import io
+
+    from lenscraft.files import write_text_atomic
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    write_text_atomic(path, buf.getvalue())
+
 def _with_camera(pairs: ShotPairs, position, rotation, focal) -> ShotArrays:
     s = pairs.shots
     return ShotArrays(position, rotation, focal, s.subject_center, s.subject_size, s.subject_yaw,
@@ -285,7 +296,7 @@ def plot_plans(path: Path, panels: list[tuple[str, list[tuple[str, ShotArrays]]]
     fig.suptitle("Top-down plans (x right, z down the page); subject grey, camera dots early→late, arrows = view",
                  fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    _save_png(fig, path)
     plt.close(fig)
     return path
 
@@ -334,7 +345,7 @@ def plot_tsne(path: Path, groups: list[tuple[str, np.ndarray, np.ndarray]], seed
         ax.set_yticks([])
     axes[0, 0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    _save_png(fig, path)
     plt.close(fig)
     return path
 

@@ -214,8 +214,9 @@ def ablation(steps: int = 300, n_train: int = 10_000, n_test: int = 300, out: st
                   progress=False, resume=False, info={"ablation": name})
         a = adherence(res.weights, n_test)["fields"]
         results[name] = {"val_loss": res.best_val_loss, **{k: v["model"] for k, v in a.items()}}
-        Path(out).mkdir(parents=True, exist_ok=True)
-        (Path(out) / "ablation.json").write_text(json.dumps(results, indent=1))
+        from lenscraft.files import write_text_atomic
+
+        write_text_atomic(Path(out) / "ablation.json", json.dumps(results, indent=1))
     return results
 
 
