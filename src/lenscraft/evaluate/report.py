@@ -42,7 +42,6 @@ class EngineMissing(LensCraftError):
 # --------------------------------------------------------------------------- runners
 
 
-
 def _save_png(fig, path) -> None:
     """A figure as PNG through a temporary name (a killed report leaves no half image)."""
     import io
@@ -52,6 +51,7 @@ def _save_png(fig, path) -> None:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
     write_text_atomic(path, buf.getvalue())
+
 
 def _with_camera(pairs: ShotPairs, position, rotation, focal) -> ShotArrays:
     s = pairs.shots
