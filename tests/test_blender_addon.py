@@ -81,6 +81,12 @@ for step in STEPS:
         s = bpy.context.scene.lenscraft
         s.frames, s.fps, s.initial_shot_size = step["frames"], step["fps"], step["shot_size"]
         r = bpy.ops.lenscraft.shoot(prompt=step["prompt"], url=step["url"])
+        import lenscraft_blender
+        vocab = lenscraft_blender._vocabulary(step["url"], "movement", "type")
+        try:  # no service there: the operator refuses and keys nothing
+            down = bpy.ops.lenscraft.shoot(prompt="pan left", url=step["down_url"])
+        except RuntimeError as err:  # bpy.ops raises the operator's ERROR report
+            down = {"ERROR: " + str(err)}
     scene = bpy.context.scene
     cam = bpy.data.objects["LensCraftCamera"]
     box = bpy.data.objects.get("LensCraftSubject")
@@ -91,6 +97,8 @@ for step in STEPS:
            "markers": sorted([m.name, m.frame] for m in scene.timeline_markers),
            "location": curves(cam, "location", 3), "rotation": curves(cam, "rotation_euler", 3),
            "lens": curves(cam.data, "lens", 1), "modules": mods}
+    if step["op"] == "shoot":
+        out["vocab"], out["down"] = vocab, sorted(down)
     if box is not None:
         out["box_location"] = curves(box, "location", 3)
         out["box_scale"] = curves(box, "scale", 3)
@@ -183,13 +191,15 @@ def test_zip_installs_and_imports_trajectories_exactly(addon_zip, tmp_path):
 
 def test_shoot_operator_films_with_a_running_service(addon_zip, tmp_path):
     exe = _bpy_python()
-    from lenscraft.service.process import served
+    from lenscraft.language.vocabulary import MOVEMENT_TYPES
+    from lenscraft.service.process import free_port, served
 
     cube_location, cube_scale = [1.0, 2.0, 0.5], [2.0, 1.0, 3.0]
     with served() as url:
         step = {"op": "shoot", "url": url, "prompt": "slowly orbit around her to the left",
                 "frames": 48, "fps": 24.0, "shot_size": "fullShot",
-                "cube_location": cube_location, "cube_scale": cube_scale}
+                "cube_location": cube_location, "cube_scale": cube_scale,
+                "down_url": f"http://127.0.0.1:{free_port()}"}
         (out,) = _run_blender(exe, addon_zip, [step], tmp_path / "blender-home")
         # the same request, sent here: the selected cube's bounding box is the subject
         # (Blender x, y, z extents = our width, depth, height; its base centre the ground point)
@@ -202,7 +212,9 @@ def test_shoot_operator_films_with_a_running_service(addon_zip, tmp_path):
         with urllib.request.urlopen(req, timeout=120) as res:
             traj = Trajectory.from_dict(json.loads(res.read()))
     assert traj.extra["translation"]["shot"]["initial"]["shot_size"] == "fullShot"  # the panel's field won
-    _assert_keys_equal(out, traj)
+    _assert_keys_equal(out, traj)  # after the refused second shot too: nothing was keyed by it
+    assert out["vocab"] == list(MOVEMENT_TYPES)  # the panel's fields offer the service's vocabulary
+    assert len(out["down"]) == 1 and "no LensCraft service at" in out["down"][0]
     np.testing.assert_allclose(_values(out["box_scale"]), traj.subject.size[:, [0, 2, 1]], atol=1e-5)
     np.testing.assert_allclose(traj.subject.size[0], [2.0, 3.0, 1.0])
 

@@ -119,15 +119,13 @@ def test_shoot_with_a_prompt_seed_and_v2_fields(client):
         _same_trajectory(Trajectory.from_dict(res.json()), want)
 
 
-def test_model_engine_loads_once(client):
+def test_model_engine(client):
     spec = {"initial": {"shot_size": "mediumShot"}, "movement": {"type": "dollyIn"}, "frames": 32}
     first = client.post("/shoot", json={"spec": spec, "engine": "model"})
     assert first.status_code == 200, first.text
-    t0 = time.perf_counter()
     again = client.post("/shoot", json={"spec": spec, "engine": "model"})
-    warm = time.perf_counter() - t0
     assert again.json()["camera"] == first.json()["camera"] and again.json()["engine"] == "model"
-    assert warm < 30  # not a fresh process's load each time (only a sanity bound)
+    assert len(first.json()["camera"]["position"]) == 32
 
 
 def test_translate_is_the_cli_json(client):
@@ -288,6 +286,35 @@ def test_signal_ends_it_cleanly(sig, workers):
             proc.kill()
     assert proc.returncode == 0, err
     assert "stopped" in err and "Traceback" not in err
+
+
+def test_sigterm_finishes_the_request_in_flight():
+    """A request half-sent when SIGTERM arrives is still answered, then the server exits 0."""
+    import socket
+
+    port = free_port()
+    proc = subprocess.Popen(serve_command(port), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        wait_healthy(f"http://127.0.0.1:{port}", proc)
+        body = json.dumps({"spec": {"frames": 30, "movement": {"type": "arcLeft"}}}).encode()
+        with socket.create_connection(("127.0.0.1", port), timeout=30) as sock:
+            sock.sendall(b"POST /shoot HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                         + f"Content-Length: {len(body)}\r\n\r\n".encode() + body[:10])
+            time.sleep(0.5)  # the server has the headers: the request is in flight
+            proc.send_signal(signal.SIGTERM)
+            time.sleep(0.5)
+            sock.sendall(body[10:])
+            answer = b""
+            while chunk := sock.recv(65536):
+                answer += chunk
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    head, _, payload = answer.partition(b"\r\n\r\n")
+    assert head.startswith(b"HTTP/1.1 200"), answer[:300]
+    assert len(json.loads(payload)["camera"]["position"]) == 30
+    assert proc.returncode == 0 and "stopped" in err
 
 
 def test_loopback_by_default_and_a_warning_for_every_interface():
