@@ -1,10 +1,14 @@
-"""Translator benchmark: load time (fresh process) and latency per prompt after load.
+"""Translator benchmark: cold CLI time (fresh processes) and warm latency per prompt.
 
-    python benchmarks/bench_translator.py [--prompts 200] [--threads 1] [--json]
+    python benchmarks/bench_translator.py [--prompts 200] [--cold-runs 5] [--torch] [--json]
 
-Load = importing lenscraft.text.translator + reading the MiniLM encoder and the shipped
-translator weights; latency = wall time of translate(prompt, top_k=5) per prompt
-(tokenize, encode, heads, joint top-5), over held-out prompts, after 5 warm-up calls.
+- cold: wall time of ``lenscraft translate PROMPT --json`` in a fresh process (import,
+  load, translate, print), median and max of ``--cold-runs`` runs;
+- load: ``load_translator(fast=True)`` in this process (the NumPy MiniLM + setup net);
+- warm: wall time of ``translate(prompt, top_k=5)`` per prompt after 5 warm-up calls,
+  over held-out v1 prompts and held-out v2 prompts (p50, p95, mean);
+- ``--torch``: the same warm latency for the torch runtime (``Translator``), for
+  comparison.
 """
 
 from __future__ import annotations
@@ -12,52 +16,84 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import statistics
+import subprocess
 import time
 import warnings
+
+PROMPT = "push in on the dog while panning left, for four seconds, then crane up slowly"
+
+
+def _cpu() -> str:
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def _warm(call, prompts, k):
+    for p in prompts[:5]:
+        call(p, k)
+    ms = []
+    for p in prompts:
+        s = time.perf_counter()
+        call(p, k)
+        ms.append(1000 * (time.perf_counter() - s))
+    ms.sort()
+    return {"p50_ms": round(ms[len(ms) // 2], 2), "p95_ms": round(ms[int(0.95 * (len(ms) - 1))], 2),
+            "mean_ms": round(statistics.fmean(ms), 2), "n": len(ms)}
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--prompts", type=int, default=200)
-    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--cold-runs", type=int, default=5)
     ap.add_argument("--top-k", type=int, default=5)
+    ap.add_argument("--torch", action="store_true", help="also time the torch runtime")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
-    t0 = time.perf_counter()
-    import torch
-
-    torch.set_num_threads(args.threads)
-    from lenscraft.text.paraphrase import generate_corpus
-    from lenscraft.text.translator import load_translator
-
-    t_import = time.perf_counter() - t0
-    t1 = time.perf_counter()
-    tr = load_translator()
-    t_load = time.perf_counter() - t1
-    prompts = generate_corpus(args.prompts, 2024, "test").texts
-    warnings.simplefilter("ignore")
-    for p in prompts[:5]:
-        tr(p, args.top_k)
-    times = []
-    for p in prompts:
+    cold = []
+    for _ in range(args.cold_runs):
         s = time.perf_counter()
-        tr(p, args.top_k)
-        times.append(time.perf_counter() - s)
-    times.sort()
-    ms = [1000 * t for t in times]
+        subprocess.run(["lenscraft", "translate", PROMPT, "--json"], check=True,
+                       capture_output=True)
+        cold.append(time.perf_counter() - s)
+
+    from lenscraft.text.paraphrase import generate_corpus, generate_v2_corpus
+    from lenscraft.text.translator import _translate, load_translator
+
+    t0 = time.perf_counter()
+    fast = load_translator(fast=True)
+    t_load = time.perf_counter() - t0
+    v1 = generate_corpus(args.prompts, 2024, "test").texts
+    v2 = generate_v2_corpus(args.prompts, 2024, "test").texts
+    warnings.simplefilter("ignore")
+
+    def run(model):
+        return lambda p, k: _translate(model, p, k)
+
     out = {
-        "machine": f"{platform.processor() or platform.machine()}, torch threads {args.threads}",
-        "import_s": round(t_import, 2), "load_s": round(t_load, 2),
-        "latency_ms_mean": round(sum(ms) / len(ms), 2), "latency_ms_p50": round(ms[len(ms) // 2], 2),
-        "latency_ms_p95": round(ms[int(0.95 * (len(ms) - 1))], 2), "prompts": len(ms),
-        "top_k": args.top_k,
+        "cpu": _cpu(), "prompt": PROMPT, "top_k": args.top_k,
+        "cold_cli_s_median": round(statistics.median(cold), 2), "cold_cli_s_max": round(max(cold), 2),
+        "cold_runs": args.cold_runs, "load_s": round(t_load, 2),
+        "warm_v1": _warm(run(fast), v1, args.top_k), "warm_v2": _warm(run(fast), v2, args.top_k),
     }
+    if args.torch:
+        import torch
+
+        torch.set_num_threads(1)
+        slow = load_translator()
+        out["torch_warm_v1"] = _warm(run(slow), v1, args.top_k)
+        out["torch_warm_v2"] = _warm(run(slow), v2, args.top_k)
     if args.json:
         print(json.dumps(out))
     else:
         for k, v in out.items():
-            print(f"{k:18s} {v}")
+            print(f"{k:20s} {v}")
 
 
 if __name__ == "__main__":

@@ -107,6 +107,15 @@ class MiniLM:
         while f"encoder.layer.{n}.attention.self.query.weight" in self.w:
             n += 1
         self.n_layers = n
+        # one (384, 3 x 384) product for query, key and value; weights stored transposed
+        for i in range(n):
+            p = f"encoder.layer.{i}.attention.self."
+            self.w[p + "qkv.weight"] = np.ascontiguousarray(np.concatenate(
+                [self.w[p + x + ".weight"] for x in ("query", "key", "value")]).T)
+            self.w[p + "qkv.bias"] = np.concatenate([self.w[p + x + ".bias"] for x in ("query", "key", "value")])
+            for name in ("attention.output.dense", "intermediate.dense", "output.dense"):
+                key = f"encoder.layer.{i}.{name}.weight"
+                self.w[key + ".T"] = np.ascontiguousarray(self.w[key].T)
 
     def vocab(self) -> set[str]:
         return set(self.tokenizer.get_vocab())
@@ -137,10 +146,11 @@ class MiniLM:
             p = f"encoder.layer.{i}."
 
             def lin(x, name):
-                return x @ w[p + name + ".weight"].T + w[p + name + ".bias"]
+                return x @ w[p + name + ".weight.T"] + w[p + name + ".bias"]
 
-            a = _attention(lin(x, "attention.self.query"), lin(x, "attention.self.key"),
-                           lin(x, "attention.self.value"), self.n_heads, mask)
+            qkv = x @ w[p + "attention.self.qkv.weight"] + w[p + "attention.self.qkv.bias"]
+            d = qkv.shape[-1] // 3
+            a = _attention(qkv[..., :d], qkv[..., d:2 * d], qkv[..., 2 * d:], self.n_heads, mask)
             x = _layer_norm(x + lin(a, "attention.output.dense"),
                             w[p + "attention.output.LayerNorm.weight"],
                             w[p + "attention.output.LayerNorm.bias"], self.eps)

@@ -228,7 +228,7 @@ def english_score(text: str, vocab: set[str] | None = None) -> tuple[float, floa
     letters = [c for c in text if c.isalpha()]
     ascii_share = sum(c.isascii() for c in letters) / max(len(letters), 1)
     words = [w.lower() for w in _WORD.findall(text)]
-    known = _COMMON_EN | (vocab or set())
+    known = vocab if vocab is not None and _COMMON_EN <= vocab else _COMMON_EN | (vocab or set())
     known_share = sum(w in known for w in words) / max(len(words), 1)
     return ascii_share, known_share
 
@@ -317,7 +317,7 @@ class FastTranslator:
                                  f"{cfg.encoder_id!r}")
         self.net = FieldNet(state, cfg.n_heads, cfg.n_layers)
         self.encoder = MiniLM(minilm_path())
-        self._english = {w for w in self.encoder.vocab() if w.isalpha()}
+        self._english = {w for w in self.encoder.vocab() if w.isalpha()} | _COMMON_EN
 
     @classmethod
     def load(cls, path: str | Path | None = None) -> "FastTranslator":
