@@ -261,8 +261,9 @@ def test_stats_prints_counts_and_writes_histograms(data2k, tmp_path, capsys):
 
 
 def test_canonical_frame_ignores_where_and_how_big_the_subject_is(rng):
-    """Moving, turning and scaling a whole scene (camera + subject) leaves the canonical
-    features unchanged, for many random scenes."""
+    """Moving along the ground, turning about +Y and scaling a whole scene (camera +
+    subject, about the ground) leaves the canonical features unchanged, for many random
+    scenes; the ground stays at y = 0 (a camera's height above it is part of the shot)."""
     from scipy.spatial.transform import Rotation
 
     b, t = 64, 12
@@ -275,7 +276,7 @@ def test_canonical_frame_ignores_where_and_how_big_the_subject_is(rng):
     ref = to_canonical(pos, rot, focal, center, size, yaw)
     k = rng.uniform(0.01, 100, (b, 1, 1))
     turn = rng.uniform(-np.pi, np.pi, b)
-    shift = rng.normal(size=(b, 1, 3)) * 50
+    shift = rng.normal(size=(b, 1, 3)) * 50 * [1.0, 0.0, 1.0]
     world = Rotation.from_rotvec(np.outer(np.repeat(turn, t), [0, 1, 0]))
     pos2 = world.apply((pos * k).reshape(-1, 3)).reshape(b, t, 3) + shift
     center2 = world.apply((center * k).reshape(-1, 3)).reshape(b, t, 3) + shift

@@ -2,16 +2,21 @@
 and the dataset statistics in it, computed at generation time and saved as
 ``DIR/normalization.json`` beside the shards.
 
-Canonical frame of a shot (why: subject sizes span 1 cm to 30 m and headings are
-arbitrary, so world coordinates mix "what the shot is" with "where and how big the
-subject is"):
+Canonical frame of a shot: ``geometry.canonical.CanonicalFrame``, the frame the network's
+features use (why: subject sizes span 1 cm to 30 m and headings are arbitrary, so world
+coordinates mix "what the shot is" with "where and how big the subject is"):
 
-- origin at the subject's VBox centre at frame 0, axes turned by the subject's heading at
-  frame 0 (so +Z is the subject's front, +X its own left, +Y up), lengths divided by the
-  subject's **characteristic length** ``L = max(w, h, d)`` of its VBox;
+- origin at the subject's first-frame ground point ``(cx, 0, cz)``, axes turned by the
+  subject's heading at frame 0 (so +Z is the subject's front, +X its own left, +Y up),
+  lengths divided by the subject's **characteristic length** ``L = max(w, h, d)`` of its
+  VBox (the ground stays at y = 0: a camera's height above it is part of the shot);
 - camera rotations expressed in that frame (``subject0_from_camera``);
 - focal length as ``log(focal_mm / DEFAULT_FOCAL_MM)``; subject size as ``log(size / L)``
   plus ``log L`` itself.
+
+These statistics describe a dataset (``DIR/normalization.json``, the torch dataset's
+``canonical=True`` items); the network fits its own ``model.representation.Normalization``
+on its feature layout (rotation as 6D or Euler, per config) from the same frame.
 
 Statistics are per-channel mean and standard deviation of each feature over every frame
 of every shot (``FEATURES``), accumulated from per-shard float64 sums merged in shard
@@ -28,8 +33,9 @@ from pathlib import Path
 import numpy as np
 
 from lenscraft.errors import InputError
+from lenscraft.files import write_text_atomic
+from lenscraft.geometry.canonical import CanonicalFrame
 from lenscraft.geometry.lens import DEFAULT_FOCAL_MM
-from lenscraft.trajectory import write_text_atomic
 
 FILE_NAME = "normalization.json"
 FORMAT = "lenscraft.normalization"
@@ -51,14 +57,6 @@ FEATURES: dict[str, int] = {
 def characteristic_length(size):
     """``L = max(w, h, d)`` of VBox sizes (..., 3) -> (...,), metres."""
     return np.max(np.asarray(size, float), axis=-1)
-
-
-def _unyaw_vectors(v, yaw0):
-    """Rotate vectors (B, T, 3) by -yaw0 (B,) about +Y: world -> subject-at-frame-0 axes."""
-    c, s = np.cos(yaw0)[:, None], np.sin(yaw0)[:, None]
-    x, y, z = v[..., 0], v[..., 1], v[..., 2]
-    # R_y(a) maps (x, z) -> (c x + s z, -s x + c z); its inverse (angle -a) is below
-    return np.stack([c * x - s * z, y, s * x + c * z], axis=-1)
 
 
 def _unyaw_quats(q, yaw0):
@@ -93,11 +91,10 @@ def to_canonical(camera_position, camera_rotation, focal_length_mm, subject_cent
     size = np.asarray(subject_size, float).reshape(b, 3)
     yaw = np.asarray(subject_yaw, float).reshape(b, t)
     length = characteristic_length(size)  # (B,)
-    origin = center[:, :1, :]  # (B, 1, 3)
-    yaw0 = yaw[:, 0]
-    cam = _unyaw_vectors(pos - origin, yaw0) / length[:, None, None]
-    subj = _unyaw_vectors(center - origin, yaw0) / length[:, None, None]
-    quat = _unyaw_quats(np.asarray(camera_rotation, float), yaw0)
+    frame = CanonicalFrame.of_subject(center, yaw, size)
+    cam = frame.points_to_canonical(pos)
+    subj = frame.points_to_canonical(center)
+    quat = _unyaw_quats(np.asarray(camera_rotation, float), frame.yaw)
     quat = np.where(quat[..., 3:4] < 0, -quat, quat)  # one hemisphere (w >= 0)
     return {
         "camera_position": cam,
@@ -163,7 +160,7 @@ class Normalization:
     def to_dict(self) -> dict:
         return {
             "format": FORMAT, "version": VERSION,
-            "frame": "subject frame at frame 0, lengths / max(w, h, d) of the VBox",
+            "frame": "subject ground point and heading at frame 0, lengths / max(w, h, d) of the VBox",
             "features": {
                 n: {"mean": list(self.mean[n]), "std": list(self.std[n]), "count": self.count[n]}
                 for n in self.mean
