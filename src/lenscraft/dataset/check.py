@@ -51,11 +51,20 @@ def round_trip(root: str | Path, split: str | None = None) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    if len(args) != 1:
-        print("usage: python -m lenscraft.dataset.check DIR", file=sys.stderr)
+    import argparse
+
+    from lenscraft.errors import InputError
+
+    p = argparse.ArgumentParser(prog="python -m lenscraft.dataset.check",
+                                description="The inspector's read-back rates over a dataset folder.")
+    p.add_argument("dir", help="a dataset folder (lenscraft dataset generate)")
+    p.add_argument("--split", default=None, help="train, val or test (default: every row)")
+    a = p.parse_args(argv)
+    try:
+        out = round_trip(a.dir, split=a.split)
+    except InputError as err:
+        print(f"error: {err}", file=sys.stderr)
         return 2
-    out = round_trip(args[0])
     print(f"{out['rows']} rows")
     for k, v in out["rates"].items():
         print(f"{k}: {100 * v:.2f}%")
