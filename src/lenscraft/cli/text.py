@@ -104,24 +104,52 @@ def register(app: typer.Typer) -> None:
         n: int = typer.Option(1000, "--n", help="Held-out prompts (unseen template families)."),
         seed: int = typer.Option(1, "--seed", help="Seed of the held-out corpus."),
         split: str = typer.Option("test", "--split",
-                                  help="'test' (unseen families), 'train', or 'captions' "
-                                       "(the dataset captions of language/captions.py)."),
+                                  help="'test' (unseen v1 families), 'train', 'captions' (the "
+                                       "dataset captions of language/captions.py), 'v2-test' "
+                                       "(unseen v2 families) or 'v2-train'."),
+        whole: bool = typer.Option(False, "--whole",
+                                   help="v1 splits: score the whole translator (the grammar's "
+                                        "moves and profile + the setup net), not the net alone."),
+        runtime: str = typer.Option("numpy", "--runtime",
+                                    help="numpy (what translate uses) or torch."),
         precision: str = typer.Option(None, "--precision",
-                                      help="Encoder precision: fp32, autocast or bf16 "
-                                           "(default: the weights' runtime precision)."),
+                                      help="torch runtime: encoder precision fp32, autocast or "
+                                           "bf16 (default: the weights' runtime precision)."),
+        misses: int = typer.Option(0, "--misses", help="v2 splits: list this many misses."),
     ) -> None:
-        """Recall@1..10 of the complete shot description and per-field accuracy."""
-        from lenscraft.text.paraphrase import caption_corpus, generate_corpus
-        from lenscraft.text.training import evaluate_translator
-        from lenscraft.text.translator import Translator, load_translator
+        """Recall@1..10 of the complete shot description and per-field accuracy (v1
+        splits), or the v2 metrics of docs/results.md "Translator v2" (v2 splits)."""
+        import warnings
 
-        model = load_translator(weights)
-        if precision:
+        from lenscraft.errors import InputError
+        from lenscraft.text.paraphrase import caption_corpus, generate_corpus, generate_v2_corpus
+        from lenscraft.text.training import evaluate_translator, evaluate_v1_whole, evaluate_v2
+        from lenscraft.text.translator import Translator, _translate, load_translator
+
+        if runtime not in ("numpy", "torch"):
+            raise InputError(f"--runtime: expected numpy or torch, got {runtime!r}")
+        if split not in ("test", "train", "captions", "v2-test", "v2-train"):
+            raise InputError(f"--split: expected test, train, captions, v2-test or v2-train, got {split!r}")
+        model = load_translator(weights, fast=runtime == "numpy")
+        if precision and runtime == "torch":
             model = Translator(model.cfg, model.net, model.meta, precision=precision)
+        head = {"split": split, "seed": seed, "runtime": runtime,
+                "encoder_precision": model.encoder.precision}
+        if split.startswith("v2-"):
+            corpus = generate_v2_corpus(n, seed, split[3:])
+
+            def one(text):
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    c = _translate(model, text, 1)[0]
+                return c.spec, list(c.unsupported)
+
+            result = evaluate_v2(one, corpus)
+            typer.echo(json.dumps({**head, **result["metrics"],
+                                   "misses": result["misses"][:misses]}, indent=2))
+            return
         corpus = caption_corpus(n, seed) if split == "captions" else generate_corpus(n, seed, split)
-        metrics = evaluate_translator(model, corpus, cache=False)
-        typer.echo(json.dumps({"split": split, "seed": seed,
-                               "encoder_precision": model.encoder.precision,
-                               **metrics}, indent=2))
+        metrics = evaluate_v1_whole(model, corpus) if whole else evaluate_translator(model, corpus, cache=False)
+        typer.echo(json.dumps({**head, "whole": whole, **metrics}, indent=2))
 
     app.add_typer(translator, name="translator")
