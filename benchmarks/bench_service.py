@@ -19,7 +19,9 @@ import json
 import os
 import platform
 import time
+import warnings
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import httpx
 import numpy as np
@@ -36,7 +38,7 @@ PROMPTS = ["a slow dolly in to a close-up", "start wide and crane up over her",
 
 def cpu_model() -> str:
     try:
-        for line in open("/proc/cpuinfo"):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
                 return line.split(":", 1)[1].strip()
     except OSError:
@@ -50,10 +52,10 @@ def tree_cpu_s(pid: int) -> float:
     while todo:
         p = todo.pop()
         try:
-            fields = open(f"/proc/{p}/stat").read().rsplit(")", 1)[1].split()
+            fields = Path(f"/proc/{p}/stat").read_text().rsplit(")", 1)[1].split()
             total += (int(fields[11]) + int(fields[12])) / tick
             for task in os.listdir(f"/proc/{p}/task"):
-                todo += [int(c) for c in open(f"/proc/{p}/task/{task}/children").read().split()]
+                todo += [int(c) for c in Path(f"/proc/{p}/task/{task}/children").read_text().split()]
         except (OSError, ValueError):
             continue
     return total
@@ -84,6 +86,29 @@ def run(url, bodies: list[dict], clients: int) -> dict:
             "server_cpu_ms": cpu / len(bodies) * 1e3}
 
 
+def asgi_cpu_ms(n: int) -> float:
+    """CPU ms per /shoot through the app itself, in this process, without sockets or uvicorn:
+    what FastAPI, the body parsing and the thread-pool hop add to the library."""
+    import asyncio
+
+    from lenscraft.service import build_app
+
+    with warnings.catch_warnings():  # build_app shows every warning: the server's choice, not ours
+        app = build_app()
+
+    async def go(k: int) -> None:
+        async with httpx.AsyncClient(transport=httpx.ASGITransport(app=app), base_url="http://app") as c:
+            for j in range(k):
+                res = await c.post("/shoot", json={"spec": SPECS[j % len(SPECS)]})
+                if res.status_code != 200:
+                    raise RuntimeError(res.text[:200])
+
+    asyncio.run(go(20))
+    c0 = time.process_time()
+    asyncio.run(go(n))
+    return (time.process_time() - c0) / n * 1e3
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--requests", type=int, default=400, help="simulator shots per concurrency level")
@@ -100,9 +125,10 @@ def main() -> None:
         lenscraft.shoot(parse_spec(spec))
     n, w0, c0 = 200, time.perf_counter(), time.process_time()
     for k in range(n):  # the floor: the library alone, in this process, no HTTP
-        lenscraft.shoot(parse_spec(SPECS[k % len(SPECS)]))
+        lenscraft.shoot(parse_spec(SPECS[k % len(SPECS)])).to_dict()
     print(f"lenscraft.shoot in-process, 30 frames: {(time.perf_counter() - w0) / n * 1e3:.1f} ms wall, "
           f"{(time.process_time() - c0) / n * 1e3:.1f} ms CPU per shot")
+    print(f"the app in-process (httpx.ASGITransport, no sockets): {asgi_cpu_ms(200):.1f} ms CPU per shot")
     rows = []
     sim = [{"spec": SPECS[k % len(SPECS)]} for k in range(args.requests)]
     prompts = [{"spec": {"frames": 30}, "prompt": PROMPTS[k % len(PROMPTS)]} for k in range(args.prompt_requests)]
