@@ -67,7 +67,9 @@ CUT_MIN = 0.05
 SMOOTH_S = 0.15
 STILL = 0.12
 HOLD_SPEED = 0.02
-MIN_HOLD_S = 0.6
+#: smoothed shake ~ this x the RMS of (smoothed - twice as smoothed) features
+NOISE_GAIN = 0.5
+MIN_HOLD_S = 0.5
 MIN_SEGMENT_S = 0.4
 SPLIT_COS = 0.85
 WINDOW_S = 0.2
@@ -118,6 +120,13 @@ STYLE_EDGES = np.concatenate([[STYLE_LEVEL[1] / 3],
 
 # --- geometry ---------------------------------------------------------------------------
 
+def _cross(a, b):
+    """np.cross for (..., 3) arrays, without its overhead."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], -1)
+
+
 def _unit(v, eps=1e-12):
     return v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), eps)
 
@@ -154,7 +163,7 @@ def _solve3(cols, v, eps=1e-9):
     """Coefficients (..., 3) of v (..., 3) in the basis whose columns are ``cols`` (..., 3, 3):
     the inverse from cross products, a regularized solve where the columns are near flat."""
     a, b, c = cols[..., :, 0], cols[..., :, 1], cols[..., :, 2]
-    bc, ca, ab = np.cross(b, c), np.cross(c, a), np.cross(a, b)
+    bc, ca, ab = _cross(b, c), _cross(c, a), _cross(a, b)
     det = np.sum(a * bc, -1)
     out = np.stack([np.sum(bc * v, -1), np.sum(ca * v, -1), np.sum(ab * v, -1)], -1) / np.where(
         np.abs(det) > 1e-3, det, 1.0)[..., None]
@@ -163,6 +172,19 @@ def _solve3(cols, v, eps=1e-9):
         g = np.swapaxes(cols[flat], -1, -2) @ cols[flat] + eps * np.eye(3)
         rhs = np.einsum("...ji,...j->...i", cols[flat], v[flat])
         out[flat] = np.linalg.solve(g, rhs[..., None])[..., 0]
+    return out
+
+
+def _inverse3(cols, eps=1e-9):
+    """Inverses (..., 3, 3) of basis matrices (columns), regularized where near flat."""
+    a, b, c = cols[..., :, 0], cols[..., :, 1], cols[..., :, 2]
+    rows = np.stack([_cross(b, c), _cross(c, a), _cross(a, b)], -2)
+    det = np.sum(a * rows[..., 0, :], -1)
+    out = rows / np.where(np.abs(det) > 1e-3, det, 1.0)[..., None, None]
+    flat = np.abs(det) <= 1e-3
+    if flat.any():
+        g = np.swapaxes(cols[flat], -1, -2) @ cols[flat] + eps * np.eye(3)
+        out[flat] = np.linalg.solve(g, np.swapaxes(cols[flat], -1, -2))
     return out
 
 
@@ -180,7 +202,7 @@ def _solve_small(g, rhs):
         x1 = (g[..., 0, 0] * rhs[..., 1] - g[..., 1, 0] * rhs[..., 0]) / det
         return np.stack([x0, x1], -1), det / diag
     c0, c1, c2 = g[..., :, 0], g[..., :, 1], g[..., :, 2]
-    r0, r1, r2 = np.cross(c1, c2), np.cross(c2, c0), np.cross(c0, c1)
+    r0, r1, r2 = _cross(c1, c2), _cross(c2, c0), _cross(c0, c1)
     det = np.sum(c0 * r0, -1)
     x = np.stack([np.sum(r0 * rhs, -1), np.sum(r1 * rhs, -1), np.sum(r2 * rhs, -1)], -1) / det[..., None]
     return x, det / diag
@@ -190,7 +212,7 @@ def sight_turn(position, pivot, fps) -> np.ndarray:
     """World angular velocity (B, N, 3) of the sight line from the camera to the pivot: the
     turn a camera makes that only keeps a moving subject where it was in the frame."""
     u = _unit(pivot - position)
-    axis = np.cross(u[:, :-1], u[:, 1:])
+    axis = _cross(u[:, :-1], u[:, 1:])
     s = np.linalg.norm(axis, axis=-1, keepdims=True)
     c = np.sum(u[:, :-1] * u[:, 1:], -1)[..., None]
     return axis / np.maximum(s, 1e-12) * np.arctan2(s, c) * fps
@@ -205,10 +227,11 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut, follow=None
     d = np.maximum(np.linalg.norm(rel, axis=-1), 1e-9)
     up = np.broadcast_to(np.array([0.0, 1.0, 0.0]), rel.shape)
     x_cam, z_cam = r0[..., :, 0], r0[..., :, 2]
-    x_h = x_cam * np.array([1.0, 0.0, 1.0])
-    # looking straight up or down the horizontal right is the one the camera's up points from
+    # the horizontal right: across the view (whatever the roll); looking straight up or
+    # down, the one the camera's up points from
+    x_h = _cross(-z_cam, up)
     flat = np.linalg.norm(x_h, axis=-1, keepdims=True) < 1e-3
-    x_h = _unit(np.where(flat, np.cross(r0[..., :, 1], up) * -1.0, x_h))
+    x_h = _unit(np.where(flat, _cross(r0[..., :, 1], up) * -1.0, x_h))
     towards = -rel / d[..., None]
     trans = np.stack([towards, x_h, up], -1)  # (B, N, 3, 3) columns
     turns = np.stack([up, x_cam, z_cam], -1)
@@ -221,11 +244,14 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut, follow=None
     step, omega, zoom = step * keep, omega * keep, zoom * keep[..., 0]
     coef = np.concatenate([_solve3(trans, step / d[..., None]), _solve3(turns, omega),
                            zoom[..., None]], -1)
-    arc_t = _solve3(trans, np.cross(up, rel) / d[..., None])
-    crane_t = _solve3(trans, -np.cross(x_h, rel) / d[..., None])
+    arc_t = _solve3(trans, _cross(up, rel) / d[..., None])
+    crane_t = _solve3(trans, -_cross(x_h, rel) / d[..., None])
     arc = np.concatenate([arc_t, _solve3(turns, up), np.zeros(rel.shape[:2] + (1,))], -1)
     crane = np.concatenate([crane_t, _solve3(turns, -x_h), np.zeros(rel.shape[:2] + (1,))], -1)
-    return coef, arc, crane, d
+    # what a segment's reading redoes in the translation basis of its first pair (a truck
+    # goes along the start's right, a dolly along the start's line to the pivot)
+    parts = dict(trans=trans, step=step, rel=rel, x_h=x_h)
+    return coef, arc, crane, d, parts
 
 
 def pace_scale(size_len, d) -> np.ndarray:
@@ -283,8 +309,10 @@ def change_points(feat, cut, fps) -> list[list[int]]:
     pad = np.pad(speed, ((0, 0), (span, span)), mode="edge")
     win = np.lib.stride_tricks.sliding_window_view(pad, span + 1, axis=1)
     before, after = win[:, :n].max(-1), win[:, span:span + n].max(-1)
+    # a dip: a local minimum well below the moves either side (within a still stretch
+    # the stretch itself decides: a hold, or a dip at its middle)
     dip = _local_min(speed, w) & (speed < DIP * np.minimum(before, after)) & (
-        np.minimum(before, after) > HOLD_SPEED)
+        np.minimum(before, after) > HOLD_SPEED) & ~still
     min_hold = max(2, int(round(MIN_HOLD_S * fps)))
     min_seg = max(3, int(round(MIN_SEGMENT_S * fps)))
     starts_all = []
@@ -300,6 +328,8 @@ def change_points(feat, cut, fps) -> list[list[int]]:
                 starts.add(int(a))
                 if e < n:
                     starts.add(int(e))
+            elif 0 < a and e < n:
+                starts.add(int((a + e) // 2))
         for i in np.flatnonzero(turn[k] | dip[k]):
             starts.add(int(i))
         starts = sorted(starts)
@@ -446,8 +476,9 @@ class _Frame:
     """Normalized axis velocities of one frame of reference (world, or the subject's)."""
 
     def __init__(self, position, world_from_cam, logf, pivot, fps, cut, size_len, follow=None):
-        self.coef, arc, crane, self.d = axis_velocities(position, world_from_cam, logf, pivot, fps,
-                                                        cut, follow)
+        self.coef, arc, crane, self.d, self.parts = axis_velocities(
+            position, world_from_cam, logf, pivot, fps, cut, follow)
+        self.size_len = np.asarray(size_len, float)
         self.scale = pace_scale(size_len, self.d)
         self.norm = self.coef / self.scale[..., :7]
         self.arc = arc * np.radians(M.NORMAL_PACE["azimuth"]) / self.scale[..., :7]
@@ -457,13 +488,34 @@ class _Frame:
         self.smooth = gaussian_filter1d(self.norm, sigma, axis=1, mode="nearest") if sigma > 0.3 else self.norm
         # what smoothing leaves of shake, per shot and axis (the high-passed part's RMS,
         # halved: the smoothed noise is about that): axes below it carry no change point
-        fine = gaussian_filter1d(self.norm, 1.0, axis=1, mode="nearest")
-        self.noise = 0.5 * np.sqrt(np.mean((self.norm - fine) ** 2 + (fine - self.smooth) ** 2, 1))
+        # what smoothing leaves of shake: the smoothed features less a twice-as-smooth
+        # version (a planned move is smooth over a second; shake is not)
+        coarse = gaussian_filter1d(self.norm, 2 * sigma, axis=1, mode="nearest") if sigma > 0.3 else self.norm
+        self.noise = NOISE_GAIN * np.sqrt(np.mean((self.smooth - coarse) ** 2, 1))
         mag = np.maximum(np.abs(self.smooth) - 2.0 * self.noise[:, None], 0.0)
         # the shake's amplitude (normal paces x s): the integrated path less its smoothing
         drift = np.cumsum(self.norm - self.smooth, 1) / fps
         self.amp = np.sqrt(np.mean((drift - drift.mean(1, keepdims=True)) ** 2, 1))
         self.features = np.sign(self.smooth) * mag
+
+    def expand(self, rows, b: int) -> "_Frame":
+        """This frame, computed for shots ``rows``, as a frame of all ``b`` shots (zeros
+        elsewhere: those shots never read in it)."""
+        def grow(a):
+            out = np.zeros((b,) + a.shape[1:], a.dtype)
+            out[rows] = a
+            return out
+
+        for key in ("coef", "d", "scale", "norm", "arc", "crane", "smooth", "noise", "features", "amp",
+                    "size_len"):
+            setattr(self, key, grow(getattr(self, key)))
+        self.d[self.d == 0] = 1.0
+        self.scale[self.scale == 0] = 1.0
+        self.size_len[self.size_len == 0] = 1.0
+        self.parts = {k: grow(v) for k, v in self.parts.items()}
+        others = np.setdiff1d(np.arange(b), rows)
+        self.parts["trans"][others] = np.eye(3)
+        return self
 
     def read(self, table, keep):
         """Per segment: mean normalized velocity, the set that explains it."""
@@ -473,9 +525,26 @@ class _Frame:
         pair_seg = _pair_segments(table, b, n)
         flat = pair_seg.ravel()
         w = keep.ravel().astype(float)
-        mean_v, _ = _seg_mean(self.norm.reshape(-1, 7), flat, w, s)
-        arc, _ = _seg_mean(self.arc.reshape(-1, 7), flat, w, s)
-        crane, _ = _seg_mean(self.crane.reshape(-1, 7), flat, w, s)
+        # translations in the basis of each segment's first pair: the basis is fixed over
+        # the segment, so the mean of the per-pair coefficients is the basis applied to
+        # the mean velocity (m/s; arcs and cranes: their turn of the mean offset)
+        start = shot * n + first
+        inv = _inverse3(self.parts["trans"].reshape(-1, 3, 3)[start])  # (S, 3, 3)
+        speed = M.NORMAL_PACE["forward"] * self.size_len[shot]  # all three: subject lengths/s
+        m_step, _ = _seg_mean(self.parts["step"].reshape(-1, 3), flat, w, s)
+        m_rel, _ = _seg_mean(self.parts["rel"].reshape(-1, 3), flat, w, s)
+        x_h0 = self.parts["x_h"].reshape(-1, 3)[start]
+        up = np.array([0.0, 1.0, 0.0])
+        norm = self.norm.reshape(-1, 7)
+        arc_p, crane_p = self.arc.reshape(-1, 7), self.crane.reshape(-1, 7)
+        mean_v, _ = _seg_mean(norm, flat, w, s)
+        arc, _ = _seg_mean(arc_p, flat, w, s)
+        crane, _ = _seg_mean(crane_p, flat, w, s)
+        mean_v[:, :3] = np.einsum("sij,sj->si", inv, m_step) / speed[:, None]
+        arc[:, :3] = np.einsum("sij,sj->si", inv, _cross(np.broadcast_to(up, m_rel.shape), m_rel)) * (
+            np.radians(M.NORMAL_PACE["azimuth"]) / speed[:, None])
+        crane[:, :3] = np.einsum("sij,sj->si", inv, -_cross(x_h0, m_rel)) * (
+            np.radians(M.NORMAL_PACE["elevation"]) / speed[:, None])
         # shake left in a segment's mean velocity: the difference of two shake offsets
         # (start and end) over its duration
         seconds = np.maximum(end - first, 1) / self.fps
@@ -485,12 +554,9 @@ class _Frame:
 
 
 def _pair_segments(table, b, n):
-    """Segment id (B, N) of every pair."""
+    """Segment id (B, N) of every pair (segments tile each shot's pairs in order)."""
     shot, first, end, _ = table
-    out = np.zeros((b, n), int)
-    for j in range(len(shot)):
-        out[shot[j], first[j]:end[j]] = j
-    return out
+    return np.repeat(np.arange(len(shot)), end - first).reshape(b, n)
 
 
 def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
@@ -541,13 +607,16 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         moving_subject = (np.linalg.norm(subject.center - subject.center[:, :1], axis=-1).max(-1)
                           / np.maximum(d0[:, 0], 1e-9)) > 0.05
         if moving_subject.any():
-            cpos, crot = _carried(position, world_from_cam, subject)
-            rs = subject.world_from_subject()
+            # only the shots whose subject moves have frames of their own
+            m = np.flatnonzero(moving_subject)
+            sub = subject.subset(m)
+            cpos, crot = _carried(position[m], world_from_cam[m], sub)
+            rs = sub.world_from_subject()
             to0 = np.einsum("bij,btkj->btik", rs[:, 0], rs)
-            cpivot = subject.center[:, :1] + np.einsum("btij,btj->bti", to0, pivot - subject.center)
-            carried = _Frame(cpos, crot, logf, cpivot, fps, cut, size_len)
-            aimed = _Frame(position, world_from_cam, logf, pivot, fps, cut, size_len,
-                           follow=sight_turn(position, pivot, fps))
+            cpivot = sub.center[:, :1] + np.einsum("btij,btj->bti", to0, pivot[m] - sub.center)
+            carried = _Frame(cpos, crot, logf[m], cpivot, fps, cut[m], size_len[m]).expand(m, b)
+            aimed = _Frame(position[m], world_from_cam[m], logf[m], pivot[m], fps, cut[m], size_len[m],
+                           follow=sight_turn(position[m], pivot[m], fps)).expand(m, b)
             frames.append(carried)
     feat = world.features
     if carried is not None:
@@ -617,7 +686,7 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
 def set_names(mask, coef) -> tuple[str, ...]:
     """Movement names of a set of axes (mask (9,), signed normal paces (9,)), in the order of
     ``vocabulary.MOVEMENT_AXES``; the forward + focal pair of a dolly-zoom is its one name."""
-    used = {(AXES[i], int(np.sign(coef[i]))) for i in np.flatnonzero(mask)}
+    used = {(AXES[i], int(np.sign(coef[i]))) for i in np.flatnonzero(mask) if coef[i] != 0}
     if not used:
         return ("static",)
     out = []
