@@ -228,3 +228,13 @@ def test_addon_never_imports_lenscraft(addon_zip):
     imports = [ln.split()[1] for ln in src.splitlines() if ln.startswith(("import ", "from "))]
     assert not [m for m in imports if m.split(".")[0] in ("lenscraft", "numpy", "scipy", "torch")]
     assert sys.modules.get("lenscraft_blender") is None
+
+
+def test_addon_command_checks_its_out(tmp_path, addon_zip):
+    for out, says in ((tmp_path / "addon.txt", "should end in .zip"), (tmp_path, "is a folder")):
+        done = subprocess.run(["lenscraft", "addon", "blender", "--out", str(out)], capture_output=True, text=True)
+        assert done.returncode == 2 and says in done.stderr and "Traceback" not in done.stderr
+    assert not (tmp_path / "addon.txt").exists()
+    again = tmp_path / "again.zip"
+    subprocess.run(["lenscraft", "addon", "blender", "--out", str(again)], check=True, capture_output=True)
+    assert again.read_bytes() == addon_zip.read_bytes()  # the same bytes every time

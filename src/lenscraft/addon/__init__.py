@@ -32,10 +32,10 @@ def blender_addon_files() -> dict[str, bytes]:
 def build_blender_zip(out: str | Path) -> Path:
     """Write the Blender add-on zip to ``out`` (atomically) and return the path."""
     out = Path(out)
-    if out.suffix.lower() != ".zip":
-        raise InputError(f"--out: {out} should end in .zip (Blender installs add-ons from a zip)")
     if out.is_dir():
         raise InputError(f"--out: {out} is a folder; give the zip's file name")
+    if out.suffix.lower() != ".zip":
+        raise InputError(f"--out: {out} should end in .zip (Blender installs add-ons from a zip)")
     import io
 
     buf = io.BytesIO()
