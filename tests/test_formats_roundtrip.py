@@ -147,7 +147,7 @@ def test_resampling_keeps_duration(fmt):
         else:  # a whole number of frames at the new rate: the duration moves by < half a frame
             assert back.fps == pytest.approx(10.0)
             assert abs(back.duration - traj.duration) <= 0.5 / 10.0 + 1e-9
-        assert_same_poses(traj.position[:1], traj.rotation[:1], Trajectory(back.position[:1], back.rotation[:1], 35.0), 1e-6)
+        assert_same_poses(traj.position[[0, 0]], traj.rotation[[0, 0]], Trajectory(back.position[[0, 0]], back.rotation[[0, 0]], 35.0), 1e-6)
 
 
 def measure(n: int = 200) -> dict[str, dict[str, float]]:

@@ -1,6 +1,10 @@
 """The storyboard PNG: written whole, the right size, not blank, with or without a
 subject, never a partial file."""
 
+import os
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 from PIL import Image
@@ -58,8 +62,9 @@ def test_short_and_still_trajectories(tmp_path):
     still = Trajectory(np.tile([0.0, 1.6, 5.0], (10, 1)),
                        np.tile(look_at_quat([0, 1.6, 5.0], [0, 1.0, 0]), (10, 1)), 35.0)
     render_storyboard(still, tmp_path / "still.png")
-    render_storyboard(Trajectory([[0, 1, 3]], [[0, 0, 0, 1]], [50.0]), tmp_path / "one.png")
-    for name in ("two", "still", "one"):
+    with pytest.raises(InputError, match="at least 2"):  # one frame is not a trajectory
+        Trajectory([[0, 1, 3]], [[0, 0, 0, 1]], [50.0])
+    for name in ("two", "still"):
         assert _pixels(tmp_path / f"{name}.png")[1].std() > 10
 
 
@@ -87,23 +92,61 @@ def test_bad_path_leaves_no_file(tmp_path):
     with pytest.raises(InputError):
         render_storyboard(demo_trajectory(6), blocker / "preview.png")
     assert [p.name for p in tmp_path.iterdir()] == ["file"]
-    (tmp_path / "ro").mkdir()
-    (tmp_path / "ro").chmod(0o500)
+    # unwritable for any user, root included: /proc takes no new files, a name of 300 bytes
+    # is too long for every file system
+    for target in (Path("/proc/lenscraft-test/preview.png"), tmp_path / ("x" * 300 + ".png")):
+        with pytest.raises(InputError):
+            render_storyboard(demo_trajectory(6), target)
+    assert [p.name for p in tmp_path.iterdir()] == ["file"]
+
+
+def _obey_file_modes() -> None:
+    """Drop CAP_DAC_OVERRIDE and CAP_DAC_READ_SEARCH from this process's effective
+    capabilities (Linux ``capset``), so that even root obeys a folder's mode bits."""
+    import ctypes
+
+    class Header(ctypes.Structure):
+        _fields_ = [("version", ctypes.c_uint32), ("pid", ctypes.c_int)]
+
+    class Data(ctypes.Structure):
+        _fields_ = [("effective", ctypes.c_uint32), ("permitted", ctypes.c_uint32),
+                    ("inheritable", ctypes.c_uint32)]
+
+    libc = ctypes.CDLL(None, use_errno=True)
+    header, data = Header(0x20080522, 0), (Data * 2)()  # _LINUX_CAPABILITY_VERSION_3
+    if libc.capget(ctypes.byref(header), data) != 0:
+        raise OSError(ctypes.get_errno(), "capget")
+    data[0].effective &= ~((1 << 1) | (1 << 2))
+    if libc.capset(ctypes.byref(header), data) != 0:
+        raise OSError(ctypes.get_errno(), "capset")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="capset is Linux's")
+def test_read_only_folder_leaves_no_file(tmp_path):
+    """A folder the user cannot write: ``InputError`` and nothing left in it. The call runs
+    in a child process that obeys mode bits even as root (who otherwise writes anywhere)."""
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
     try:
-        target = tmp_path / "ro" / "preview.png"
-        if not _writable(tmp_path / "ro"):
-            with pytest.raises(InputError):
-                render_storyboard(demo_trajectory(6), target)
-        assert not target.exists() or _writable(tmp_path / "ro")
-        assert not any(p.name.endswith(".tmp") for p in (tmp_path / "ro").iterdir())
+        pid = os.fork()
+        if pid == 0:  # child: no override of file modes, then try to write
+            code = 4
+            try:
+                _obey_file_modes()
+                render_storyboard(demo_trajectory(6), ro / "preview.png")
+                code = 0
+            except InputError:
+                code = 3
+            except BaseException:
+                code = 5
+            finally:
+                os._exit(code)
+        _, status = os.waitpid(pid, 0)
+        assert os.waitstatus_to_exitcode(status) == 3, "no InputError for a read-only folder"
+        assert list(ro.iterdir()) == [], "a file was left in the read-only folder"
     finally:
-        (tmp_path / "ro").chmod(0o700)
-
-
-def _writable(folder):  # root writes anywhere; then the read-only case says nothing
-    import os
-
-    return os.access(folder, os.W_OK)
+        ro.chmod(0o755)
 
 
 def test_bad_arguments(tmp_path):

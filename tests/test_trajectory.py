@@ -11,10 +11,11 @@ from lenscraft.trajectory import SubjectTrack, Trajectory
 def _traj(rng, t=12, subject=True):
     pos = rng.normal(size=(t, 3)) + [0, 1.5, 4]
     rot = look_at_quat(pos, np.zeros(3))
-    subj = SubjectTrack(rng.normal(size=(t, 3)), [0.5, 1.75, 0.3], rng.normal(size=t), "human",
-                        [0, 0.7, 0], [0.45, 0.35, 0.3]) if subject else None
-    return Trajectory(pos, rot, np.full(t, 35.0), 24.0, subject=subj,
-                      shot={"movement": {"type": "static"}}, engine="simulator")
+    subj = SubjectTrack(rng.normal(size=(t, 3)), rng.uniform(0.2, 2.0, (t, 3)), rng.normal(size=t),
+                        "dog", rng.normal(size=3) * 0.1, rng.uniform(0.1, 0.4, 3)) if subject else None
+    return Trajectory(pos, rot, rng.uniform(18, 120, t), 24.0, sensor_mm=[23.5, 15.6], subject=subj,
+                      shot={"movement": {"type": "static"}}, engine="model",
+                      extra={"note": {"take": 3}})
 
 
 def test_file_round_trip(tmp_path, rng):
@@ -24,8 +25,16 @@ def test_file_round_trip(tmp_path, rng):
         back = Trajectory.load(tmp_path / "t.json")
         np.testing.assert_allclose(back.position, tr.position)
         np.testing.assert_allclose(back.rotation, tr.rotation)
-        assert back.fps == 24.0 and back.shot == tr.shot
+        np.testing.assert_allclose(back.focal_length_mm, tr.focal_length_mm)
+        np.testing.assert_allclose(back.sensor_mm, tr.sensor_mm)
+        assert back.fps == 24.0 and back.shot == tr.shot and back.engine == tr.engine
+        assert back.extra == tr.extra
         assert (back.subject is None) == (not subject)
+        if subject:
+            for name in ("center", "size", "yaw", "attention_center", "attention_size"):
+                np.testing.assert_allclose(getattr(back.subject, name), getattr(tr.subject, name),
+                                           err_msg=name)
+            assert back.subject.class_name == tr.subject.class_name
         d = json.loads((tmp_path / "t.json").read_text())
         assert d["format"] == "lenscraft.trajectory" and d["version"] == 1
 

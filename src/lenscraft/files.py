@@ -61,9 +61,9 @@ def write_text_atomic(path: str | Path, text: str | bytes) -> Path:
     folder, fsync, then ``os.replace``. ``InputError`` naming the path when the folder
     cannot be made or written, or when ``path`` is an existing folder."""
     path = Path(path)
-    if path.is_dir():
-        raise InputError(f"cannot write {path}: it is a folder; give a file name")
     try:
+        if path.is_dir():
+            raise InputError(f"cannot write {path}: it is a folder; give a file name")
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     except OSError as err:
