@@ -386,7 +386,6 @@ def test_ray_missing_gives_install_hint(tmp_path, monkeypatch):
 def test_inspector_round_trip_on_every_row(data2k):
     """Every row of a 2,000-row dataset, read back from the shards and inspected: each
     initial field at >= 98%, the movement type at >= 95% (the core issue's rates)."""
-    pytest.importorskip("lenscraft.inspect", reason="the inspector (interface I) is not in the tree yet")
     from lenscraft.dataset.check import round_trip
 
     out = round_trip(data2k)

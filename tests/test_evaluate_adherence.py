@@ -14,8 +14,6 @@ from lenscraft.evaluate.features import ShotArrays
 from lenscraft.geometry.rotations import look_at_quat
 from lenscraft.language import vocabulary as V
 
-pytest.importorskip("lenscraft.inspect")
-
 
 def test_asked_what_the_inspector_reads_scores_one_and_the_rest_zero(rng):
     from lenscraft.evaluate.adherence import read_shots

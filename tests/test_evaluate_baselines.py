@@ -3,6 +3,7 @@ tiny smoke training, weights round trip, and the engine interface."""
 
 import numpy as np
 import pytest
+import torch
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_evaluate_judge import _scenes
@@ -11,8 +12,6 @@ from lenscraft.errors import InputError
 from lenscraft.evaluate.features import ShotArrays
 from lenscraft.geometry.lens import project
 from lenscraft.geometry.rotations import rotate_about_axis
-
-torch = pytest.importorskip("torch")
 
 
 def _offset_shots(seed, b=6, t=5):

@@ -4,6 +4,7 @@ learns to tell shots apart, and a weights round trip. (Full training uses the si
 
 import numpy as np
 import pytest
+import torch
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -12,8 +13,6 @@ from lenscraft.evaluate.features import N_FEATURES, ShotArrays, canonical_featur
 from lenscraft.geometry.rotations import look_at_quat, matrix_to_quat, quat_to_matrix, yaw_matrix
 from lenscraft.language.captions import caption
 from lenscraft.language.schema import Shot
-
-torch = pytest.importorskip("torch")
 
 
 def _scenes(rng, b, t=30, kinds=None):
@@ -124,8 +123,8 @@ def test_missing_weights_is_an_input_error(tmp_path):
 def test_judge_pairs_film_unstated_fields_with_any_value():
     """The judge learns the data's convention: a shot size the caption leaves out was
     filmed with any size (the dataset sampler's rule), not always the compiler's default."""
-    from lenscraft.evaluate.judge import simulate_pairs
     from lenscraft.evaluate.adherence import read_shots
+    from lenscraft.evaluate.judge import simulate_pairs
     from lenscraft.language import vocabulary as V
 
     pairs = simulate_pairs(600, 11, batch=300)

@@ -5,9 +5,7 @@ import json
 
 import numpy as np
 import pytest
-
-torch = pytest.importorskip("torch")
-pytest.importorskip("lenscraft.simulate")
+import torch
 
 
 @pytest.fixture(scope="module")
@@ -67,14 +65,13 @@ def test_unknown_engine_is_an_input_error(tiny_world):
 def test_model_variants_are_reported_side_by_side(tiny_world):
     """--model-variant LABEL=PATH adds an engine ``model@LABEL`` per extra checkpoint; one
     that cannot be loaded is listed as missing, not filled in."""
-    pytest.importorskip("lightning")
+    from test_train import random_phrases
+
     from lenscraft.evaluate.report import build_report
     from lenscraft.model.config import preset
     from lenscraft.train.config import TrainConfig
     from lenscraft.train.data import synthetic_rows
     from lenscraft.train.fit import fit
-
-    from test_train import random_phrases
 
     root = tiny_world
     weights = fit(synthetic_rows(32, 30, 0), synthetic_rows(8, 30, 1), preset("tiny"),

@@ -11,8 +11,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-pytest.importorskip("lenscraft.simulate", reason="the simulator has not landed")
-
 from lenscraft.inspect import roundtrip  # noqa: E402
 from lenscraft.language import vocabulary as V  # noqa: E402
 
@@ -72,7 +70,6 @@ def test_deterministic(trip):
 
 @pytest.fixture(scope="module")
 def uniform():
-    pytest.importorskip("lenscraft.dataset.sampling", reason="the dataset sampler has not landed")
     return roundtrip.run_uniform(SHOTS, seed=0)
 
 
