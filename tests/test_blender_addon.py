@@ -20,9 +20,11 @@ from lenscraft.trajectory import Trajectory
 
 
 def _bpy_python() -> str:
-    exe = os.environ.get("LENSCRAFT_BPY_PYTHON")
-    if exe and Path(exe).exists():
-        return exe
+    """$LENSCRAFT_BPY_PYTHON, else the venv .ci/run makes, where it exists."""
+    default = Path(os.environ.get("LENSCRAFT_BPY_VENV", Path.home() / ".cache/lenscraft/bpy-venv")) / "bin/python"
+    for exe in (os.environ.get("LENSCRAFT_BPY_PYTHON"), str(default)):
+        if exe and Path(exe).exists():
+            return exe
     pytest.skip("no Python with bpy: the bpy wheel (Python 3.11, numpy<2) lives in its own venv; "
                 "`.ci/run` makes it ($HOME/.cache/lenscraft/bpy-venv) and sets LENSCRAFT_BPY_PYTHON")
 
