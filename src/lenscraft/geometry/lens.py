@@ -23,11 +23,17 @@ def focal_from_vertical_fov(fov_rad, sensor_height_mm=DEFAULT_SENSOR_MM[1]):
     return np.asarray(sensor_height_mm) / (2.0 * np.tan(np.asarray(fov_rad, float) / 2.0))
 
 
+#: the 8 corners of a box as signs of its half extents (8, 3), x slowest: the one home of
+#: the corner order (simulator, inspector and losses take corners in this order)
+BOX_CORNER_SIGNS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)],
+                            float)
+BOX_CORNER_SIGNS.setflags(write=False)
+
+
 def box_corners(center, size, yaw) -> np.ndarray:
     """The 8 corners (..., 8, 3) of boxes with ``center`` (..., 3), ``size`` (..., 3) and
     heading ``yaw`` (...,) about +Y."""
-    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
-    local = 0.5 * np.asarray(size, float)[..., None, :] * signs  # (..., 8, 3)
+    local = 0.5 * np.asarray(size, float)[..., None, :] * BOX_CORNER_SIGNS  # (..., 8, 3)
     rot = yaw_matrix(yaw)  # (..., 3, 3)
     return np.asarray(center, float)[..., None, :] + np.einsum("...ij,...nj->...ni", rot, local, optimize=True)
 
