@@ -26,6 +26,18 @@ from lenscraft.language import vocabulary as V
 FILMED_MIN = 0.1
 
 
+#: axes whose moves make one another: a truck plus a pan is an arc (round the pivot), a
+#: pedestal plus a tilt (and a dolly) a crane; over a segment they differ only in the
+#: path's curvature
+TRADES = ({"lateral", "yaw", "azimuth"}, {"forward", "vertical", "pitch", "elevation"})
+
+
+def trade(want: frozenset, got: frozenset) -> bool:
+    """True when two axis sets differ only inside one of ``TRADES``."""
+    diff = {a for a, _ in want ^ got}
+    return any(diff <= group for group in TRADES)
+
+
 def axis_set(names) -> frozenset:
     """Movement names -> their (axis, sign) set; a ride is one entry, static none."""
     return frozenset(a for n in names for a in V.MOVEMENT_AXIS[n])
@@ -89,7 +101,7 @@ def read_filmed(out, subjects, fps: float = 30.0) -> list[dict]:
 def compare(out, seq, pace, readings) -> dict:
     """Recovery rates and misses by cause."""
     n = len(readings)
-    count_ok = sets_ok = sets_n = pace_ok = pace_n = style_ok = 0
+    count_ok = sets_ok = sets_n = pace_ok = pace_n = style_ok = traded = 0
     misses: Counter = Counter()
     for b in range(n):
         if not out.valid[b]:
@@ -113,6 +125,9 @@ def compare(out, seq, pace, readings) -> dict:
             sets_n += 1
             if want == got:
                 sets_ok += 1
+            elif trade(want, got):
+                traded += 1
+                misses["set: a trade of equivalent axes (truck + pan = arc, pedestal + tilt = crane)"] += 1
             else:
                 misses[f"set {'+'.join(seq.filmed_names[row])} read {'+'.join(seg['names'])}"] += 1
             moving = seq.names[row][0] not in ("static", "follow", "track")
@@ -123,6 +138,7 @@ def compare(out, seq, pace, readings) -> dict:
                     misses[f"pace {pace[row]} read {seg.get('pace')}"] += 1
     valid = int(out.valid.sum())
     return dict(shots=valid, count=count_ok / valid, sets=sets_ok / max(sets_n, 1),
+                sets_or_trade=(sets_ok + traded) / max(sets_n, 1),
                 pace=pace_ok / max(pace_n, 1), style=style_ok / valid, misses=misses)
 
 
@@ -135,7 +151,8 @@ def main() -> None:
     out, seq, subjects, pace = film_sample(args.shots, args.seed)
     res = compare(out, seq, pace, read_filmed(out, subjects))
     print(f"{res['shots']} valid shots: segment count {res['count']:.1%}, movement set "
-          f"{res['sets']:.1%}, pace {res['pace']:.1%}, style {res['style']:.1%}")
+          f"{res['sets']:.1%} ({res['sets_or_trade']:.1%} counting trades of equivalent axes), "
+          f"pace {res['pace']:.1%}, style {res['style']:.1%}")
     for cause, k in res["misses"].most_common(args.misses):
         print(f"{k:5d}  {cause}")
 

@@ -632,7 +632,8 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         if merged == starts:
             break
         starts = merged
-    return _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried)
+    return _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried,
+                     aimed)
 
 
 def _read_table(table, starts, world, carried, moving_subject, subject, position, pivot, keep,
@@ -640,7 +641,7 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
     shot, first, end, _ = table
     s = len(shot)
     rw = world.read(table, keep)
-    frame_of = np.zeros(s, int)  # 0 world, 1 subject frame, 2 ride
+    frame_of = np.zeros(s, int)  # 0 world, 1 subject frame, 2 ride, 3 turns with the sight line
     mask, coef, mean_v = rw["mask"].copy(), rw["coef"].copy(), rw["mean_v"].copy()
     if carried is not None:
         rc = carried.read(table, keep)
@@ -662,7 +663,7 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
         world_ok = world_ok | use_a
         use_c = moving_subject[shot] & ~world_ok
         ride = use_c & ~rc["mask"].any(-1)
-        frame_of = np.where(ride, 2, np.where(use_c, 1, 0))
+        frame_of = np.where(ride, 2, np.where(use_c, 1, np.where(use_a, 3, 0)))
         for key, arr in (("mask", mask), ("coef", coef), ("mean_v", mean_v)):
             arr[use_c] = rc[key][use_c]
     # follow (behind the subject's travel) or track
@@ -751,7 +752,8 @@ def _shake(values, tau, rate, seg_id, w, s):
     return out
 
 
-def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried=None):
+def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried=None,
+              aimed=None):
     shot, first, end, k = table
     s = len(shot)
     b, n = keep.shape
@@ -768,8 +770,9 @@ def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind
     # FOV, in the frame each segment is read in (a carried move turns with its subject)
     turn_rates = world.coef.reshape(-1, 7)[:, 3:6]
     if carried is not None:
-        in_carried = (result["frame_of"] > 0)[pair_seg]
-        turn_rates = np.where(in_carried[:, None], carried.coef.reshape(-1, 7)[:, 3:6], turn_rates)
+        frame_of = result["frame_of"][pair_seg]
+        turn_rates = np.where(np.isin(frame_of, (1, 2))[:, None], carried.coef.reshape(-1, 7)[:, 3:6], turn_rates)
+        turn_rates = np.where((frame_of == 3)[:, None], aimed.coef.reshape(-1, 7)[:, 3:6], turn_rates)
     resid = _shake(turn_rates, tau, rate, pair_seg, w, s)
     edge = np.minimum(idx - first[pair_seg], end[pair_seg] - 1 - idx) >= 2
     vfov = 2 * np.arctan(sensor[1] / (2 * focal[:, :-1].ravel()))
