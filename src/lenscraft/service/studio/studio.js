@@ -138,7 +138,14 @@ function control(name, s, path) {
       });
       box.appendChild(fieldRow(`${name} (together)`, multi));
     }
-    if (objV) box.appendChild(fieldset(`${name} in numbers`, objV, path));
+    if (objV) { // numbers instead of a word: folded away until wanted
+      const more = document.createElement('details');
+      const sum = document.createElement('summary');
+      sum.textContent = `${label(name)} in numbers`;
+      more.append(sum, fieldset(`${name} in numbers`, objV, path));
+      more.open = value != null && typeof value === 'object';
+      box.appendChild(more);
+    }
     return box;
   }
   if (objV) return fieldset(name, objV, path);
@@ -217,7 +224,12 @@ function render() {
   const props = S.schema.properties;
   // the shot first, the scene (subject, frames, fps) after it
   const keys = Object.keys(props).sort((a, b) => SCENE_KEYS.includes(a) - SCENE_KEYS.includes(b));
-  for (const key of keys) form.appendChild(control(key, props[key], [key]));
+  // a v2 shot's movement and final live in its segments (the schema takes one or the other)
+  const v2 = Array.isArray(S.spec.segments) && S.spec.segments.length > 0;
+  for (const key of keys) {
+    if (v2 && (key === 'movement' || key === 'final')) continue;
+    form.appendChild(control(key, props[key], [key]));
+  }
   showRaw();
 }
 
