@@ -26,13 +26,15 @@ def register(app: typer.Typer) -> None:
         engine: str = typer.Option("local", "--engine", help="'local' (processes) or 'ray'."),
         ray_address: str | None = typer.Option(None, "--ray-address", help="Existing Ray cluster (engine ray)."),
         shard_size: int = typer.Option(2000, "--shard-size", help="Rows per Parquet shard."),
+        mix: str = typer.Option("paper", "--mix", help="paper (the paper's 30-frame one-movement shots) or v2 (sequences, compound moves, pace, amount, style, cuts; 1-12 s at 24/25/30 fps)."),
     ) -> None:
         """Simulate a balanced dataset of shots into Parquet shards with a manifest."""
         from lenscraft.dataset import generate as run
 
         with _progress() as progress:
             manifest = run(out, samples, seed=seed, frames=frames, workers=workers, engine=engine,
-                           shard_size=shard_size, fps=fps, ray_address=ray_address, progress=progress)
+                           shard_size=shard_size, fps=fps, ray_address=ray_address, progress=progress,
+                           mix=mix)
         last = manifest["last_run"]
         rej = sum(manifest["rejections"].values())
         typer.echo(

@@ -29,8 +29,8 @@ from lenscraft.dataset import shard as S
 from lenscraft.dataset.captions import high_level_captions, low_level_captions
 from lenscraft.dataset.sampling import FIELD_KEYS, sample_shots, sampler_config
 from lenscraft.errors import InputError, LensCraftError, MissingDependencyError
-from lenscraft.language import vocabulary as V
 from lenscraft.files import write_text_atomic
+from lenscraft.language import vocabulary as V
 from lenscraft.trajectory import FPS_RANGE, MAX_FRAMES
 
 MANIFEST = "manifest.json"
@@ -60,12 +60,16 @@ class GenerateSettings:
     frames: int = 30
     fps: float = 30.0
     shard_size: int = 2000
+    #: "paper" (the paper's one-movement 30-frame shots, the default) or "v2" (sequences,
+    #: compound moves, pace, amount, style, cuts; 1-12 s at 24/25/30 fps: generate_v2.py)
+    mix: str = "paper"
 
     def validate(self) -> GenerateSettings:
         def need(ok: bool, msg: str) -> None:
             if not ok:
                 raise InputError(msg)
 
+        need(self.mix in MIXES, f"--mix: unknown mix {self.mix!r}; expected one of {', '.join(MIXES)}")
         for name in ("samples", "seed", "frames", "shard_size"):
             value = getattr(self, name)
             need(isinstance(value, (int, np.integer)) and not isinstance(value, bool),
@@ -195,6 +199,10 @@ def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], 
     from lenscraft.simulate import simulate
     from lenscraft.subject import sample_subjects
 
+    if settings.mix == "v2":
+        from lenscraft.dataset.generate_v2 import make_shard_v2
+
+        return make_shard_v2(settings, index)
     n = settings.shard_rows(index)
     if n <= 0:
         raise LensCraftError(f"shard {index} is past the end of {settings.samples} samples")
@@ -234,7 +242,9 @@ def make_shard(settings: GenerateSettings, index: int) -> tuple[dict[str, Any], 
     return summary, data
 
 
-_SETTING_KEYS = ("samples", "seed", "frames", "fps", "shard_size")
+_SETTING_KEYS = ("samples", "seed", "frames", "fps", "shard_size", "mix")
+#: the dataset mixes (``GenerateSettings.mix``)
+MIXES = ("paper", "v2")
 
 
 def _write_shard(settings_dict: dict, index: int, out_dir: str) -> dict[str, Any]:
@@ -496,7 +506,7 @@ def _run_ray(settings: GenerateSettings, todo: list[int], out: Path, workers: in
 def generate(out_dir: str | Path, samples: int, seed: int = 0, frames: int = 30,
              workers: int | None = None, engine: str = "local", shard_size: int = 2000,
              fps: float = 30.0, ray_address: str | None = None,
-             progress: ProgressFn | None = None) -> dict[str, Any]:
+             progress: ProgressFn | None = None, mix: str = "paper") -> dict[str, Any]:
     """Generate (or complete) a dataset of ``samples`` shots in ``out_dir``.
 
     Parameters
@@ -508,12 +518,14 @@ def generate(out_dir: str | Path, samples: int, seed: int = 0, frames: int = 30,
         without ``ray_address`` (default 2); never changes the bytes.
     engine : ``"local"`` (processes on this machine) or ``"ray"``.
     shard_size : rows per shard. ray_address : an existing Ray cluster (``ray`` engine).
+    mix : ``"paper"`` (default: the paper's shots, ``frames`` x ``fps``) or ``"v2"``
+        (sequences of 1-4 segments, 1-12 s at 24/25/30 fps; ``frames`` and ``fps`` unused).
     progress : called as ``progress(rows_done, rows_total)`` after each shard.
 
     Returns the manifest (dict). Raises ``InputError`` before any work on bad settings, an
     unwritable folder or a folder holding a dataset made with other settings.
     """
-    settings = GenerateSettings(samples, seed, frames, fps, shard_size).validate()
+    settings = GenerateSettings(samples, seed, frames, fps, shard_size, mix).validate()
     if engine not in ENGINES:
         raise InputError(f"--engine: unknown engine {engine!r}; expected one of {', '.join(ENGINES)}")
     if workers is None:

@@ -197,7 +197,7 @@ def _ing(phrase: str) -> str:
 def _seconds(d: float) -> str:
     if abs(d - 1.0) < 1e-9:
         return "for a second"
-    return f"for {d:g} seconds"
+    return f"for {d:.3g} seconds"
 
 
 def _amount_phrase(amount) -> str:
@@ -207,13 +207,13 @@ def _amount_phrase(amount) -> str:
         return _AMOUNT_WORD[amount]
     bits = []
     if amount.angle_deg is not None:
-        bits.append(f"by {amount.angle_deg:g} degrees")
+        bits.append(f"by {amount.angle_deg:.3g} degrees")
     if amount.distance_m is not None:
-        bits.append(f"by {amount.distance_m:g} m")
+        bits.append(f"by {amount.distance_m:.3g} m")
     if amount.distance_ratio is not None:
         bits.append(f"by {amount.distance_ratio:.0%} of the distance")
     if amount.zoom_ratio is not None:
-        bits.append(f"by {amount.zoom_ratio:g}x")
+        bits.append(f"by {amount.zoom_ratio:.3g}x")
     return " and ".join(bits)
 
 

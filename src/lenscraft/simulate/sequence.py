@@ -135,6 +135,15 @@ def _pose_at(subjects: SubjectBatch, shot, t, fps):
     return c, yaw
 
 
+def _moving(subjects: SubjectBatch) -> np.ndarray:
+    """``subjects.moving`` (B,), computed once per batch (it scans every frame)."""
+    cached = getattr(subjects, "_moving_cache", None)
+    if cached is None:
+        cached = np.asarray(subjects.moving)
+        subjects._moving_cache = cached
+    return cached
+
+
 def _unwrapped(subjects: SubjectBatch) -> SubjectBatch:
     """The same subjects with headings unwrapped over time (so they interpolate)."""
     return SubjectBatch(subjects.center, subjects.size, np.unwrap(subjects.yaw, axis=1),
@@ -307,7 +316,7 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps):
         rot[i] = moves.turn_world_y(rot[i], d_yaw)
     # fixed point (turns, zooms and holds): keep the position, pan so that a moving pivot
     # stays where the plan had it — an operator holding a walking subject in frame
-    j = np.flatnonzero(~travels & subjects.moving[shot])
+    j = np.flatnonzero(~travels & _moving(subjects)[shot])
     if len(j):
         pivot_t = c_t[j] + moves.turn_world_y_vec(
             np.broadcast_to(st.off[shot[j], None], (len(j), tn, 3)), yaw_t[j])
