@@ -301,6 +301,42 @@ def test_real_captions_translate_to_what_they_say(name, rel, want):
     assert _sets(_first(text).spec) == [frozenset(w) for w in want], text
 
 
+_HAND = [  # (prompt, movement sets in order, subject class): written by hand, not by the corpus grammar
+ ("Open wide on the lighthouse, then slowly push in until we're close on the door.", [["dollyIn"]], "building"),
+ ("Track the runner from the side as she sprints down the beach.", [["track"]], "human"),
+ ("Handheld, following the detective through the market, then whip pan to the left.", [["follow"], ["panLeft"]], "human"),
+ ("Crane up over the house to reveal the valley, taking about 6 seconds.", [["craneUp"]], "house"),
+ ("Slow dolly in on the actress's face while the camera tilts down slightly.", [["dollyIn", "tiltDown"]], "human"),
+ ("Quick zoom out, hold for two seconds, then pan right across the skyline.", [["zoomOut"], ["static"], ["panRight"]], None),
+ ("Orbit the statue 360 degrees in 10 seconds.", [["arcLeft"]], None),
+ ("A drone shot rising above the skyscraper, then tilting down to look at the street.", [["pedestalUp"], ["tiltDown"]], "building"),
+ ("Start on a close-up of the cat, pull back to reveal the room, and finish with a slow pan left.", [["dollyOut"], ["panLeft"]], "cat"),
+ ("The camera circles the dancer while she spins.", [["arcLeft"]], "human"),
+ ("Push in fast on the car as it speeds away, then cut to a wide shot from above.", [["dollyIn"], ["static"]], "car"),
+ ("Dolly left along the bookshelf, then rack focus to the book.", [["truckLeft"]], "book"),
+ ("Low angle shot: the camera rises slowly while panning right.", [["pedestalUp", "panRight"]], None),
+ ("Move the camera towards the horse, then arc around it to the right.", [["dollyIn"], ["arcRight"]], "horse"),
+ ("Pull out slowly from the flower for 5 seconds; then stay still.", [["dollyOut"], ["static"]], "flower"),
+ ("Steadicam shot following the child down the hallway.", [["follow"]], "child"),
+ ("The camera trucks right past the parked truck, then booms up.", [["truckRight"], ["craneUp"]], "truck"),
+ ("Tilt up from the man's shoes to his face.", [["tiltUp"]], "human"),
+ ("Pan left to right across the table.", [["panRight"]], "table"),
+ ("Zoom in on the laptop screen while dollying out.", [["dollyOutZoomIn"]], "laptop"),
+ ("Roll the camera 20 degrees to the right and hold.", [["dutchRight"], ["static"]], None),
+ ("Fast tracking shot alongside the galloping horse.", [["track"]], "horse"),
+ ("Descend slowly toward the ant on the leaf.", [["pedestalDown"]], "ant"),
+ ("Push in, pan right, tilt up, then zoom out.", [["dollyIn"], ["panRight"], ["tiltUp"], ["zoomOut"]], None),
+ ("The camera pedestals down as the woman sits.", [["pedestalDown"]], "human"),
+]
+
+
+@pytest.mark.parametrize("text,want,cls", _HAND, ids=[c[0][:40] for c in _HAND])
+def test_hand_written_prompts(text, want, cls):
+    spec = _first(text).spec
+    assert _sets(spec) == [frozenset(w) for w in want], (text, spec)
+    assert spec.get("subject", {}).get("class") == cls
+
+
 def test_numpy_runtime_matches_torch():
     """The NumPy nets give the torch nets' field probabilities (float32 rounding)."""
     from lenscraft.text.translator import load_translator

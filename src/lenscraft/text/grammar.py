@@ -255,6 +255,7 @@ class Beat:
 
     moves: list[str] = field(default_factory=list)
     static: bool = False
+    hold_after: bool = False  # "roll right and hold": a hold said after the beat's moves
     cut: bool = False
     pace: str | None = None
     speed: str | None = None
@@ -337,6 +338,11 @@ def _resolve_verb(tags: list[Tag], i: int, family: str, base: str, noun: bool = 
             d = t.value
             if family == "vertical" and tags[j].value in ("in", "out"):
                 d = None
+            nxt = tags[j + 2] if j + 2 < len(tags) else None
+            if (tags[j + 1].surface if j + 1 < len(tags) else "") == "to" and nxt is not None \
+                    and nxt.kind == "dir" and nxt.value in table and d in table:
+                d = nxt.value  # "pan left to right": where it goes
+                j += 2
             if d in table and table[d] not in names:
                 names.append(table[d])
             j += 1
@@ -563,7 +569,9 @@ def read(text: str, known: set[str] | frozenset[str] = frozenset()) -> Reading:
                 if not names:
                     notes.append(f"{t.text(ws)!r}: no direction given, so no move was read")
             for n in names:
-                if n == "static":
+                if n == "static" and beat.moves:
+                    beat.hold_after = True
+                elif n == "static":
                     beat.static = True
                 elif n not in beat.moves:
                     beat.moves.append(n)
@@ -731,6 +739,8 @@ def _assemble(beats: list[Beat], notes: list[str]) -> list[Beat]:
                 _lend(p, b)
             pending = []
             segs.append(b)
+            if b.hold_after:  # "... and hold": a hold after the move
+                segs.append(Beat(static=True))
         elif segs:
             _lend(b, segs[-1])
         else:
