@@ -310,3 +310,40 @@ def test_datadop_case3_forward_throughout():
     """'The camera steadily moves forward throughout the entire sequence'."""
     segs = _real(DATADOP / "text_rgbd_case3_transforms_cleaning.json")
     assert [s["names"] for s in segs] == [("dollyIn",)]
+
+
+@pytest.fixture(scope="module")
+def roundtrip():
+    from lenscraft.inspect import roundtrip_v2 as RT
+
+    out, seq, subjects, pace = RT.film_sample(2000, seed=0)
+    readings = RT.read_filmed(out, subjects)
+    return RT.compare(out, seq, pace, readings), readings, out
+
+
+def test_roundtrip_v2_against_the_sequence_simulator(roundtrip):
+    """Issue 13's round trip: 2,000 sampled v2 shots (1-4 segments, compound sets of up to
+    3 names, every pace, amount and style, static and moving subjects of every class).
+    Regression floors at the measured figures (docs/inspector.md, "Inspector v2"); the
+    issue's targets (segment count 95%, movement set 90%, pace 85%, style 90%) are met for
+    pace, for the set only counting trades of equivalent axes, not for count and style."""
+    res, _, _ = roundtrip
+    assert res["shots"] >= 1900
+    assert res["pace"] >= 0.85
+    assert res["sets_or_trade"] >= 0.88
+    assert res["sets"] >= 0.70
+    assert res["count"] >= 0.55
+    assert res["style"] >= 0.83
+
+
+def test_roundtrip_readings_are_valid_sequences(roundtrip):
+    """Every reading tiles its shot's frames in order; neighbours differ in movement set
+    or are split by a cut; every shot has a style."""
+    _, readings, out = roundtrip
+    for r, t in zip(readings, out.n_frames):
+        segs = r["segments"]
+        assert segs[0]["first"] == 0 and segs[-1]["last"] == t - 1
+        for a, b in zip(segs, segs[1:]):
+            assert b["first"] == a["last"] + 1
+            assert b["cut"] or a["names"] != b["names"]
+        assert r["style"] in V.STYLES

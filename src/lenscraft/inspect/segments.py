@@ -623,8 +623,9 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         feat = np.concatenate([feat, np.where(moving_subject[:, None, None], carried.features, 0.0)], -1)
     starts = change_points(feat, cut, fps)
 
-    result = None
-    for _ in range(3):
+    # read, merge neighbours that read the same, read again: each pass only removes
+    # boundaries, so this ends
+    while True:
         table = _segment_table(starts, n)
         result = _read_table(table, starts, world, carried, moving_subject, subject, position,
                              pivot, keep, fps, n, aimed)
