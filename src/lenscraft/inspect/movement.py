@@ -61,7 +61,7 @@ from lenscraft.inspect.frames import SubjectArrays
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 
-MT = {name: i for i, name in enumerate(V.MOVEMENT_TYPES)}
+MT = V.MOVEMENT_INDEX
 SPEED = {name: i for i, name in enumerate(V.MOVEMENT_SPEEDS)}
 
 #: channel series a speed class can be read from (``speed_channel`` indexes this)

@@ -124,15 +124,25 @@ OUTER_OVERSHOOT = 0.5
 def framing_target_ndc(framing: str, roi_half_extent_ndc=(0.0, 0.0)) -> np.ndarray:
     """Target NDC (2,) of the ROI centre for a framing. Outer framings need the ROI's
     projected half extents (x, y) in NDC to place it mostly outside."""
-    col, row = FRAMING_CELL[framing]
-    half = np.asarray(roi_half_extent_ndc, float)
-    out = np.zeros(2)
-    for axis, cell in ((0, col), (1, row)):
-        if abs(cell) == 1:
-            out[axis] = cell * THIRDS_CENTER_NDC
-        elif abs(cell) == 2:
-            out[axis] = np.sign(cell) * (1.0 + OUTER_OVERSHOOT * half[axis])
-    return out
+    code = np.array(V.SUBJECT_FRAMINGS.index(framing))
+    return framing_target_ndc_codes(code, np.asarray(roi_half_extent_ndc, float))
+
+
+#: (column, row) of each framing code, in ``SUBJECT_FRAMINGS`` order
+FRAMING_COL = np.array([FRAMING_CELL[f][0] for f in V.SUBJECT_FRAMINGS])
+FRAMING_ROW = np.array([FRAMING_CELL[f][1] for f in V.SUBJECT_FRAMINGS])
+
+
+def framing_target_ndc_codes(framing, half_extent) -> np.ndarray:
+    """``framing_target_ndc`` batched: NDC targets (..., 2) of framing codes (...,) into
+    ``SUBJECT_FRAMINGS`` given the ROI's projected half extents (..., 2)."""
+    out = []
+    for axis, cells in ((0, FRAMING_COL), (1, FRAMING_ROW)):
+        c = cells[framing]
+        v = np.where(np.abs(c) == 1, c * THIRDS_CENTER_NDC, 0.0)
+        v = np.where(np.abs(c) == 2, np.sign(c) * (1.0 + OUTER_OVERSHOOT * half_extent[..., axis]), v)
+        out.append(v)
+    return np.stack(out, -1)
 
 
 def framing_from_ndc(ndc) -> np.ndarray:

@@ -86,6 +86,8 @@ MOVEMENT_TYPES: Final = (
 )
 
 MOVEMENT_SPEEDS: Final = ("slowToFast", "fastToSlow", "constant", "smoothStartStop")
+#: movement name -> its code (index into MOVEMENT_TYPES): the one map every module uses
+MOVEMENT_INDEX: Final[dict[str, int]] = {m: i for i, m in enumerate(MOVEMENT_TYPES)}
 
 # --- shot language v2 (DESIGN.md §6) ------------------------------------------------------
 

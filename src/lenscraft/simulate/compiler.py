@@ -49,8 +49,7 @@ DEFAULTS = {
 FOLLOW_TRACK_SHOT = "fullShot"
 
 SETUP = tuple(V.SETUP_FIELDS)  # camera_angle, shot_size, subject_view, subject_framing
-_COL = np.array([M.FRAMING_CELL[f][0] for f in V.SUBJECT_FRAMINGS])
-_ROW = np.array([M.FRAMING_CELL[f][1] for f in V.SUBJECT_FRAMINGS])
+_COL, _ROW = M.FRAMING_COL, M.FRAMING_ROW
 _CELL = {cell: i for i, cell in enumerate(M.FRAMING_CELL.values())}
 #: view -> position on the 45-degree ring of azimuths (0 = front, +1 = +45 deg, ...)
 _RING = np.array([int(round(M.VIEW_AZIMUTH[v] / (np.pi / 4))) % 8 for v in V.SUBJECT_VIEWS])
@@ -114,7 +113,7 @@ assert all(SPEED_EASING_CHOICES[k][0] == v for k, v in M.SPEED_EASING.items())
 MAX_ACCEL_PROB = 0.2
 MAX_ACCEL_RANGE = (2.0, 8.0)
 
-_MT = {m: i for i, m in enumerate(V.MOVEMENT_TYPES)}
+_MT = V.MOVEMENT_INDEX
 _FIELD_OF_STEP = {"shot": "shot_size", "angle": "camera_angle", "view": "subject_view",
                   "col": "subject_framing", "row": "subject_framing"}
 _CONTRA = {"shot_size": "shot_size_contradiction", "camera_angle": "camera_angle_contradiction",

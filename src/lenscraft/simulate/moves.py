@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from lenscraft.language import vocabulary as V
-from lenscraft.simulate.framing import _axis_angle
+from lenscraft.geometry.transforms import axis_angle
 
 AXES = V.MOVEMENT_AXES
 AX = {a: i for i, a in enumerate(AXES)}
@@ -107,7 +107,7 @@ def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
     cr = np.flatnonzero(amount[:, AX["elevation"]] != 0)
     if len(cr):
         el = -amount[cr, AX["elevation"], None] * progress[cr]  # + elevation = up = -angle
-        rh = _axis_angle(np.broadcast_to(right[cr, None], el.shape + (3,)), el)
+        rh = axis_angle(np.broadcast_to(right[cr, None], el.shape + (3,)), el)
         pos[cr] = c0[cr, None] + np.einsum("ntij,ntj->nti", rh, pos[cr] - c0[cr, None])
         rot[cr] = rh @ rot[cr]
     # the arc: position about the vertical through the pivot; the view turns with it, and

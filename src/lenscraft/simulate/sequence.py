@@ -43,7 +43,7 @@ from lenscraft.subject.batch import SubjectBatch
 
 AX = moves.AX
 N_AX = len(moves.AXES)
-MT = {m: i for i, m in enumerate(V.MOVEMENT_TYPES)}
+MT = V.MOVEMENT_INDEX
 EASE = {e: i for i, e in enumerate(V.EASINGS)}
 #: requested amount kinds: none (from the duration x pace), a fraction of the camera-pivot
 #: distance, an absolute amount in the axis's unit, or fixed by the segment's final setup

@@ -31,6 +31,7 @@ from lenscraft.geometry.rotations import yaw_matrix
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 from lenscraft.language.instruction import Instruction
+from lenscraft.geometry.transforms import BOX_CORNER_SIGNS, rot_x, rot_y
 from lenscraft.simulate.framing import (
     BOX_MARGIN,
     ELEVATION_RAD,
@@ -60,7 +61,7 @@ from lenscraft.simulate.instruction_batch import InstructionBatch
 from lenscraft.subject.batch import SubjectBatch
 from lenscraft.trajectory import SubjectTrack, Trajectory
 
-_MT = {m: i for i, m in enumerate(V.MOVEMENT_TYPES)}
+_MT = V.MOVEMENT_INDEX
 #: hand-held shake: rotation amplitude (radians) and position amplitude (fraction of the
 #: camera-ROI distance), as a sum of three slow sines
 HANDHELD_ROT_RAD = np.radians(0.35)
@@ -439,8 +440,7 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
     if np.any(dz):
         roi_s = _lerp(roi0_s, roi0_s, p)
         sub = np.flatnonzero(dz)
-        signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
-        local = 0.5 * roi_s[sub][..., None, :] * signs  # (b, T, 8, 3)
+        local = 0.5 * roi_s[sub][..., None, :] * BOX_CORNER_SIGNS  # (b, T, 8, 3)
         corners = target[sub][..., None, :] + yaw_apply(cy[sub][..., None], sy[sub][..., None], local)
         fz = focal[sub]
         want = SHOT_OCCUPANCY[ishot[sub]][:, None]
@@ -490,8 +490,6 @@ def simulate(instruction: InstructionBatch | Instruction, subjects: SubjectBatch
         phase = rng.uniform(0, 2 * np.pi, (len(sub), 5, len(HANDHELD_HZ)))
         waves = np.sin(2 * np.pi * np.array(HANDHELD_HZ) * secs[:, None, None] + phase[:, None]).mean(-1)
         dist = np.linalg.norm(pos[sub] - target[sub], axis=-1)
-        from lenscraft.simulate.framing import rot_x, rot_y
-
         jit = rot_y(HANDHELD_ROT_RAD * waves[..., 0]) @ rot_x(HANDHELD_ROT_RAD * waves[..., 1])
         rot[sub] = rot[sub] @ jit
         # a hand-held camera with a static location only shakes in its orientation
