@@ -8,7 +8,10 @@
 - warm: wall time of ``translate(prompt, top_k=5)`` per prompt after 5 warm-up calls,
   over held-out v1 prompts and held-out v2 prompts (p50, p95, mean);
 - ``--torch``: the same warm latency for the torch runtime (``Translator``), for
-  comparison.
+  comparison;
+- ``--e2e N``: translate -> ``lenscraft.shoot`` -> ``inspect_trajectory`` on N held-out v2
+  prompts (seed 5, no noise): the share of the translation's segments whose movement set
+  the inspector reads back at the same index.
 """
 
 from __future__ import annotations
@@ -47,12 +50,43 @@ def _warm(call, prompts, k):
             "mean_ms": round(statistics.fmean(ms), 2), "n": len(ms)}
 
 
+def _sets(shot: dict) -> list[frozenset]:
+    out = []
+    for seg in shot.get("segments", ()):
+        t = seg.get("movement", {}).get("type")
+        out.append(frozenset([t] if isinstance(t, str) else (t or ())))
+    return out
+
+
+def _e2e(n: int) -> dict:
+    import lenscraft
+    from lenscraft.inspect import inspect_trajectory
+    from lenscraft.text.paraphrase import generate_v2_corpus
+
+    agree = total = failed = 0
+    for text in generate_v2_corpus(n, 5, "test", noise=False).texts:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                traj = lenscraft.shoot(prompt=text)
+            except Exception:  # noqa: BLE001 - counted
+                failed += 1
+                continue
+        want = _sets(traj.extra["translation"]["shot"])
+        got = _sets(inspect_trajectory(traj).shot)
+        total += len(want)
+        agree += sum(k < len(got) and got[k] == w for k, w in enumerate(want))
+    return {"prompts": n, "segments": total, "agree": agree,
+            "agree_pct": round(100 * agree / max(total, 1), 1), "failed": failed}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--prompts", type=int, default=200)
     ap.add_argument("--cold-runs", type=int, default=5)
     ap.add_argument("--top-k", type=int, default=5)
     ap.add_argument("--torch", action="store_true", help="also time the torch runtime")
+    ap.add_argument("--e2e", type=int, default=0, help="also run N prompts end to end")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
@@ -89,6 +123,8 @@ def main() -> None:
         slow = load_translator()
         out["torch_warm_v1"] = _warm(run(slow), v1, args.top_k)
         out["torch_warm_v2"] = _warm(run(slow), v2, args.top_k)
+    if args.e2e:
+        out["e2e"] = _e2e(args.e2e)
     if args.json:
         print(json.dumps(out))
     else:
