@@ -350,3 +350,17 @@ def test_captions_say_every_segment_in_order():
         at = [text.index(p) for p in ("slowly pushes in", "while panning left", "holds for a second",
                                       "cut to a close-up", VERB["craneUp"])]
         assert at == sorted(at) and text.startswith("Handheld"), text
+
+
+@pytest.mark.parametrize("fps,frames", [(24.0, None), (60.0, None), (None, 12), (None, 400)])
+def test_resampling_carries_the_segments_by_time(fps, frames):
+    traj = lenscraft.shoot({"segments": [
+        {"movement": {"type": "panLeft"}, "duration_s": 1.0},
+        {"cut": True, "movement": {"type": "static"}, "duration_s": 1.3},
+        {"movement": {"type": "tiltUp"}, "duration_s": 0.7}]})
+    out = traj.resample(fps=fps) if fps else traj.resample(n_frames=frames)
+    segs = out.segments  # validated: a partition of the new frames
+    assert [s["cut"] for s in segs] == [False, True, False]
+    for old, new in zip(traj.segments, segs):
+        assert out.times[new["first"]] >= traj.times[old["first"]] - 1e-9
+        assert new["first"] == 0 or out.times[new["first"] - 1] < traj.times[old["first"]]

@@ -413,10 +413,34 @@ class Trajectory:
                 lin(s.center), lin(s.size), lin(np.unwrap(s.yaw)), s.class_name,
                 s.attention_center, s.attention_size,
             )
+        extra = dict(self.extra)
+        if "segments" in extra:
+            extra["segments"] = remap_segments(self.segments, t_old, t_new)
         return Trajectory(
             lin(self.position), rot, lin(self.focal_length_mm), new_fps, self.sensor_mm,
-            subj, self.shot, self.engine, dict(self.extra),
+            subj, self.shot, self.engine, extra,
         )
+
+
+def remap_segments(segments: list[dict[str, Any]], t_old, t_new) -> list[dict[str, Any]]:
+    """A segment table (``Trajectory.segments``) on frames at times ``t_old`` carried to frames
+    at ``t_new`` (same span): each segment starts at the first new frame at or after its old
+    first frame's time; segments left with no frame merge into the next (a cut is kept)."""
+    t_new = np.asarray(t_new, float)
+    starts = [int(np.searchsorted(t_new, t_old[seg["first"]] - 1e-9)) for seg in segments]
+    out: list[dict[str, Any]] = []
+    for k, seg in enumerate(segments):
+        first = 0 if k == 0 else starts[k]
+        last = len(t_new) - 1 if k == len(segments) - 1 else starts[k + 1] - 1
+        if last < first:
+            if k + 1 < len(segments) and seg.get("cut"):
+                segments[k + 1] = {**segments[k + 1], "cut": True}
+            continue
+        if out and out[-1]["last"] >= first:
+            continue
+        out.append({"first": first, "last": last, "cut": bool(seg.get("cut", False)) and k > 0})
+    out[-1]["last"] = len(t_new) - 1
+    return out
 
 
 def check_segments(table: Any, n_frames: int) -> list[dict[str, Any]]:
