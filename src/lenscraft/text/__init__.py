@@ -1,8 +1,8 @@
 """Text: offline text encoders, the field-phrase embedding table, the paraphrase corpus
 and the translator (free prompt -> shot descriptions).
 
-``get_encoder`` and ``phrase_embeddings`` are cheap to import; ``translate`` loads torch
-and the encoder on first use.
+``get_encoder`` and ``phrase_embeddings`` are cheap to import; ``translate`` loads the
+NumPy translator (MiniLM + setup net, text/fastnet.py; no torch) on first use.
 """
 
 from __future__ import annotations
