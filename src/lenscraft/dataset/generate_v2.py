@@ -158,8 +158,7 @@ def _film_group(seq: Q.SequenceBatch, cls, mot, fps: float, r_subject, r_sim):
 
 def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
     """Generate v2 shard ``index``: (summary, Parquet bytes), as ``generate.make_shard``."""
-    from lenscraft.language.captions import caption_v2
-    from lenscraft.language.schema import parse_shot
+    from lenscraft.language.captions import caption_doc
 
     n = settings.shard_rows(index)
     if n <= 0:
@@ -179,18 +178,18 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
         out, subjects, amount, duration, reason, squeeze = _film_group(
             seq, cls_all[shots], mot_all[shots], fps, r_subject, r_sim)
         moving = np.asarray(subjects.moving)
+        resolved = Q.resolved_shots(seq, amount, duration, subjects)
         for j, b in enumerate(shots):
             rows = np.flatnonzero(seq.shot == j)
             rows = rows[np.argsort(seq.k[rows])]
             t = int(out.n_frames[j])
             asked = _asked(seq, j, rows, float(seq.total_s[j]) if squeeze[j] else None, r_text)
-            shot = parse_shot(asked)
             per_row[b] = {
                 "fps": fps, "n_frames": t, "valid": reason[j] == "",
                 "first": out.first[rows].tolist(), "last": out.last[rows].tolist(),
                 "cut": seq.cut[rows].tolist(), "shot": json.dumps(asked, sort_keys=True),
-                "resolved": json.dumps(Q.resolved_shot(shot, seq, amount, duration, subjects, j), sort_keys=True),
-                "caption": caption_v2(shot, int(r_text.integers(3))),
+                "resolved": json.dumps(resolved[j], sort_keys=True),
+                "caption": caption_doc(asked, int(r_text.integers(3))),
                 "caption_low": _low_caption(seq, rows, amount, duration),
                 "camera.position": out.position[j, :t], "camera.rotation": out.rotation[j, :t],
                 "camera.focal_length_mm": out.focal_length_mm[j, :t],

@@ -32,6 +32,7 @@ CUT_RATE = 0.2
 NUMERIC_RATE = 0.2
 TIMED_RATE = 0.2
 SET_SIZE_P = (0.5, 0.3, 0.2)
+_SET_CDF = np.cumsum(SET_SIZE_P)[:-1]
 #: the axes a sampled movement set draws from (ride only with a moving subject)
 _AXES = tuple(a for a in moves.AXES if a != "ride")
 #: axis -> its two names (sign +1, sign -1)
@@ -53,9 +54,9 @@ def _draw_set(rng, moving: bool, previous: tuple) -> tuple[tuple[str, ...], np.n
         elif moving and rng.random() < 0.1:
             names = (("follow", "track")[rng.integers(2)],)
         else:
-            k = rng.choice(3, p=SET_SIZE_P) + 1
-            axes = rng.choice(len(_AXES), size=k, replace=False)
-            names = tuple(_NAMES[_AXES[a]][int(rng.choice((-1, 1)))] for a in sorted(axes))
+            k = int(np.searchsorted(_SET_CDF, rng.random(), side="right")) + 1
+            axes = sorted(rng.permutation(len(_AXES))[:k])
+            names = tuple(_NAMES[_AXES[a]][1 if rng.random() < 0.5 else -1] for a in axes)
         if names != previous:
             break
     sign = np.zeros(len(moves.AXES))

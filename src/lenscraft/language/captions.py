@@ -205,51 +205,69 @@ def _amount_phrase(amount) -> str:
         return ""
     if isinstance(amount, str):
         return _AMOUNT_WORD[amount]
+    if not isinstance(amount, dict):
+        amount = amount.model_dump(exclude_none=True)
     bits = []
-    if amount.angle_deg is not None:
-        bits.append(f"by {amount.angle_deg:.3g} degrees")
-    if amount.distance_m is not None:
-        bits.append(f"by {amount.distance_m:.3g} m")
-    if amount.distance_ratio is not None:
-        bits.append(f"by {amount.distance_ratio:.0%} of the distance")
-    if amount.zoom_ratio is not None:
-        bits.append(f"by {amount.zoom_ratio:.3g}x")
+    if amount.get("angle_deg") is not None:
+        bits.append(f"by {amount['angle_deg']:.3g} degrees")
+    if amount.get("distance_m") is not None:
+        bits.append(f"by {amount['distance_m']:.3g} m")
+    if amount.get("distance_ratio") is not None:
+        bits.append(f"by {amount['distance_ratio']:.0%} of the distance")
+    if amount.get("zoom_ratio") is not None:
+        bits.append(f"by {amount['zoom_ratio']:.3g}x")
     return " and ".join(bits)
 
 
-def segment_phrase(seg) -> str:
-    """One beat: "slowly pushes in while panning left a little for 3 seconds"."""
-    names = seg.movement.names() or ("static",)
+def _setup_words(setup: dict | None) -> str:
+    """``_setup_clause`` of a plain dict."""
+    if not setup:
+        return ""
+    bits = []
+    for key, table in (("shot_size", _SHOT), ("camera_angle", _ANGLE), ("subject_view", _VIEW),
+                       ("subject_framing", _FRAMING)):
+        if setup.get(key):
+            bits.append(table[setup[key]])
+    return ", ".join(bits)
+
+
+def segment_phrase(seg: dict) -> str:
+    """One beat of a description dict: "slowly pushes in while panning left a little for
+    3 seconds"."""
+    mv = seg.get("movement") or {}
+    names = mv.get("type") or "static"
+    names = [names] if isinstance(names, str) else list(names)
     verbs = [VERB[n] for n in names]
     text = verbs[0]
     if len(verbs) == 2:
         text += f" while {_ing(verbs[1])}"
     elif len(verbs) > 2:
         text += ", " + ", ".join(_ing(v) for v in verbs[1:-1]) + f" and {_ing(verbs[-1])}"
-    pace = _PACE_WORD[seg.movement.pace] if seg.movement.pace else ""
-    if pace and names != ("static",):
+    still = names == ["static"]
+    pace = _PACE_WORD[mv["pace"]] if mv.get("pace") else ""
+    if pace and not still:
         text = f"{pace} {text}"
-    amount = _amount_phrase(seg.movement.amount)
+    amount = _amount_phrase(mv.get("amount"))
     if amount:
         text += f" {amount}"
-    if seg.movement.speed and names != ("static",):
-        text += f" {_SPEED[seg.movement.speed]}"
-    if seg.duration_s is not None:
-        text += f" {_seconds(seg.duration_s)}"
-    if seg.final is not None:
-        end = _setup_clause(seg.final)
-        if end:
-            text += f", ending {end}"
+    if mv.get("speed") and not still:
+        text += f" {_SPEED[mv['speed']]}"
+    if seg.get("duration_s") is not None:
+        text += f" {_seconds(seg['duration_s'])}"
+    end = _setup_words(seg.get("final"))
+    if end:
+        text += f", ending {end}"
     return text
 
 
-def caption_v2(shot: Shot, style: int = 0) -> str:
-    """English for a v2 shot, every segment said in order: "Handheld, the camera starts in
-    a long shot, slowly pushes in while panning left, then holds for a second; cut to a
-    close-up seen from behind: the camera cranes up by 30 degrees." ``style`` varies the
+def caption_doc(doc: dict, style: int = 0) -> str:
+    """English for a v2 description given as a plain dict (``Shot.to_dict()``, or a
+    dataset row's asked JSON): every segment in order, "Handheld, the camera starts in a
+    long shot and slowly pushes in while panning left, then holds for a second; cut to a
+    close-up, seen from behind: the camera cranes up by 30 degrees." ``style`` varies the
     sequence markers."""
-    segs = shot.segment_list()
-    start = _setup_clause(shot.initial)
+    segs = doc.get("segments") or [{"movement": doc.get("movement") or {}, "final": doc.get("final")}]
+    start = _setup_words(doc.get("initial"))
     head = "the camera"
     if start:
         head += f" starts {start} and"
@@ -257,23 +275,28 @@ def caption_v2(shot: Shot, style: int = 0) -> str:
     beat = 0
     for k, seg in enumerate(segs):
         phrase = segment_phrase(seg)
-        if seg.cut:
-            setup = _setup_clause(seg.initial).removeprefix("in ") or "a new angle"
+        if seg.get("cut"):
+            setup = _setup_words(seg.get("initial")) .removeprefix("in ") or "a new angle"
             parts.append(f"; cut to {setup}: the camera {phrase}")
             beat = 0
             continue
         if k == 0:
             parts.append(f"{head} {phrase}")
         else:
-            last = k == len(segs) - 1 or segs[k + 1].cut
+            last = k == len(segs) - 1 or segs[k + 1].get("cut")
             marker = ("then", "and finally", "then")[style % 3] if last and beat > 1 else \
                 ("then", "after that", "next")[(beat - 1 + style) % 3]
             parts.append(f", {marker} {phrase}")
         beat += 1
     text = "".join(parts)
-    lead = _STYLE_WORD.get(shot.style or "locked", "")
+    lead = _STYLE_WORD.get(doc.get("style") or "locked", "")
     if lead:
         text = f"{lead}, {text}"
-    if shot.duration_s is not None:
-        text += f", {_seconds(shot.duration_s)} in all"
+    if doc.get("duration_s") is not None:
+        text += f", {_seconds(doc['duration_s'])} in all"
     return text[0].upper() + text[1:] + "."
+
+
+def caption_v2(shot: Shot, style: int = 0) -> str:
+    """``caption_doc`` of a ``Shot``."""
+    return caption_doc(shot.to_dict(), style)

@@ -670,47 +670,61 @@ def _pace_word(ratio: float) -> str:
     return words[int(np.argmin(np.abs(logs - np.log(max(ratio, 1e-9)))))]
 
 
-def resolved_shot(shot, seq: SequenceBatch, amount, duration, subjects: SubjectBatch, b: int) -> dict:
-    """The description shot ``b`` was filmed from, every open field filled (DESIGN.md §6
-    ``shot_resolved``): the start setup, each segment's movement with its amount (the
-    largest per unit over its axes: ``angle_deg``, ``distance_m``, ``zoom_ratio``), pace
-    (the one asked, or the one a fixed duration implies) and duration."""
-    rows = np.flatnonzero(seq.shot == b)
-    rows = rows[np.argsort(seq.k[rows])]
-    speed = _pace_speed(seq, rows, subjects.size[seq.shot[rows]]) / seq.pace[rows, None]  # normal
-    segs = []
-    src = shot.segment_list()
-    for j, r in enumerate(rows):
-        mv = src[j].movement
+_SPEED_OF_EASING = {EASE[e]: sp for sp, e in M.SPEED_EASING.items()}
+
+
+def resolved_shots(seq: SequenceBatch, amount, duration, subjects: SubjectBatch) -> list[dict]:
+    """The descriptions the shots were filmed from, every open field filled (DESIGN.md §6
+    ``shot_resolved``), one dict per shot: the start setup, each segment's movement with its
+    amount (the largest per unit over its axes: ``angle_deg``, ``distance_m``,
+    ``zoom_ratio``), profile, pace (the one the amount and the duration imply: the asked one
+    unless a fixed duration changed it) and duration, its cut and final, and the style."""
+    n = len(seq.k)
+    normal = _pace_speed(seq, np.arange(n), subjects.size[seq.shot]) / seq.pace[:, None]
+    driven = seq.sign != 0
+    mag = np.abs(amount)
+    unit = np.array([V.AXIS_UNIT[a] for a in moves.AXES])
+    per_unit = {}
+    for u, key in (("angle", "angle_deg"), ("distance", "distance_m"), ("zoom", "zoom_ratio")):
+        m = driven & (unit == u)[None]
+        big = np.where(m, mag, -1.0).max(-1)
+        if u == "angle":
+            val = np.degrees(big)
+        elif u == "zoom":
+            val = np.exp(np.where(m, amount, 0.0).sum(-1))  # one focal axis
+        else:
+            val = big
+        per_unit[key] = (m.any(-1) & (big > 0), val)
+    timed = driven & np.isfinite(normal) & (mag > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        factor = np.where(timed, mag / normal, 0.0).max(-1) / np.maximum(duration, 1e-12)
+    words = list(M.PACE_FACTOR)
+    logs = np.log([M.PACE_FACTOR[w] for w in words])
+    pace_idx = np.argmin(np.abs(logs[None] - np.log(np.maximum(factor, 1e-9))[:, None]), -1)
+    asked_pace = {v: k for k, v in M.PACE_FACTOR.items()}
+    out: list[dict] = [{"initial": {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(SETUP, seq.initial[b])},
+                        "segments": [], "style": V.STYLES[int(seq.style[b])]} for b in range(seq.n_shots)]
+    for r in np.lexsort((seq.k, seq.shot)):
         names = seq.names[r]
-        amt = {}
-        for unit, key, conv in (("angle", "angle_deg", np.degrees), ("distance", "distance_m", float),
-                                ("zoom", "zoom_ratio", np.exp)):
-            axes = [AX[a] for a in moves.AXES if V.AXIS_UNIT[a] == unit and seq.sign[r, AX[a]] != 0]
-            if axes:
-                i = max(axes, key=lambda a: abs(amount[r, a]))
-                v = abs(amount[r, i]) if unit != "zoom" else amount[r, i]
-                amt[key] = round(float(conv(v)), 6)
-        timed = [a for a in range(N_AX) if seq.sign[r, a] != 0 and np.isfinite(speed[j, a])
-                 and abs(amount[r, a]) > 0]
-        pace = mv.pace or "normal"
-        if timed:  # the pace the amount and the duration imply (a fixed duration may change it)
-            factor = max(abs(amount[r, a]) / speed[j, a] for a in timed) / duration[r]
-            pace = _pace_word(factor) if factor > 0 else pace
+        pace = words[int(pace_idx[r])] if timed[r].any() else asked_pace.get(float(seq.pace[r]), "normal")
         movement = {"type": list(names) if len(names) > 1 else names[0],
-                    "speed": mv.speed or "smoothStartStop", "pace": pace}
+                    "speed": _SPEED_OF_EASING.get(int(seq.easing[r]), "smoothStartStop"), "pace": pace}
+        amt = {key: round(float(val[r]), 6) for key, (has, val) in per_unit.items() if has[r]}
         if amt:
             movement["amount"] = amt
-        seg = {"movement": movement, "duration_s": round(float(duration[r]), 6)}
+        seg: dict = {"movement": movement, "duration_s": round(float(duration[r]), 6)}
         if seq.cut[r]:
             seg["cut"] = True
-            seg["initial"] = {f: V.SETUP_FIELDS[f][int(c)] for f, c in
-                              zip(SETUP, np.where(seq.cut_setup[r] >= 0, seq.cut_setup[r], -1)) if c >= 0}
-        if src[j].final is not None:
-            seg["final"] = src[j].final.model_dump(exclude_none=True)
-        style = seq.seg_style[r]
-        if style >= 0:
-            seg["style"] = V.STYLES[int(style)]
-        segs.append(seg)
-    return {"initial": {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(SETUP, seq.initial[b])},
-            "segments": segs, "style": V.STYLES[int(seq.style[b])]}
+            seg["initial"] = {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(SETUP, seq.cut_setup[r]) if c >= 0}
+        final = {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(SETUP, seq.final[r]) if c >= 0}
+        if final:
+            seg["final"] = final
+        if seq.seg_style[r] >= 0:
+            seg["style"] = V.STYLES[int(seq.seg_style[r])]
+        out[int(seq.shot[r])]["segments"].append(seg)
+    return out
+
+
+def resolved_shot(shot, seq: SequenceBatch, amount, duration, subjects: SubjectBatch, b: int) -> dict:
+    """``resolved_shots`` of shot ``b`` alone."""
+    return resolved_shots(seq, amount, duration, subjects)[b]
