@@ -74,7 +74,14 @@ def test_health_and_the_pages(client):
     for asset in ("/viewer/viewer.js", "/viewer/three.module.js", "/studio/studio.js", "/studio/studio.css"):
         assert client.get(asset).status_code == 200, asset
     assert client.get("/viewer/page.py").status_code == 404  # only the listed assets
-    assert client.get("/docs").status_code == 200
+    docs = client.get("/docs")
+    assert docs.status_code == 200
+    # the docs' assets come from the server itself (offline), never from a CDN
+    import re
+
+    assets = re.findall(r'(?:src|href)="([^"]+)"', docs.text)
+    assert assets and all(a.startswith("/") for a in assets), assets
+    assert all(client.get(a).status_code == 200 for a in assets)
     paths = client.get("/openapi.json").json()["paths"]
     assert {"/health", "/shoot", "/translate", "/inspect", "/export"} <= set(paths)
 

@@ -30,6 +30,7 @@ from typing import Any, Optional
 from fastapi import Body, FastAPI, Query, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
+from fastapi_offline import FastAPIOffline
 from pydantic import BaseModel, ConfigDict, Field
 
 import lenscraft
@@ -239,7 +240,9 @@ def _json(value: Any, notes: list[str] | None = None, elapsed: float | None = No
 def create_app() -> FastAPI:
     """The FastAPI app of DESIGN.md §7 (plus /schema and /view, which the studio reads)."""
     _install_warning_sink()
-    app = FastAPI(title="LensCraft", version=lenscraft.__version__,
+    # FastAPIOffline: the same FastAPI, with the /docs and /redoc assets served by the app
+    # (plain FastAPI's docs load them from a CDN, so they are blank offline)
+    app = FastAPIOffline(title="LensCraft", version=lenscraft.__version__,
                   description="Describe a shot, get a camera trajectory. The studio is at /.")
     _install_errors(app)
 
