@@ -280,12 +280,30 @@ def _movement_v2(seg: dict) -> dict[str, Any]:
     return movement
 
 
+#: a one-segment compound reading gives way to v1's single name when that name's axes are
+#: in the set and every other axis moves at under this share of its rate (a lens or
+#: framing correction along a v1 move, not a second move)
+V1_MAIN_SHARE = 0.5
+
+
+def _v1_holds(v1_type: str, seg: dict) -> bool:
+    from lenscraft.language.vocabulary import MOVEMENT_AXIS
+
+    axes = {a for a, _ in MOVEMENT_AXIS.get(v1_type, ())}
+    rates = seg.get("rates", {})
+    if not axes or not axes <= set(rates):
+        return False
+    main = max(abs(rates[a]) for a in axes)
+    return all(abs(r) < V1_MAIN_SHARE * main for a, r in rates.items() if a not in axes)
+
+
 def shot_v2(shot_v1: dict, v2: dict, arrays: dict, fps: float, n_frames: int) -> dict:
     """The measured SCD (DESIGN.md §6) from the v1 reading ``shot_v1`` and the v2 segments.
 
     One segment keeps the v1 shape (``initial``/``movement``/``final``); its movement is the
-    v1 reading where the v2 one is a single name too (a one-move shot reads as it always
-    did), else the v2 set; pace and amount come from v2, with ``duration_s`` and ``style``.
+    v1 reading where the v2 one is a single name too, or a set holding v1's name whose
+    other axes move at under ``V1_MAIN_SHARE`` of its rate (a one-move shot reads as it
+    always did), else the v2 set; pace and amount come from v2, with ``duration_s`` and ``style``.
     Several segments: ``segments`` (movement, duration_s, cut, initial after a cut, final)
     and ``style``."""
     segs = v2["segments"]
@@ -295,7 +313,8 @@ def shot_v2(shot_v1: dict, v2: dict, arrays: dict, fps: float, n_frames: int) ->
         seg = segs[0]
         out.update({k: v for k, v in shot_v1.items() if k != "movement"})
         movement = dict(shot_v1["movement"])
-        if len(seg["names"]) > 1 or not has_subject:
+        single = len(seg["names"]) == 1
+        if not _v1_holds(movement["type"], seg) and not (single and has_subject):
             movement = _movement_v2(seg)
         elif movement["type"] != "static":
             for key in ("pace", "amount"):
