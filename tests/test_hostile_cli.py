@@ -166,6 +166,13 @@ CASES = {
                               "--out", "ds"],
     "shoot --export pdf": ["shoot", "--shot", "CU", "--export", "pdf", "--out", "NEW"],
     "translate --top-k 100000": ["translate", "a close up", "--top-k", "100000"],
+    # the other command groups
+    "dataset stats of a file": ["dataset", "stats", "bin.png"],
+    "dataset generate --fps nan": ["dataset", "generate", "--samples", "5", "--fps", "nan", "--out", "ds"],
+    "evaluate report, no dataset": ["evaluate", "report", "--data", "nodata", "--out", "rep"],
+    "evaluate baseline, unknown kind": ["evaluate", "baseline", "train", "--kind", "xx", "--data", "nodata"],
+    "evaluate metrics, binary file": ["evaluate", "metrics", "--real", "bin.png", "--fake", "bin.png"],
+    "train, unknown config": ["train", "--data", "simulate", "--config", "huge", "--out", "runs"],
 }
 
 

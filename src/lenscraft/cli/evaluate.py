@@ -78,7 +78,10 @@ def register(app: typer.Typer) -> None:
             None, help="Sample the CCD-style model with this many strided DDPM steps (default: all 1000)."),
     ) -> None:
         """Run every available engine on the test split and write report.md."""
+        from lenscraft.dataset import open_dataset
         from lenscraft.evaluate.report import build_report
+
+        open_dataset(data, verify=False)  # a bad --data fails before any progress bar
 
         path = build_report(
             data_dir=data, out_dir=out, samples=samples,
@@ -107,9 +110,12 @@ def register(app: typer.Typer) -> None:
         """Train a baseline on a dataset with a given step/batch budget."""
         from tqdm import tqdm
 
-        from lenscraft.evaluate.baselines import default_weights_path, train_baseline
+        from lenscraft.errors import InputError
+        from lenscraft.evaluate.baselines import KINDS, default_weights_path, train_baseline
         from lenscraft.evaluate.judge import dataset_pairs
 
+        if kind not in KINDS:  # before any data is read or a progress bar is drawn
+            raise InputError(f"--kind: unknown baseline {kind!r}; allowed: {', '.join(KINDS)}")
         pairs = dataset_pairs(data, "train", limit=limit)
         bar = tqdm(total=steps, desc=f"train {kind}")
 
