@@ -88,7 +88,9 @@ def _apply_common_limits(root: typer.Typer) -> None:
                 continue
             for param in inspect.signature(command.callback).parameters.values():
                 info = param.default
-                decls = getattr(info, "param_decls", None) or ()
+                if not hasattr(info, "param_decls"):
+                    continue
+                decls = info.param_decls or (f"--{param.name.replace('_', '-')}",)
                 if "--seed" in decls and getattr(info, "min", None) is None:
                     info.min = 0
                 if "--frames" in decls and getattr(info, "max", None) is None:
