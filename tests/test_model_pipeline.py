@@ -99,8 +99,8 @@ def test_bad_subject_source_and_sizes_are_refused(weights):
         generate(SHOT, s, 10, 30.0, weights=weights)
     with pytest.raises(InputError, match="frames"):
         generate(SHOT, _subject(12), 10, 30.0, weights=weights)
-    with pytest.raises(InputError, match="more than"):
-        generate(SHOT, _subject(100), 100, 30.0, weights=weights)
+    # longer than the network's window: generated at its length and upsampled, not refused
+    assert generate(SHOT, _subject(100), 100, 30.0, weights=weights).n_frames == 100
     src = generate(SHOT, _subject(), 10, 30.0, weights=weights)
     src.position[2, 0] = np.inf
     with pytest.raises(InputError, match="source"):

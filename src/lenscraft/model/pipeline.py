@@ -140,8 +140,8 @@ def generate(shot, subject, n_frames: int, fps: float, *, keyframes: list[dict] 
         raise InputError(f"fps: expected a positive number, got {fps!r}")
     model = load_model(weights)
     if n_frames > model.config.max_frames:
-        raise InputError(f"frames: {n_frames} is more than the model's {model.config.max_frames}; "
-                         f"generate fewer frames and resample the trajectory")
+        return _generate_long(shot, subject, n_frames, fps, keyframes=keyframes, source=source,
+                              seed=seed, weights=weights, native=model.config.max_frames)
     kfs = parse_keyframes(keyframes, n_frames)
     subj, subject = _subject_arrays(subject, n_frames)
     asked = _asked(shot, model)
@@ -175,3 +175,47 @@ def generate(shot, subject, n_frames: int, fps: float, *, keyframes: list[dict] 
     if shot is not None:
         shot_dict = shot if isinstance(shot, dict) else shot.to_dict()
     return Trajectory(pos, rot, focal, float(fps), subject=subject, shot=shot_dict, engine="model")
+
+
+def _generate_long(shot, subject, n_frames: int, fps: float, *, keyframes, source, seed,
+                   weights, native: int):
+    """A shot longer than the network's ``max_frames``: generated at ``native`` frames over
+    the same duration (the subject and any source resampled to them; the decoder reads
+    progress u = t / (n - 1), so the move spans the shot), upsampled with C2 splines (a
+    cubic spline for position and log focal length, ``scipy``'s ``RotationSpline`` for the
+    rotation: no jump in speed or turn rate at the native frames), then bent through the
+    keyframes at the full length, so they stay exact."""
+    from lenscraft.trajectory import SubjectTrack, Trajectory
+
+    kfs = parse_keyframes(keyframes, n_frames)
+    _, subject_full = _subject_arrays(subject, n_frames)
+    duration = (n_frames - 1) / fps
+    native_fps = (native - 1) / duration
+    sub_native = subject_full
+    if isinstance(subject_full, SubjectTrack):
+        holder = Trajectory(np.zeros((n_frames, 3)), np.tile([0.0, 0.0, 0.0, 1.0], (n_frames, 1)),
+                            np.full(n_frames, 35.0), fps, subject=subject_full)
+        sub_native = holder.resample(n_frames=native).subject
+    src = None if source is None else source.resample(n_frames=native)
+    short = generate(shot, sub_native, native, native_fps, source=src, seed=seed, weights=weights)
+    pos, rot, focal = upsample(short.position, short.rotation, short.focal_length_mm, n_frames)
+    if kfs:
+        pos, rot, focal = project(pos, rot, focal, kfs)
+    return Trajectory(pos, rot, focal, float(fps), subject=subject_full, shot=short.shot,
+                      engine="model")
+
+
+def upsample(position, rotation, focal_length_mm, n_frames: int):
+    """Camera arrays (T, 3), (T, 4) [x, y, z, w], (T,) over the same span at ``n_frames``
+    frames, through C2 splines (cubic for position and log focal length, ``RotationSpline``
+    for the rotation)."""
+    from scipy.interpolate import CubicSpline
+    from scipy.spatial.transform import Rotation, RotationSpline
+
+    t_old = np.linspace(0.0, 1.0, len(position))
+    t_new = np.linspace(0.0, 1.0, n_frames)
+    pos = CubicSpline(t_old, position, axis=0)(t_new)
+    focal = np.exp(CubicSpline(t_old, np.log(focal_length_mm))(t_new))
+    rot = RotationSpline(t_old, Rotation.from_quat(rotation))(t_new).as_quat()
+    rot = np.where(rot[:, 3:4] < 0, -rot, rot)
+    return pos, rot, focal
