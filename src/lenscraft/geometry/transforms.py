@@ -170,15 +170,15 @@ def matrix_to_quat_fast(m):
         d = np.stack([r[:, 0, 0], r[:, 1, 1], r[:, 2, 2]], -1)
         k = np.argmax(d, -1)
         out = np.empty((len(r), 4))
-        for axis, (i, j2, l) in enumerate(((0, 1, 2), (1, 2, 0), (2, 0, 1))):
+        for axis, (i, j2, k2) in enumerate(((0, 1, 2), (1, 2, 0), (2, 0, 1))):
             sel = k == axis
             rr = r[sel]
-            sq = np.sqrt(np.maximum(1.0 + rr[:, i, i] - rr[:, j2, j2] - rr[:, l, l], 1e-300)) * 2
+            sq = np.sqrt(np.maximum(1.0 + rr[:, i, i] - rr[:, j2, j2] - rr[:, k2, k2], 1e-300)) * 2
             o = np.empty((len(rr), 4))
             o[:, i] = 0.25 * sq
             o[:, j2] = (rr[:, i, j2] + rr[:, j2, i]) / sq
-            o[:, l] = (rr[:, i, l] + rr[:, l, i]) / sq
-            o[:, 3] = (rr[:, l, j2] - rr[:, j2, l]) / sq
+            o[:, k2] = (rr[:, i, k2] + rr[:, k2, i]) / sq
+            o[:, 3] = (rr[:, k2, j2] - rr[:, j2, k2]) / sq
             out[sel] = o
         q[bad] = out
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
