@@ -4,7 +4,12 @@ import pytest
 from lenscraft.geometry.easing import EASING_FUNCTIONS, ease
 from lenscraft.geometry.lens import box_corners, occupancy, project, vertical_fov_rad
 from lenscraft.geometry.rotations import (
-    camera_axes, look_at_quat, matrix_to_quat, quat_to_matrix, rotate_about_axis, yaw_pitch_roll,
+    camera_axes,
+    look_at_quat,
+    matrix_to_quat,
+    quat_to_matrix,
+    rotate_about_axis,
+    yaw_pitch_roll,
 )
 from lenscraft.language.vocabulary import EASINGS
 

@@ -7,7 +7,11 @@ from scipy.spatial.transform import Rotation
 
 from lenscraft.model.discrepancy import discrepancy, euler_xyz_to_matrix, rot6d_to_matrix
 from lenscraft.model.representation import (
-    Normalization, camera_features, camera_from_features, frame_for, subject_features,
+    Normalization,
+    camera_features,
+    camera_from_features,
+    frame_for,
+    subject_features,
 )
 
 

@@ -19,7 +19,10 @@ import torch
 from lenscraft.errors import InputError, MissingDependencyError
 from lenscraft.model.config import HIGH_FIELD_KEYS, ModelConfig
 from lenscraft.model.representation import (
-    Normalization, camera_features, frame_for, subject_features,
+    Normalization,
+    camera_features,
+    frame_for,
+    subject_features,
 )
 
 CAMERA_KEYS = ("camera.position", "camera.rotation", "camera.focal_length_mm")

@@ -73,6 +73,13 @@ def adherence(weights=None, n: int = 1000, seed: int = TEST_SEED) -> dict:
             "fields": {k: {"model": round(m[k], 3), "simulator": round(s[k], 3)} for k in REPORT_FIELDS}}
 
 
+def _field_column(readings: dict, section: str, reading: str) -> np.ndarray:
+    """One field of the inspector's readings: per shot for the movement, frame 0 for the
+    initial setup, the last frame for the final one."""
+    a = readings[reading]
+    return a if section == "movement" else (a[:, 0] if section == "initial" else a[:, -1])
+
+
 def confusion(weights=None, n: int = 1000,
               fields=("movement.type", "initial.subject_framing", "initial.shot_size")) -> dict:
     """Per asked value of ``fields``: how often the inspector reads it back from the model's
@@ -91,9 +98,7 @@ def confusion(weights=None, n: int = 1000,
         i = HIGH_FIELD_KEYS.index(key)
         section, name = key.split(".")
         reading = {"type": "movement_type", "speed": "movement_speed"}.get(name, name)
-        pick = (lambda r: r[reading]) if section == "movement" else (
-            lambda r: r[reading][:, 0] if section == "initial" else r[reading][:, -1])
-        m_read, s_read = np.asarray(pick(got_m)), np.asarray(pick(got_s))
+        m_read, s_read = (np.asarray(_field_column(g, section, reading)) for g in (got_m, got_s))
         values = model.phrases.values[i]
         table = {}
         for v, value in enumerate(values):
