@@ -12,12 +12,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from lenscraft.geometry.lens import DEFAULT_SENSOR_MM
+from lenscraft.geometry.lens import BOX_CORNER_SIGNS, DEFAULT_SENSOR_MM
 from lenscraft.geometry.rotations import yaw_matrix
 
 SENSOR = np.array(DEFAULT_SENSOR_MM, float)
-#: the signs of a box's 8 corners about its centre, (8, 3): x slowest, z fastest
-BOX_CORNER_SIGNS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
+# BOX_CORNER_SIGNS (8, 3), x slowest, z fastest: defined in geometry/lens.py, re-exported here
 
 #: a turn about +Y is a subject's heading: one definition (geometry.rotations.yaw_matrix)
 rot_y = yaw_matrix
