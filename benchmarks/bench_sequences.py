@@ -12,6 +12,7 @@ descriptions and the subjects is timed separately). Not a test: no thresholds.
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import time
 
@@ -51,14 +52,17 @@ def main() -> None:
     t0 = time.perf_counter()
     subjects = sample_subjects(cls, mot, frames, args.fps, np.random.default_rng(args.seed))
     t_subjects = time.perf_counter() - t0
-    best = np.inf
+    best, best_cpu = np.inf, np.inf
     for _ in range(args.repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out = S.film(seq, subjects, args.fps, np.random.default_rng(1))
         best = min(best, time.perf_counter() - t0)
+        best_cpu = min(best_cpu, time.process_time() - c0)
     print(f"{cpu_name()}; {args.shots} shots x {args.segments} segments, {args.seconds:g} s at "
           f"{args.fps:g} fps ({frames} frames), valid {out.valid.mean():.1%}")
-    print(f"film (resolve + render): {args.shots / best:,.0f} shots/s ({best:.3f} s)")
+    print(f"film (resolve + render): {args.shots / best:,.0f} shots/s ({best:.3f} s wall; "
+          f"CPU time {best_cpu:.3f} s: {args.shots / best_cpu:,.0f} shots/s)")
+    print(f"load average while running: {os.getloadavg()[0]:.1f}")
     print(f"sample descriptions: {args.shots / t_sample:,.0f} shots/s; subjects: "
           f"{args.shots / t_subjects:,.0f} shots/s")
 

@@ -53,13 +53,15 @@ def horizontal_right(rotation):
     return np.where(n > 1e-9, x / np.maximum(n, 1e-12), np.array([1.0, 0.0, 0.0]))
 
 
-def turn_world_y(rot, angle):
+def turn_world_y(rot, angle, inplace: bool = False):
     """Ry(angle) @ rot for rotations (..., 3, 3) and angles (...,): a turn about world +Y
-    (+ = to the left seen from above), written out row by row (the hot path)."""
+    (+ = to the left seen from above), written out row by row (the hot path). ``inplace``
+    overwrites ``rot``."""
     c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
-    out = rot.copy()
-    out[..., 0, :] = c * rot[..., 0, :] + s * rot[..., 2, :]
-    out[..., 2, :] = -s * rot[..., 0, :] + c * rot[..., 2, :]
+    out = rot if inplace else rot.copy()
+    row0 = rot[..., 0, :].copy()
+    out[..., 0, :] = c * row0 + s * rot[..., 2, :]
+    out[..., 2, :] = -s * row0 + c * out[..., 2, :]
     return out
 
 
@@ -72,13 +74,15 @@ def turn_world_y_vec(v, angle):
     return out
 
 
-def turn_local(rot, angle, axis: int):
-    """rot @ R_axis(angle): a turn about the camera's own X (0), Y (1) or Z (2) axis."""
+def turn_local(rot, angle, axis: int, inplace: bool = False):
+    """rot @ R_axis(angle): a turn about the camera's own X (0), Y (1) or Z (2) axis
+    (``inplace`` overwrites ``rot``)."""
     i, j = {0: (1, 2), 1: (2, 0), 2: (0, 1)}[axis]
     c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
-    out = rot.copy()
-    out[..., :, i] = c * rot[..., :, i] + s * rot[..., :, j]
-    out[..., :, j] = -s * rot[..., :, i] + c * rot[..., :, j]
+    out = rot if inplace else rot.copy()
+    col_i = rot[..., :, i].copy()
+    out[..., :, i] = c * col_i + s * rot[..., :, j]
+    out[..., :, j] = -s * col_i + c * out[..., :, j]
     return out
 
 
@@ -118,11 +122,11 @@ def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
         pos[i] = c0[i, None] + turn_world_y_vec(pos[i] - c0[i, None], az[i])
     i = np.flatnonzero((amount[:, AX["azimuth"]] != 0) | (amount[:, AX["yaw"]] != 0))
     if len(i):
-        rot[i] = turn_world_y(rot[i], (az[i] + amount[i, AX["yaw"], None] * progress[i]))
+        rot[i] = turn_world_y(rot[i], (az[i] + amount[i, AX["yaw"], None] * progress[i]), inplace=True)
     for axis, local in (("pitch", 0), ("roll", 2)):
         i = np.flatnonzero(amount[:, AX[axis]] != 0)
         if len(i):
-            rot[i] = turn_local(rot[i], amount[i, AX[axis], None] * progress[i], local)
+            rot[i] = turn_local(rot[i], amount[i, AX[axis], None] * progress[i], local, inplace=True)
     focal = f0[:, None] * np.exp(amount[:, AX["focal"], None] * progress)
     dz = np.flatnonzero(dolly_zoom)
     if len(dz):

@@ -290,8 +290,9 @@ def _progress(easing, u):
     return out
 
 
-def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps):
-    """Poses (m, T', ...) of segment rows at ``times`` (m, T') seconds in [t0, t1]."""
+def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps, frames=None):
+    """Poses (m, T', ...) of segment rows at ``times`` (m, T') seconds in [t0, t1]
+    (``frames`` (m, T'): the same as frame indices, when they are frames)."""
     u = np.clip((times - t0[:, None]) / np.maximum(t1 - t0, 1e-12)[:, None], 0.0, 1.0)
     prog = _progress(seq.easing[rows], u)
     c0, yaw0 = _pose_at(subjects, shot, t0, fps)
@@ -300,8 +301,11 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps):
     pos, rot, focal = moves.plan(st.p[shot], st.r[shot], st.f[shot], pivot0, amt, prog,
                                  seq.dolly_zoom[rows])
     m, tn = times.shape
-    c_t, yaw_t = _pose_at(subjects, np.repeat(shot, tn), times.ravel(), fps)
-    c_t, yaw_t = c_t.reshape(m, tn, 3), yaw_t.reshape(m, tn)
+    if frames is not None:  # on the frames themselves: no interpolation
+        c_t, yaw_t = subjects.center[shot[:, None], frames], subjects.yaw[shot[:, None], frames]
+    else:
+        c_t, yaw_t = _pose_at(subjects, np.repeat(shot, tn), times.ravel(), fps)
+        c_t, yaw_t = c_t.reshape(m, tn, 3), yaw_t.reshape(m, tn)
     ride = seq.ride[rows]
     if np.any(ride):  # follow / track ride with a smoothed heading
         w = max(1, int(round(RIDE_SMOOTH_S * fps)))
@@ -313,14 +317,14 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps):
     if len(i):
         d_yaw = yaw_t[i] - yaw0[i, None]
         pos[i] = c_t[i] + moves.turn_world_y_vec(pos[i] - c0[i, None], d_yaw)
-        rot[i] = moves.turn_world_y(rot[i], d_yaw)
+        rot[i] = moves.turn_world_y(rot[i], d_yaw, inplace=True)
     # fixed point (turns, zooms and holds): keep the position, pan so that a moving pivot
     # stays where the plan had it — an operator holding a walking subject in frame
     j = np.flatnonzero(~travels & _moving(subjects)[shot])
     if len(j):
         pivot_t = c_t[j] + moves.turn_world_y_vec(
             np.broadcast_to(st.off[shot[j], None], (len(j), tn, 3)), yaw_t[j])
-        rot[j] = moves.turn_world_y(rot[j], _bearing_change(pos[j], pivot0[j], pivot_t))
+        rot[j] = moves.turn_world_y(rot[j], _bearing_change(pos[j], pivot0[j], pivot_t), inplace=True)
     return pos, rot, focal
 
 
@@ -461,7 +465,7 @@ def render(seq: SequenceBatch, subjects: SubjectBatch, fps: float, amount, durat
             ok = idx <= last[rows, None]
             idx_c = np.minimum(idx, last[rows, None])
             p_, r_, f_ = _segment(seq, rows, st, shot, amount[rows], t0[rows], t1[rows],
-                                  idx_c / fps, subjects, fps)
+                                  idx_c / fps, subjects, fps, frames=idx_c)
             sh = np.broadcast_to(shot[:, None], idx.shape)[ok]
             pos[sh, idx[ok]] = p_[ok]
             rot[sh, idx[ok]] = r_[ok]
