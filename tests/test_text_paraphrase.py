@@ -157,3 +157,53 @@ def test_marker_patterns_are_fixed():
     again = P._marker_patterns()
     for fam, pats in again.items():
         assert pats == P.FAMILIES[fam]
+
+
+# --- v2 corpus -------------------------------------------------------------------------------
+
+
+def test_v2_corpus_deterministic_and_split():
+    a = P.generate_v2_corpus(200, 7, "test")
+    b = P.generate_v2_corpus(200, 7, "test")
+    assert a.texts == b.texts and a.truth == b.truth
+    assert a.texts != P.generate_v2_corpus(200, 8, "test").texts
+    assert set(P.V2_TRAIN_FAMILIES).isdisjoint(P.V2_TEST_FAMILIES)
+    assert set(a.family) == set(P.V2_TEST_FAMILIES)
+    assert set(P.generate_v2_corpus(300, 0, "train").family) == set(P.V2_TRAIN_FAMILIES)
+    with pytest.raises(InputError, match="split"):
+        P.generate_v2_corpus(3, 0, "valid")
+    with pytest.raises(InputError, match="family"):
+        P.render_v2(a.truth[0], "nope", np.random.default_rng(0))
+
+
+def test_v2_truths_are_valid_shots():
+    """Every sampled truth is a §6 shot the schema accepts: one name per axis, static
+    alone, the first segment no cut; the subject noun is in the text."""
+    from lenscraft.language.schema import parse_spec
+
+    corpus = P.generate_v2_corpus(400, 2, "train", noise=False)
+    for text, t in zip(corpus.texts, corpus.truth):
+        segs = []
+        for k, s in enumerate(t["segments"]):
+            mv = {"type": s["moves"] if len(s["moves"]) > 1 else s["moves"][0]}
+            if s["pace"]:
+                mv["pace"] = s["pace"]
+            if s["amount"]:
+                mv["amount"] = s["amount"]
+            seg = {"movement": mv, "cut": s["cut"]}
+            if s["duration_s"]:
+                seg["duration_s"] = s["duration_s"]
+            segs.append(seg)
+        assert not segs[0]["cut"]
+        parse_spec({"segments": segs, "style": t["style"], "duration_s": t["duration_s"]})
+        if t["subject"]["noun"]:
+            assert t["subject"]["noun"].lower() in text.lower(), text
+
+
+def test_v2_test_connectives_not_in_train_families():
+    """The held-out families' sequence markers and concurrency frames are not any train
+    family's."""
+    train = {m for f in P.V2_TRAIN_FAMILIES for m in P.V2_FAMILIES[f]["seq"] + P.V2_FAMILIES[f]["conc"]}
+    for f in P.V2_TEST_FAMILIES:
+        for m in P.V2_FAMILIES[f]["seq"] + P.V2_FAMILIES[f]["conc"]:
+            assert m not in train, (f, m)

@@ -556,7 +556,8 @@ V2_FAMILIES: dict[str, dict] = {
     "v2_list": {"seq": ["; ", ". ", "; then "], "conc": ["{A} and simultaneously {B}", "{A} while {Bing}"],
                 "person": "imperative"},
     # --- test (held out)
-    "v2_followed_by": {"seq": [", followed by ", ", followed by "], "conc": ["{A} whilst {Bing}", "{A} and {B}"],
+    "v2_followed_by": {"seq": [", followed by ", ", followed by "],
+                       "conc": ["{A} whilst {Bing}", "{A} together with {Bing}"],
                        "person": "third", "gerund_after_seq": True},
     "v2_afterwards": {"seq": [". Afterwards, ", "; afterwards ", ". Afterwards, "],
                       "conc": ["{A}, and meanwhile {B}", "{A} as you {B}"], "person": "imperative"},
