@@ -618,9 +618,11 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             aimed = _Frame(position[m], world_from_cam[m], logf[m], pivot[m], fps, cut[m], size_len[m],
                            follow=sight_turn(position[m], pivot[m], fps)).expand(m, b)
             frames.append(carried)
+    # change points: in the world, or for a moving subject in its carried frame (where a
+    # move made with it does not curve with its path)
     feat = world.features
     if carried is not None:
-        feat = np.concatenate([feat, np.where(moving_subject[:, None, None], carried.features, 0.0)], -1)
+        feat = np.where(moving_subject[:, None, None], carried.features, feat)
     starts = change_points(feat, cut, fps)
 
     # read, merge neighbours that read the same, read again: each pass only removes
