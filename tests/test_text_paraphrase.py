@@ -184,7 +184,7 @@ def test_v2_truths_are_valid_shots():
     corpus = P.generate_v2_corpus(400, 2, "train", noise=False)
     for text, t in zip(corpus.texts, corpus.truth):
         segs = []
-        for k, s in enumerate(t["segments"]):
+        for s in t["segments"]:
             mv = {"type": s["moves"] if len(s["moves"]) > 1 else s["moves"][0]}
             if s["pace"]:
                 mv["pace"] = s["pace"]

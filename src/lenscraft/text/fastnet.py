@@ -145,7 +145,7 @@ class MiniLM:
         for i in range(self.n_layers):
             p = f"encoder.layer.{i}."
 
-            def lin(x, name):
+            def lin(x, name, p=p):
                 return x @ w[p + name + ".weight.T"] + w[p + name + ".bias"]
 
             qkv = x @ w[p + "attention.self.qkv.weight"] + w[p + "attention.self.qkv.bias"]

@@ -305,14 +305,14 @@ _NOT_SUBJECT = {
     "angle", "background", "foreground", "distance", "action", "face", "eyes", "hand",
     "hands", "head", "body", "shoulders", "back", "front", "rear", "profile", "way",
     "position", "space", "area", "environment", "setting", "surroundings", "subject",
-    "subjects", "image", "picture", "composition", "framing", "scene", "moment", "end",
+    "subjects", "image", "picture", "composition", "framing", "moment", "end",
     "start", "beginning", "close", "opening", "closing", "final", "first", "last", "same",
     "time", "pace", "speed", "rate", "level", "eye", "line", "height", "above", "below",
     "table", "details", "detail", "texture", "textures", "light", "lighting", "shadows",
-    "screen", "close", "up", "closeup", "wide", "medium", "long", "extreme", "tight",
+    "screen", "up", "closeup", "wide", "medium", "long", "extreme", "tight",
     "full", "low", "high", "overhead", "birds", "aerial", "entire", "whole", "sequence",
     "other", "opposite", "world", "move", "movement", "motion", "zoom", "pan", "tilt",
-    "dolly", "truck", "arc", "orbit", "crane", "boom", "jib", "left", "pov", "sun",
+    "dolly", "truck", "arc", "orbit", "crane", "boom", "jib", "pov", "sun",
 }
 
 

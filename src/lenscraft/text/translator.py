@@ -36,7 +36,7 @@ import numpy as np
 
 from lenscraft.errors import InputError, LensCraftError
 from lenscraft.language import vocabulary as V
-from lenscraft.language.schema import Shot, Spec, parse_spec
+from lenscraft.language.schema import Shot, parse_spec
 from lenscraft.text.encoders import MAX_TOKENS, get_encoder, minilm_path
 from lenscraft.text.paraphrase import FIELD_KEYS, FIELD_VALUES
 
