@@ -82,6 +82,10 @@ def shoot(
         raise InputError(f"fps: must be a positive number, got {fps!r}")
     if frames is not None and frames < 2:
         raise InputError(f"frames: a shot needs at least 2 frames, got {frames}")
+    from lenscraft.trajectory import MAX_FRAMES
+
+    if frames is not None and frames > MAX_FRAMES:
+        raise InputError(f"frames: {frames:,} is more than the limit of {MAX_FRAMES:,} frames")
     fps = float(fps)
     if engine not in ENGINES:
         raise InputError(f"engine: unknown engine {engine!r}; engines: {', '.join(ENGINES)}")
@@ -423,10 +427,14 @@ def shot_frames(shot: Shot, subject, fps: float, seed: int = 0) -> int:
         seconds = float(duration.sum())
     else:
         seconds = _v1_seconds(shot, batch, fps)
-    frames = int(round(fps * seconds)) + 1
-    limit = int(round(M.MAX_TOTAL_S * fps)) + 1
-    if frames > limit:
+    from lenscraft.trajectory import MAX_FRAMES
+
+    if seconds > M.MAX_TOTAL_S:
         raise InputError(f"duration: {seconds:.4g} s is more than the {M.MAX_TOTAL_S:g} s a shot may last")
+    frames = int(round(fps * seconds)) + 1
+    if frames > MAX_FRAMES:
+        raise InputError(f"fps: {seconds:.4g} s at {fps:g} fps makes {frames:,} frames, more than the "
+                         f"limit of {MAX_FRAMES:,}; lower the fps or the duration")
     return max(frames, 2)
 
 

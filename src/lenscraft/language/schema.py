@@ -24,6 +24,8 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from lenscraft.errors import InputError
+from lenscraft.files import read_text
+from lenscraft.trajectory import MAX_FRAMES
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 
@@ -366,6 +368,8 @@ class Spec(Shot):
     def _frames(cls, v):
         if v is None:
             return v
+        if v > MAX_FRAMES:
+            raise ValueError(f"{v:,} frames is more than the limit of {MAX_FRAMES:,} (20 minutes at 30 fps)")
         if v < 2:
             raise ValueError(f"a shot needs at least 2 frames, got {v}")
         return v
@@ -413,10 +417,7 @@ def parse_spec(data: Any) -> Spec:
 def read_document(path: str | Path) -> Any:
     """Read a JSON or YAML file (by extension; YAML otherwise) with a clear error."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise InputError(f"cannot read {path}: {err.strerror}") from None
+    text = read_text(path)  # missing, a folder, binary, too large: an InputError naming it
     try:
         if path.suffix.lower() == ".json":
             return json.loads(text)
