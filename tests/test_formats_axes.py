@@ -37,7 +37,7 @@ def test_cases_are_what_the_docstring_says():
 
 
 def first_numbers(path: Path, skip: int = 0) -> np.ndarray:
-    lines = [l for l in path.read_text().splitlines() if l.strip() and not l.startswith("#")]
+    lines = [ln for ln in path.read_text().splitlines() if ln.strip() and not ln.startswith("#")]
     return np.array([float(v) for v in lines[skip].replace(",", " ").split()])
 
 
@@ -62,7 +62,7 @@ def test_opencv_world_to_camera(tmp_path, case, want):
     export(shot(*case), "motionctrl", tmp_path / "m.json", relative=False)
     np.testing.assert_allclose(np.reshape(json.loads((tmp_path / "m.json").read_text())[0], (3, 4)), want, atol=1e-12)
     export(shot(*case), "colmap", tmp_path / "c")
-    line = next(l for l in (tmp_path / "c" / "images.txt").read_text().splitlines() if l and l[0] != "#")
+    line = next(ln for ln in (tmp_path / "c" / "images.txt").read_text().splitlines() if ln and ln[0] != "#")
     img = np.array([float(v) for v in line.split()[:9]])
     r = Rotation.from_quat(np.r_[img[2:5], img[1]]).as_matrix()  # QW QX QY QZ
     np.testing.assert_allclose(np.c_[r, img[5:8]], want, atol=1e-12)

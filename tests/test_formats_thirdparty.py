@@ -71,7 +71,7 @@ def test_format_guessing(thirdparty):
 def test_re10k_18_and_19_columns_agree(thirdparty, tmp_path):
     src = THIRDPARTY / "realestate10k" / "0f47577ab3441480.txt"
     lines = src.read_text().splitlines()
-    (tmp_path / "18.txt").write_text("\n".join([lines[0]] + [" ".join(l.split()[1:]) for l in lines[1:]]) + "\n")
+    (tmp_path / "18.txt").write_text("\n".join([lines[0]] + [" ".join(ln.split()[1:]) for ln in lines[1:]]) + "\n")
     a, b = load(str(src.relative_to(THIRDPARTY))), import_file(tmp_path / "18.txt", "re10k", fps=a_fps(src))
     np.testing.assert_allclose(a.position, b.position, atol=1e-12)
     np.testing.assert_allclose(a.rotation, b.rotation, atol=1e-12)
@@ -80,7 +80,7 @@ def test_re10k_18_and_19_columns_agree(thirdparty, tmp_path):
 
 
 def a_fps(src):
-    stamps = [int(l.split()[0]) for l in src.read_text().splitlines()[1:]]
+    stamps = [int(ln.split()[0]) for ln in src.read_text().splitlines()[1:]]
     return (len(stamps) - 1) * 1e6 / (stamps[-1] - stamps[0])
 
 

@@ -13,7 +13,11 @@ from lenscraft.errors import InputError
 from lenscraft.geometry.easing import ease
 from lenscraft.geometry.lens import DEFAULT_FOCAL_MM, box_corners, occupancy, project
 from lenscraft.geometry.rotations import (
-    look_at_quat, matrix_to_quat, quat_to_matrix, rotate_about_axis, yaw_matrix,
+    look_at_quat,
+    matrix_to_quat,
+    quat_to_matrix,
+    rotate_about_axis,
+    yaw_matrix,
 )
 from lenscraft.inspect import inspect_batch, inspect_trajectory
 from lenscraft.inspect.movement import speed_class
@@ -95,7 +99,7 @@ def move(kind: str, p0, q0, centre, focal0, progress, amount):
     q = np.repeat(q0[None], T, 0).astype(float)
     f = np.full(T, focal0)
     d0 = np.linalg.norm(p0 - centre)
-    right, _, fwd = quat_to_matrix(q0)[:, 0], None, -quat_to_matrix(q0)[:, 2]
+    right = quat_to_matrix(q0)[:, 0]
     a = amount * progress
     sign = 1.0 if kind.endswith(("Left", "Up", "In")) and not kind.startswith("dollyOut") else -1.0
     if kind.startswith("dollyOutZoomIn"):

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import json
 
+from test_inspect import T, _trajectory
+
 from lenscraft.cli import main
 from lenscraft.language.schema import parse_shot
-
-from test_inspect import T, _trajectory
 
 
 def test_inspect_json_prints_shot_and_frames(tmp_path, capsys):

@@ -5,7 +5,7 @@ import yaml
 
 from lenscraft.errors import InputError
 from lenscraft.language import vocabulary as V
-from lenscraft.language.captions import all_field_phrases, caption, N_STYLES
+from lenscraft.language.captions import N_STYLES, all_field_phrases, caption
 from lenscraft.language.schema import dump_shot, json_schema, parse_shot, parse_spec
 
 

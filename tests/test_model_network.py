@@ -200,10 +200,10 @@ def test_size_loss_occupancy_matches_the_inspector_and_reads_a_zoom_as_its_log()
     """L_size's ROI occupancies, on normalized canonical features, are the inspector's
     (occupancy ratio / scale of every shot size) on the world arrays of simulated shots;
     a prediction that only changes the focal length by a factor s costs |log s|."""
+    from lenscraft.evaluate.adherence import read_shots
     from lenscraft.inspect.frames import SHOT_SCALE
     from lenscraft.model.losses import roi_corners, roi_occupancy, size_loss
     from lenscraft.train import report as R
-    from lenscraft.evaluate.adherence import read_shots
     from lenscraft.train.data import make_features, rows_from_simulator
 
     rows = rows_from_simulator(40, seed=4)

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import torch
 from scipy.spatial.transform import Rotation
+from test_train import random_phrases
 
 from lenscraft.errors import InputError
 from lenscraft.language.schema import parse_shot
@@ -14,8 +15,6 @@ from lenscraft.train.config import TrainConfig
 from lenscraft.train.data import synthetic_rows
 from lenscraft.train.fit import fit
 from lenscraft.trajectory import SubjectTrack, Trajectory
-
-from test_train import random_phrases
 
 
 @pytest.fixture(scope="module")

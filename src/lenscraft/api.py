@@ -555,7 +555,8 @@ def save_shot(traj: Trajectory, out, *, export: str | None = None) -> list[Path]
             preview_tmp = None
             written.insert(1, out / "preview.png")
         else:
-            warnings.warn("no preview.png: the storyboard renderer (lenscraft.preview) is not available")
+            warnings.warn("no preview.png: the storyboard renderer (lenscraft.preview) is not available",
+                          stacklevel=2)
     finally:
         if preview_tmp is not None:
             preview_tmp.unlink(missing_ok=True)

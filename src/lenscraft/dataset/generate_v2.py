@@ -167,7 +167,6 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
     r_shot, r_subject, r_sim, r_text = (np.random.default_rng(s) for s in seeds)
     fps_of = np.asarray(FPS_CHOICES)[r_shot.integers(0, len(FPS_CHOICES), n)]
     seq_all, cls_all, mot_all = sample_sequences(n, r_shot)
-    rows_of = {b: np.flatnonzero(seq_all.shot == b) for b in range(n)}
     per_row: list[dict[str, Any]] = [None] * n  # type: ignore[list-item]
     sums = []
     for fps in FPS_CHOICES:

@@ -25,9 +25,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from lenscraft.errors import InputError
 from lenscraft.files import read_text
-from lenscraft.trajectory import MAX_FRAMES
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
+from lenscraft.trajectory import MAX_FRAMES
 
 _STRICT = ConfigDict(extra="forbid", frozen=True)
 

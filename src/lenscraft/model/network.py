@@ -48,7 +48,6 @@ from lenscraft.language.vocabulary import HIGH_LEVEL_FIELDS, field_values
 from lenscraft.model.config import ModelConfig
 from lenscraft.model.representation import SUBJECT_DIM, VBOX_DIM
 
-
 #: Inverse temperature of the condition readout: cosines 0.99 vs 1.0 give odds ~150:1.
 READOUT_SCALE = 500.0
 

@@ -25,7 +25,12 @@ from lenscraft.errors import InputError
 from lenscraft.model import checkpoint as ckpt_io
 from lenscraft.model.config import HIGH_FIELD_KEYS
 from lenscraft.model.keyframes import parse_keyframes, project
-from lenscraft.model.representation import camera_features, camera_from_features, frame_for, subject_features
+from lenscraft.model.representation import (
+    camera_features,
+    camera_from_features,
+    frame_for,
+    subject_features,
+)
 
 
 @functools.lru_cache(maxsize=4)

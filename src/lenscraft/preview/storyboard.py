@@ -279,7 +279,7 @@ def _draw_subject_plan(ax, traj, frames, colors) -> np.ndarray:
         front = foot[k][[1, 2]]  # the +Z (front) edge
         ax.plot(front[:, 0], front[:, 1], color=COLORS["vbox"], lw=2.6, zorder=4,
                 solid_capstyle="butt")
-    for k, i in enumerate(frames[[0, -1]] if len(frames) > 1 else frames):
+    for i in frames[[0, -1]] if len(frames) > 1 else frames:
         c, y = s.center[i], s.yaw[i]
         reach = 0.5 * float(max(s.size[i][0], s.size[i][2])) + 0.35 * float(np.max(s.size[i]))
         tip = c[[0, 2]] + reach * np.array([math.sin(y), math.cos(y)])

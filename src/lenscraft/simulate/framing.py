@@ -20,9 +20,21 @@ import numpy as np
 
 from lenscraft.geometry.lens import DEFAULT_FOCAL_MM
 from lenscraft.geometry.transforms import (  # noqa: F401  (re-exported: the simulator's kit)
-    BOX_CORNER_SIGNS, SENSOR, box_corners_yaw, inside_box, matrix_to_quat_fast,
-    occupancy_and_half, project, push_out, ray_exit, rot_x, rot_y, rot_z, spherical,
-    yaw_apply, yaw_unapply,
+    BOX_CORNER_SIGNS,
+    SENSOR,
+    box_corners_yaw,
+    inside_box,
+    matrix_to_quat_fast,
+    occupancy_and_half,
+    project,
+    push_out,
+    ray_exit,
+    rot_x,
+    rot_y,
+    rot_z,
+    spherical,
+    yaw_apply,
+    yaw_unapply,
 )
 from lenscraft.geometry.transforms import axis_angle as _axis_angle  # noqa: F401
 from lenscraft.geometry.transforms import cross as _cross

@@ -29,8 +29,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from lenscraft.language import vocabulary as V
 from lenscraft.geometry.transforms import axis_angle
+from lenscraft.language import vocabulary as V
 
 AXES = V.MOVEMENT_AXES
 AX = {a: i for i, a in enumerate(AXES)}

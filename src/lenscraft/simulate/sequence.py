@@ -35,8 +35,18 @@ from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 from lenscraft.simulate import moves
 from lenscraft.simulate.framing import (
-    BOX_MARGIN, ELEVATION_RAD, FR_COL, FR_ROW, SENSOR, SHOT_FACTOR, SHOT_OCCUPANCY, VIEW_AZ,
-    box_corners_yaw, matrix_to_quat_fast, occupancy_and_half, project, push_out, solve_setup,
+    BOX_MARGIN,
+    ELEVATION_RAD,
+    SENSOR,
+    SHOT_FACTOR,
+    SHOT_OCCUPANCY,
+    VIEW_AZ,
+    box_corners_yaw,
+    matrix_to_quat_fast,
+    occupancy_and_half,
+    project,
+    push_out,
+    solve_setup,
 )
 from lenscraft.simulate.style import add_style
 from lenscraft.subject.batch import SubjectBatch
@@ -628,8 +638,7 @@ def _initial_codes(shot, moving: bool) -> np.ndarray:
     """The shot's start setup with the v1 compiler's defaults (follow starts behind, track
     beside, both at a full shot; everything else eye-level medium shot from the front)."""
     from lenscraft.language.schema import Movement, Shot
-    from lenscraft.simulate.compiler import compile_codes, shot_codes
-    from lenscraft.simulate.compiler import _explain, REJECT_REASONS
+    from lenscraft.simulate.compiler import REJECT_REASONS, _explain, compile_codes, shot_codes
 
     first = shot.segment_list()[0].movement.names() or ("static",)
     probe = Shot(initial=shot.initial, movement=Movement(type=first[0]))

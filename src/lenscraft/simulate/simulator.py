@@ -28,10 +28,10 @@ import numpy as np
 from lenscraft.errors import InputError
 from lenscraft.geometry.easing import ease
 from lenscraft.geometry.rotations import yaw_matrix
+from lenscraft.geometry.transforms import BOX_CORNER_SIGNS, rot_x, rot_y
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 from lenscraft.language.instruction import Instruction
-from lenscraft.geometry.transforms import BOX_CORNER_SIGNS, rot_x, rot_y
 from lenscraft.simulate.framing import (
     BOX_MARGIN,
     ELEVATION_RAD,
@@ -49,8 +49,8 @@ from lenscraft.simulate.framing import (
     occupancy_and_half,
     project,
     push_out,
-    roll_and_reaim,
     ray_exit,
+    roll_and_reaim,
     solve_setup,
     spherical,
     target_ndc,
