@@ -330,10 +330,10 @@ def test_roundtrip_v2_against_the_sequence_simulator(roundtrip):
     res, _, _ = roundtrip
     assert res["shots"] >= 1900
     assert res["pace"] >= 0.85
-    assert res["sets_or_trade"] >= 0.88
-    assert res["sets"] >= 0.70
-    assert res["count"] >= 0.55
-    assert res["style"] >= 0.83
+    assert res["sets_or_trade"] >= 0.89
+    assert res["sets"] >= 0.72
+    assert res["count"] >= 0.60
+    assert res["style"] >= 0.85
 
 
 def test_roundtrip_readings_are_valid_sequences(roundtrip):
