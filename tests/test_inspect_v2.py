@@ -55,13 +55,15 @@ def _film(segments, fps=30.0, style="locked", seed=0):
             size = a * dist if V.AXIS_UNIT[ax] == "distance" else abs(amount[ax])
             secs.append(size / float(M.pace_speed(ax, pace, SIZE)))
         n = int(round((max(secs) if secs else M.HOLD_S) * fps))
-        firsts.append(len(pos) - 1 + (1 if cut else 0) if cut else len(pos) - 1)
+        firsts.append(len(pos) - 1)  # a cut moves it to the new setup's frame below
         right = r[:, 0] * [1, 0, 1]
         right /= np.linalg.norm(right)
         towards = (PIVOT - p) / dist
         start = (p, r, f)
         if cut:
-            pos.append(p); rot.append(r); foc.append(f)
+            pos.append(p)
+            rot.append(r)
+            foc.append(f)
             firsts[-1] = len(pos) - 1
         for i in range(1, n + 1):
             e = EASE[M.SPEED_EASING[speed]](i / n)
@@ -85,7 +87,9 @@ def _film(segments, fps=30.0, style="locked", seed=0):
                     rq = rq @ Rotation.from_rotvec(np.radians(a) * np.array(local)).as_matrix()
                 elif ax == "focal":
                     fq = start[2] * np.exp(a)
-            pos.append(q); rot.append(rq); foc.append(fq)
+            pos.append(q)
+            rot.append(rq)
+            foc.append(fq)
         p, r, f = pos[-1], rot[-1], foc[-1]
     pos, rot, foc = np.array(pos), np.array(rot), np.array(foc)
     if style != "locked":
@@ -141,7 +145,7 @@ def test_sequences_split_into_their_segments_and_cuts():
     rng = np.random.default_rng(7)
     choices = [(n,) for n in SINGLE] + PAIRS + [("static",)]
     count = sets = total = 0
-    for trial in range(24):
+    for _ in range(24):
         k = int(rng.integers(2, 5))
         plan, prev = [], None
         for j in range(k):

@@ -27,7 +27,12 @@ from lenscraft.inspect.frames import SHOT_SCALE, SubjectArrays, measure_frames
 from lenscraft.inspect.movement import CHANNELS, Thresholds, read_movement
 from lenscraft.inspect.segments import read_segments
 from lenscraft.language.vocabulary import (
-    CAMERA_ANGLES, MOVEMENT_SPEEDS, MOVEMENT_TYPES, SHOT_SIZES, SUBJECT_FRAMINGS, SUBJECT_VIEWS,
+    CAMERA_ANGLES,
+    MOVEMENT_SPEEDS,
+    MOVEMENT_TYPES,
+    SHOT_SIZES,
+    SUBJECT_FRAMINGS,
+    SUBJECT_VIEWS,
 )
 
 __all__ = ["inspect_batch", "inspect_trajectory", "read_segments", "shot_v2", "Reading",

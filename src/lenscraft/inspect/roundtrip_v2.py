@@ -21,7 +21,6 @@ from lenscraft.inspect.segments import read_segments
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 
-
 #: an axis moved slower than this many normal paces was not filmed (clamped)
 FILMED_MIN = 0.1
 

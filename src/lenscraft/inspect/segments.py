@@ -19,24 +19,28 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
    makes every axis 1.0 at its normal pace. Arcs and cranes are turns about the pivot:
    in this basis a lateral (vertical) move plus a turn; they are told apart in step 5.
    With a moving subject the same is done in the subject's carried frame.
-4. **Segments.** Change points of those (Gaussian-smoothed) velocities: still stretches of
-   at least ``MIN_HOLD_S`` are holds; moving stretches split where the direction of motion
-   turns by more than ``SPLIT_COS`` between the windows either side, or where the speed
-   dips between two moves. Pieces shorter than ``MIN_SEGMENT_S`` join a neighbour, and
-   neighbours that read the same (without a cut between) are merged.
-5. **Movement set.** A segment's mean normalized velocity is explained by the fewest of the
+4. **Segments.** Change points of those (Gaussian-smoothed, shake soft-thresholded)
+   velocities, in the world or, for a moving subject, in its carried frame: holds where
+   they stand still for ``MIN_HOLD_S``, direction turns beyond ``SPLIT_COS`` between the
+   windows either side, speed dips between two moves; pieces shorter than
+   ``MIN_SEGMENT_S`` join a neighbour, and neighbours that read the same (without a cut
+   between) are merged until none do.
+5. **Movement set.** A segment's mean normalized velocity, in the translation basis of its
+   first frame (a truck goes along the start's right), is explained by the fewest of the
    nine axes (the seven of the basis, plus azimuth and elevation about the pivot) that fit
-   it within tolerance (at most three): a truck is one axis, an arc is one axis (not a
-   truck plus a pan), and a truck with a pan the other way reads as the arc it is. With a
-   moving subject a set of turns only is read in the world, a set that is nothing in the
-   subject's frame is a ride (follow behind it, else track), anything else in its frame.
+   it within a tolerance growing with the measured shake (at most three, no set whose axes
+   cancel one another): a truck is one axis, an arc is one axis, and a truck with a pan the
+   other way reads as the arc it is. With a moving subject a set of turns only is read in
+   the world or relative to the sight line to the subject (a turn that only keeps it framed
+   is no pan; the reading with fewer axes wins), a set that is nothing in the subject's
+   carried frame is a ride (follow behind it, else track), anything else in that frame.
 6. **Pace** = the largest mean speed over the set's axes / the normal pace, split at the
    geometric midpoints of ``meaning.PACE_FACTOR``. **Amount**: the measured turn (deg),
    travel (m and fraction of the pivot distance at the segment's start), focal ratio.
    **Speed profile**: the ``meaning.SPEED_EASING`` curve whose derivative best fits the
-   segment's velocities. **Style**: the RMS of the rotation velocity left after that fit,
-   over the vertical field of view, classified against the levels ``meaning.STYLE``'s
-   bands give.
+   segment's velocities. **Style**: the robust RMS of the rotation velocity left after
+   fitting that curve and a cubic per segment (in the frame the segment is read in), over
+   the vertical field of view, against the levels ``meaning.STYLE``'s bands give.
 """
 
 from __future__ import annotations
@@ -460,8 +464,10 @@ def _segment_table(starts, n_pairs):
     shot, first, end, k = [], [], [], []
     for b, st in enumerate(starts):
         bounds = list(st) + [n_pairs]
-        for j in range(len(st)):
-            shot.append(b); first.append(bounds[j]); end.append(bounds[j + 1]); k.append(j)
+        shot += [b] * len(st)
+        first += bounds[:-1]
+        end += bounds[1:]
+        k += list(range(len(st)))
     return (np.array(shot, int), np.array(first, int), np.array(end, int), np.array(k, int))
 
 
@@ -704,7 +710,7 @@ def set_names(mask, coef) -> tuple[str, ...]:
 
 
 def _merge_same(starts, table, names, cut):
-    shot = table[0]
+    """Drop the boundaries (not cuts) between neighbours that read the same set."""
     out = []
     j = 0
     for b, st in enumerate(starts):
@@ -781,7 +787,6 @@ def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind
     vfov = 2 * np.arctan(sensor[1] / (2 * focal[:, :-1].ravel()))
     r2 = (np.linalg.norm(resid, axis=-1) / vfov) ** 2
     use = (w > 0) & edge
-    shot_of = np.repeat(np.arange(b), n)
     # robust: the median of the squared residual (0.789 of its mean for 3-D Gaussian shake), so a
     # few frames of misfit at a boundary do not count as shake
     jitter = np.zeros(b)
