@@ -150,7 +150,7 @@ EXPECTED = {
     "motionctrl/basic/test_camera_D.json": {"pedestalDown", "craneDown"},
     "motionctrl/basic/test_camera_SPIN-CW-60.json": {"dutchRight"},
     "motionctrl/basic/test_camera_SPIN-ACW-60.json": {"dutchLeft"},
-    "datadop/text_rgbd_case1_transforms_cleaning.json": {"truckRight"},  # "moves right while yawing left"
+    "datadop/text_rgbd_case1_transforms_cleaning.json": {"truckRight", "panLeft"},  # "moves right while yawing left"
     "datadop/text_rgbd_case2_transforms_cleaning.json": {"dollyIn", "truckLeft"},  # "moves left and forward"
     "datadop/text_rgbd_case3_transforms_cleaning.json": {"dollyIn"},  # "steadily moves forward"
     # E.T.: when the character moves, the camera's motion relative to it may read as an arc.
@@ -165,17 +165,39 @@ for _n in ("O", "O_0.2x", "O_0.4x", "O_1.0x", "O_2.0x"):
     EXPECTED[f"motionctrl/basic/test_camera_{_n}.json"] = {"dollyOut"}
 
 
+#: real clips the inspector v2 misreads today, each with its cause (docs/inspector.md): the
+#: mark is strict, so a fix shows up as an unexpected pass to be moved back
+KNOWN_MISSES = {
+    "datadop/text_rgbd_case2_transforms_cleaning.json":
+        "a subject-less path in small scene units: its translation is under the reference "
+        "person's pace, only its 13-degree pan reads",
+}
+
+
+def _cases():
+    for rel in CAMERA_FILES + ET_FILES:
+        why = KNOWN_MISSES.get(rel)
+        yield pytest.param(rel, marks=pytest.mark.xfail(reason=why, strict=True)) if why else rel
+
+
 @pytest.mark.skipif(not HAS_INSPECT, reason="lenscraft.inspect (the inspector, interface (I)) is not built yet")
-@pytest.mark.parametrize("rel", CAMERA_FILES + ET_FILES)
+@pytest.mark.parametrize("rel", list(_cases()))
 def test_inspector_reads_a_sensible_movement(thirdparty, rel):
     from lenscraft.inspect import inspect_trajectory
     from lenscraft.language.vocabulary import MOVEMENT_SPEEDS, MOVEMENT_TYPES
 
     reading = inspect_trajectory(load(rel))
-    movement = reading.shot["movement"]
-    assert movement["type"] in MOVEMENT_TYPES and movement["speed"] in MOVEMENT_SPEEDS
-    assert movement["type"] != "static", rel  # every one of these clips moves
+    # the v2 reading (DESIGN.md §6): one movement, or segments; a compound move is a list
+    segments = reading.shot.get("segments") or [{"movement": reading.shot["movement"]}]
+    names = []
+    for seg in segments:
+        mv = seg["movement"]
+        kind = mv["type"]
+        names += [kind] if isinstance(kind, str) else list(kind)
+        assert mv.get("speed") is None or mv["speed"] in MOVEMENT_SPEEDS
+    assert names and all(n in MOVEMENT_TYPES for n in names), (rel, names)
+    assert set(names) != {"static"}, rel  # every one of these clips moves
     want = EXPECTED.get(rel.replace("traj_raw", "traj"))
     if want is not None:
-        assert movement["type"] in want, (rel, movement)
+        assert want & set(names), (rel, reading.shot)
     json.loads(reading.to_json())

@@ -364,3 +364,15 @@ def test_resampling_carries_the_segments_by_time(fps, frames):
     for old, new in zip(traj.segments, segs):
         assert out.times[new["first"]] >= traj.times[old["first"]] - 1e-9
         assert new["first"] == 0 or out.times[new["first"] - 1] < traj.times[old["first"]]
+
+
+def test_a_spec_file_given_where_the_prompt_goes_is_read_as_the_spec(tmp_path):
+    import json
+    import subprocess
+    from pathlib import Path
+
+    spec = Path(__file__).resolve().parents[1] / "examples" / "three_beats.json"
+    subprocess.run(["lenscraft", "shoot", str(spec), "--out", str(tmp_path / "d")], check=True,
+                   capture_output=True)
+    doc = json.loads((tmp_path / "d" / "trajectory.json").read_text())
+    assert len(doc["segments"]) == 3 and "translation" not in doc

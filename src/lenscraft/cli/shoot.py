@@ -47,6 +47,9 @@ def register(app: typer.Typer) -> None:
         from lenscraft.language.schema import parse_spec, read_document
         from lenscraft.trajectory import Trajectory
 
+        if prompt is not None and spec is None and _spec_path(prompt):
+            # `lenscraft shoot shot.yaml --out d`: a spec file, not a prompt
+            spec, prompt = Path(prompt), None
         data = _spec_dict(spec, {
                 ("initial", "shot_size"): shot_size, ("initial", "camera_angle"): angle,
                 ("initial", "subject_view"): view, ("initial", "subject_framing"): framing,
@@ -74,6 +77,15 @@ def register(app: typer.Typer) -> None:
         _say_reading(traj)
         for path in save_shot(traj, out, export=export):
             typer.echo(str(path))
+
+
+def _spec_path(text: str) -> bool:
+    """True when ``text`` names an existing JSON or YAML file (given where a prompt goes)."""
+    p = Path(text)
+    try:
+        return p.suffix.lower() in (".json", ".yaml", ".yml") and p.is_file()
+    except OSError:
+        return False
 
 
 def _names(movement: str | None):
