@@ -88,6 +88,15 @@ def test_dolly_out_while_zooming_in_is_a_dolly_zoom():
         assert _sets(_first(text).spec) == [frozenset(["dollyOutZoomIn"])]
 
 
+def test_v1_readings_keep_the_v1_form():
+    """A prompt v1 can say gives a v1 ``Shot`` (movement / final), so v1 consumers work."""
+    c = _first("push in from a wide shot to a close-up")
+    assert not c.shot.is_v2 and c.shot.get("movement", "type") == "dollyIn"
+    assert c.shot.get("final", "shot_size") == "closeUp"
+    assert c.spec["segments"][0]["movement"]["type"] == "dollyIn"  # the §6 spec: segments
+    assert _first("push in slowly, then pan left").shot.is_v2
+
+
 def test_issue_prompts():
     c = _first("slowly orbit around the car at a low angle")
     seg = c.spec["segments"][0]["movement"]
@@ -253,8 +262,9 @@ def test_every_candidate_is_a_valid_spec(rng):
             cands = translate(text, top_k=5)
         assert len(cands) == 5
         for c in cands:
-            spec = parse_spec(c.spec)
-            assert spec.shot().to_dict() == c.shot.to_dict()
+            shot = parse_spec(c.spec).shot()
+            assert shot.segment_list() == c.shot.segment_list() and shot.initial == c.shot.initial
+            assert c.shot.is_v2 == shot.is_v2 or len(shot.segment_list()) == 1
 
 
 _REAL = {  # file -> the movement sets each caption says, in order

@@ -168,7 +168,7 @@ def _prompt_readings(spec: Spec, prompt: str) -> list[tuple[Spec, float, dict]]:
     own_subject = "subject" in spec.model_fields_set
     out = []
     for cand in translate(prompt, top_k=PROMPT_CANDIDATES):
-        found = {k: v for k, v in cand.spec.items() if k != "subject"}
+        found = cand.shot.to_dict()  # v1 form where v1 can say it (the learned engines film it)
         for section, fields in given.items():
             if section == "segments" or not isinstance(fields, dict):
                 found[section] = fields  # explicit segments, style or duration win whole

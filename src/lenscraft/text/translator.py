@@ -530,7 +530,18 @@ def _names(seg: dict) -> tuple[str, ...]:
 
 
 def _shot_of(spec: dict) -> Shot:
-    return parse_spec(spec).shot()
+    """The spec's shot; a reading v1 can say (one segment, one move, no v2 field) in the
+    v1 form (``movement`` / ``final``), so v1 consumers (``shot.get("movement", "type")``,
+    the learned engines) read it as before."""
+    shot = parse_spec(spec).shot()
+    segs = shot.segment_list()
+    if len(segs) == 1 and shot.style is None and shot.duration_s is None:
+        seg = segs[0]
+        mv = seg.movement
+        if (not isinstance(mv.type, tuple) and mv.pace is None and mv.amount is None
+                and seg.duration_s is None and seg.style is None and not seg.cut):
+            return Shot(initial=shot.initial, movement=mv, final=seg.final)
+    return shot
 
 
 _LOADED: dict[str, Translator] = {}
