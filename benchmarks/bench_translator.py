@@ -52,7 +52,8 @@ def _warm(call, prompts, k):
 
 def _sets(shot: dict) -> list[frozenset]:
     out = []
-    for seg in shot.get("segments", ()):
+    segs = shot.get("segments") or ([{"movement": shot["movement"]}] if shot.get("movement") else [])
+    for seg in segs:
         t = seg.get("movement", {}).get("type")
         out.append(frozenset([t] if isinstance(t, str) else (t or ())))
     return out
