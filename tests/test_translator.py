@@ -185,10 +185,10 @@ def test_top_k_swap_is_the_swap_mixture(rng):
         assert top_k_swap(probs, 5, 0.0, pairs) == top_k_joint(probs, 5)
         w = 0.1
 
-        def q(c):
+        def q(c, probs=probs):
             return np.prod([p[i] for p, i in zip(probs, c)])
 
-        def m(c):
+        def m(c, w=w):
             total = 0.0
             for mask in range(4):
                 d = list(c)
