@@ -81,8 +81,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Rebuild the translator weights reproducibly (same seed -> same weights) and
         report Recall@k on held-out prompts from unseen template families."""
-        from importlib import resources
-
+        from lenscraft.files import WEIGHTS_DIR
         from lenscraft.text.paraphrase import generate_corpus
         from lenscraft.text.training import TrainConfig, evaluate_translator, train_translator
 
@@ -91,7 +90,7 @@ def register(app: typer.Typer) -> None:
         model, info = train_translator(cfg, log=log)
         test = generate_corpus(n_test, seed + 1, "test")
         metrics = evaluate_translator(model, test)
-        folder = out or Path(str(resources.files("lenscraft") / "weights"))
+        folder = out or WEIGHTS_DIR
         model.save(folder, {"training": info, "metrics": {"test": metrics,
                                                           "test_corpus": {"n": n_test, "seed": seed + 1,
                                                                           "split": "test"}}})

@@ -43,7 +43,7 @@ from lenscraft.language import vocabulary as V
 from lenscraft.subject.classes import SUBJECT_CLASSES
 
 #: The 10 dotted high-level field names in token order, and their vocabularies.
-FIELD_KEYS: tuple[str, ...] = tuple(V.field_key(s, f) for s, f in V.HIGH_LEVEL_FIELDS)
+FIELD_KEYS: tuple[str, ...] = V.FIELD_KEYS
 FIELD_VALUES: dict[str, tuple[str, ...]] = {
     V.field_key(s, f): V.field_values(s, f) for s, f in V.HIGH_LEVEL_FIELDS
 }

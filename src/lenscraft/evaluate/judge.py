@@ -254,7 +254,7 @@ def shots_from_codes(codes: dict[str, np.ndarray]) -> list:
     from lenscraft.language import vocabulary as V
     from lenscraft.language.schema import Shot
 
-    keys = [V.field_key(s, f) for s, f in V.HIGH_LEVEL_FIELDS]
+    keys = list(V.FIELD_KEYS)
     n = len(np.asarray(codes[keys[0]]))
     shots = []
     for i in range(n):
@@ -389,7 +389,7 @@ def asked_shot_keys(rows: dict, n: int) -> list[str] | None:
     ``initial.camera_angle`` ... columns), or None when the rows lack them."""
     from lenscraft.language import vocabulary as V
 
-    names = [V.field_key(s, f) for s, f in V.HIGH_LEVEL_FIELDS]
+    names = list(V.FIELD_KEYS)
     if not all(k in rows for k in names):
         return None
     cols = [np.asarray(rows[k], dtype=object)[:n] for k in names]

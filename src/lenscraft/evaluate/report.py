@@ -32,7 +32,7 @@ from lenscraft.language import vocabulary as V
 
 ENGINES = ("simulator", "model", "et", "ccd")
 MODES = ("prompt", "keyframes", "source", "prompt+keyframes", "prompt+source")
-FIELD_KEYS = tuple(V.field_key(s, f) for s, f in V.HIGH_LEVEL_FIELDS)
+FIELD_KEYS = V.FIELD_KEYS
 
 
 class EngineMissing(LensCraftError):

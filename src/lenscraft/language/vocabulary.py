@@ -194,6 +194,11 @@ HIGH_LEVEL_FIELDS: Final[tuple[tuple[str, str], ...]] = (
 )
 
 
+#: The 10 dotted high-level field keys in token order ("initial.camera_angle", ...): the one
+#: list the compiler, the dataset, the model, the translator and the reports use.
+FIELD_KEYS: Final[tuple[str, ...]] = tuple(f"{s}.{f}" for s, f in HIGH_LEVEL_FIELDS)
+
+
 def field_values(section: str, field: str) -> tuple[str, ...]:
     """Allowed values of one high-level field, e.g. ``field_values("final", "shot_size")``."""
     table = MOVEMENT_FIELDS if section == "movement" else SETUP_FIELDS

@@ -14,14 +14,14 @@ import dataclasses
 from dataclasses import dataclass
 
 from lenscraft.errors import InputError
-from lenscraft.language.vocabulary import HIGH_LEVEL_FIELDS, field_key
+from lenscraft.language.vocabulary import FIELD_KEYS
 
 FRAMES = ("canonical", "world")
 ROTATIONS = ("6d", "euler")
 CONDITIONS = ("readout", "linear")
 
 #: Dotted names of the 10 high-level fields in token order ("initial.camera_angle", ...).
-HIGH_FIELD_KEYS: tuple[str, ...] = tuple(field_key(s, f) for s, f in HIGH_LEVEL_FIELDS)
+HIGH_FIELD_KEYS: tuple[str, ...] = FIELD_KEYS
 
 
 @dataclass(frozen=True)

@@ -45,7 +45,7 @@ from dataclasses import dataclass
 import torch
 import torch.nn.functional as F
 
-from lenscraft.geometry.lens import DEFAULT_FOCAL_MM, DEFAULT_SENSOR_MM
+from lenscraft.geometry.lens import BOX_CORNER_SIGNS, DEFAULT_FOCAL_MM, DEFAULT_SENSOR_MM
 from lenscraft.language.meaning import SHOT_ROI
 from lenscraft.model.discrepancy import discrepancy, features_to_pose, relative
 from lenscraft.model.network import LensCraftNet
@@ -171,8 +171,7 @@ def roi_corners(subject: torch.Tensor, vbox: torch.Tensor, norm: dict) -> torch.
     size, abox_offset, abox_size = box[:, :3], box[:, 3:6], box[:, 6:9]
     offset = (1.0 - f)[None, :, None] * abox_offset[:, None]  # (B, K, 3) subject frame
     half = ((1.0 - f)[None, :, None] * abox_size[:, None] + f[None, :, None] * size[:, None]) / 2
-    signs = torch.tensor([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)],
-                         dtype=torch.float32, device=subject.device)  # (8, 3)
+    signs = torch.tensor(BOX_CORNER_SIGNS, dtype=torch.float32, device=subject.device)  # (8, 3)
     local = offset[:, :, None] + signs * half[:, :, None]  # (B, K, 8, 3)
     sin, cos = subject[..., 3].float(), subject[..., 4].float()  # (B, T), heading channels
     sin, cos = sin[:, :, None, None], cos[:, :, None, None]

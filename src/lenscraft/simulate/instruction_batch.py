@@ -23,7 +23,7 @@ from lenscraft.language.instruction import (
     ResolvedSetup,
 )
 
-HIGH_KEYS: tuple[str, ...] = tuple(V.field_key(s, f) for s, f in V.HIGH_LEVEL_FIELDS)
+HIGH_KEYS: tuple[str, ...] = V.FIELD_KEYS
 
 
 @dataclass

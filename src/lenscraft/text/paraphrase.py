@@ -31,7 +31,7 @@ from lenscraft.language import vocabulary as V
 from lenscraft.text import lexicon as L
 
 #: dotted field keys in token order (vocabulary.HIGH_LEVEL_FIELDS)
-FIELD_KEYS: tuple[str, ...] = tuple(V.field_key(s, f) for s, f in V.HIGH_LEVEL_FIELDS)
+FIELD_KEYS: tuple[str, ...] = V.FIELD_KEYS
 FIELD_VALUES: tuple[tuple[str, ...], ...] = tuple(V.field_values(s, f) for s, f in V.HIGH_LEVEL_FIELDS)
 
 # probability that a field is mentioned (given that its section is)

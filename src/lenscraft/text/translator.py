@@ -29,12 +29,12 @@ import re
 import threading
 import warnings
 from dataclasses import asdict, dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from lenscraft.errors import InputError, LensCraftError
+from lenscraft.files import WEIGHTS_DIR
 from lenscraft.language import vocabulary as V
 from lenscraft.language.schema import Shot, parse_spec
 from lenscraft.text.encoders import MAX_TOKENS, get_encoder, minilm_path
@@ -352,7 +352,7 @@ class FastTranslator:
 
 
 def _read_config(path) -> tuple[Path, TranslatorConfig, dict]:
-    folder = Path(path) if path is not None else Path(str(resources.files("lenscraft") / "weights"))
+    folder = Path(path) if path is not None else WEIGHTS_DIR
     cfg_path, w_path = folder / CONFIG_NAME, folder / WEIGHTS_NAME
     if not cfg_path.exists() or not w_path.exists():
         raise LensCraftError(f"no translator weights in {folder} (expected {CONFIG_NAME} and "
