@@ -282,13 +282,29 @@ def test_speed_classes_shape_the_motion(speed, late):
     assert (step[15:].sum() > step[:14].sum()) == late
 
 
-def test_every_movement_and_easing_runs():
+def test_every_movement_and_easing_ends_where_the_movement_does():
+    """Every easing of every movement: finite, the same first and last pose as every other
+    easing (an easing reshapes time, not the move; hand-held shakes and is left out of the
+    comparison), and a different middle for a slow-start and a slow-end easing of a move."""
     tr = SubjectBatch.from_tracks([track_from_spec({"class": "dog", "motion": "wave"}, 12, 24.0)] * len(V.EASINGS))
+    steady = np.array([e != "handHeld" for e in V.EASINGS])
+    i_in, i_out = V.EASINGS.index("easeInCubic"), V.EASINGS.index("easeOutCubic")
     for m in V.MOVEMENT_TYPES:
         base = compile_shot(parse_shot({"movement": {"type": m}}), moving=True)
         batch = InstructionBatch.from_instructions([base.model_copy(update={"easing": e}) for e in V.EASINGS])
         cam = simulate(batch, tr, 12, 24.0, np.random.default_rng(0))
         assert np.all(np.isfinite(cam.position)) and cam.position.shape == (len(V.EASINGS), 12, 3)
+        for k in (0, -1):
+            np.testing.assert_allclose(cam.position[steady, k], cam.position[steady][:1, k].repeat(steady.sum(), 0),
+                                       atol=1e-6, err_msg=f"{m}: frame {k}")
+            np.testing.assert_allclose(cam.focal_length_mm[steady, k], cam.focal_length_mm[0, k], rtol=1e-6)
+        moved = np.linalg.norm(cam.position[0, -1] - cam.position[0, 0]) + np.abs(np.log(
+            cam.focal_length_mm[0, -1] / cam.focal_length_mm[0, 0]))
+        if m not in ("static", "follow", "track") and moved > 1e-3:
+            mid = 6
+            differs = (np.linalg.norm(cam.position[i_in, mid] - cam.position[i_out, mid])
+                       + abs(np.log(cam.focal_length_mm[i_in, mid] / cam.focal_length_mm[i_out, mid])))
+            assert differs > 1e-4, m
 
 
 def test_subject_aware_interpolation_bows_away_from_the_subject():
