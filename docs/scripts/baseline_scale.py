@@ -1,5 +1,5 @@
 """Baseline alignment and per-frame camera step by subject size, on 256 test shots of a
-dataset (is their poor showing the metre representation or a bug?). Session 3, docs/results.md.
+dataset (is their poor showing the metre representation or a bug?). 2026-12-14, docs/results.md.
 
     python docs/scripts/baseline_scale.py DATA_DIR
 """

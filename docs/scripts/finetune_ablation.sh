@@ -1,5 +1,5 @@
 #!/bin/bash
-# Remove-one fine-tune ablation (session 4, docs/results.md "Model -> Ablations"): from the
+# Remove-one fine-tune ablation (2026-12-15, docs/results.md "Model -> Ablations"): from the
 # shipped weights, 600 more steps of the shipped recipe with one of the paper's five losses
 # or teacher forcing taken away; "full" is the control with nothing taken away.
 #

@@ -1,5 +1,5 @@
 """How far off is a model's initial shot size, per asked size, on the report's test shots?
-Session 4, docs/training.md "Why L_size".
+2026-12-15, docs/training.md "Why L_size".
 
     python docs/scripts/shot_size_errors.py [WEIGHTS] [N]
 

@@ -298,7 +298,7 @@ def simulate_pairs(samples: int, seed: int, frames: int = 30, fps: float = 30.0,
     (``resolved_codes``), so it reads like a partial prompt and is true.
 
     The sampler films an unstated initial field or speed with a uniform value ("not said" =
-    "any value"). Session 2 drew its own descriptions here and compiled unstated fields to
+    "any value"). The first judge (2026-12-14) drew its own descriptions here and compiled unstated fields to
     the compiler's defaults, so the judge learnt "not said = default": re-simulations that
     fill defaults then outscored the test split's own trajectories by 6 points of alignment,
     18 when the shot size was left out (docs/evaluation.md "Judge data")."""
