@@ -393,6 +393,8 @@ def _raise_input_error(err: ValidationError, what: str) -> None:
         msg = e["msg"].removeprefix("Value error, ")
         if e["type"] == "extra_forbidden":
             msg = "unknown key (check the spelling; keys are snake_case)"
+        last = loc.rsplit(".", 1)[-1]
+        msg = msg.removeprefix(f"{last}: ") if last else msg  # vocabulary errors name the field too
         lines.append(f"{loc}: {msg}" if loc else msg)
     raise InputError(f"invalid {what}: " + "; ".join(lines)) from None
 
