@@ -51,10 +51,9 @@ def _asked(seq: Q.SequenceBatch, b: int, rows, total_s: float | None, rng) -> di
     for r in rows:
         names = seq.names[r]
         mv: dict[str, Any] = {"type": list(names) if len(names) > 1 else names[0]}
-        speeds = {Q.EASE[M.SPEED_EASING[s]]: s for s in V.MOVEMENT_SPEEDS}
         if names != ("static",):
-            mv["speed"] = speeds[int(seq.easing[r])]
-            mv["pace"] = {v: k for k, v in M.PACE_FACTOR.items()}[float(seq.pace[r])]
+            mv["speed"] = Q.SPEED_OF_EASING[int(seq.easing[r])]
+            mv["pace"] = M.PACE_OF_FACTOR[float(seq.pace[r])]
         driven = [a for a in moves.AXES if seq.sign[r, moves.AX[a]] != 0 and a != "ride"]
         if driven and np.all(seq.kind[r, [moves.AX[a] for a in driven]] != Q.KIND_NONE):
             mv["amount"] = _amount_of(seq, r, driven)

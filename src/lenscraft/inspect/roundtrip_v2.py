@@ -61,8 +61,7 @@ def film_sample(n: int, seed: int = 0, fps: float = 30.0):
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.abs(out.amount) / normal / out.duration[:, None]
     ratio = np.where((seq.sign != 0) & np.isfinite(ratio), ratio, 0.0).max(-1)
-    logs = np.log([M.PACE_FACTOR[p] for p in V.PACES])
-    pace = np.array([V.PACES[int(np.argmin(np.abs(logs - np.log(max(r, 1e-9)))))] for r in ratio])
+    pace = np.array(V.PACES)[M.nearest_pace(ratio)]
     # axes the simulator could not move (a pedestal down stopped by the ground, an amount
     # clamped to nothing): under FILMED_MIN of their normal pace, they are not in the truth
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -98,18 +98,13 @@ def phrase_table_hash() -> str:
 
 
 def _setup_clause(setup, *, framing=True) -> str:
+    """``_setup_words`` of a ``Setup`` (None -> "")."""
     if setup is None:
         return ""
-    bits = []
-    if setup.shot_size:
-        bits.append(_SHOT[setup.shot_size])
-    if setup.camera_angle:
-        bits.append(_ANGLE[setup.camera_angle])
-    if setup.subject_view:
-        bits.append(_VIEW[setup.subject_view])
-    if framing and setup.subject_framing:
-        bits.append(_FRAMING[setup.subject_framing])
-    return ", ".join(bits)
+    fields = setup.model_dump(exclude_none=True)
+    if not framing:
+        fields.pop("subject_framing", None)
+    return _setup_words(fields)
 
 
 def caption(shot: Shot, style: int = 0) -> str:
@@ -220,7 +215,7 @@ def _amount_phrase(amount) -> str:
 
 
 def _setup_words(setup: dict | None) -> str:
-    """``_setup_clause`` of a plain dict."""
+    """The setup's phrases, comma-separated: shot size, angle, view, framing (a plain dict)."""
     if not setup:
         return ""
     bits = []

@@ -237,6 +237,16 @@ def speed_class(series) -> np.ndarray:
 #: pace -> multiplier of the normal pace
 PACE_FACTOR: dict[str, float] = {"slow": 0.5, "normal": 1.0, "fast": 2.0}
 assert tuple(PACE_FACTOR) == V.PACES
+#: factor -> pace word (the inverse of PACE_FACTOR)
+PACE_OF_FACTOR: dict[float, str] = {v: k for k, v in PACE_FACTOR.items()}
+
+
+def nearest_pace(factor) -> np.ndarray:
+    """Index (...,) into ``PACES`` of the pace whose factor is nearest, in log, to
+    ``factor`` (...,) times the normal pace: slow below sqrt(0.5), fast above sqrt(2)."""
+    logs = np.log([PACE_FACTOR[p] for p in V.PACES])
+    f = np.log(np.maximum(np.asarray(factor, float), 1e-9))
+    return np.argmin(np.abs(f[..., None] - logs), -1)
 #: axis -> normal pace: subject lengths/s (translations), deg/s (turns and orbits), or
 #: natural-log focal ratio per second (focal)
 NORMAL_PACE: dict[str, float] = {

@@ -427,7 +427,6 @@ def frame_spans(seq: SequenceBatch, duration, fps: float):
     """Start times (n,), end times (n,), first and last frames (n,) of every row and each
     shot's frame count (B,): round(fps x total) + 1 frames; frame i at i / fps belongs to
     the segment whose span holds it."""
-    order = np.lexsort((seq.k, seq.shot))
     t1 = np.empty(len(duration))
     t0 = np.empty(len(duration))
     cum = np.zeros(seq.n_shots)
@@ -436,7 +435,6 @@ def frame_spans(seq: SequenceBatch, duration, fps: float):
         t0[rows] = cum[seq.shot[rows]]
         cum[seq.shot[rows]] += duration[rows]
         t1[rows] = cum[seq.shot[rows]]
-    del order
     n_frames = np.round(cum * fps).astype(int) + 1
     # the last segment's end is the last frame's time, so its span holds it
     first = np.ceil(t0 * fps - 1e-6).astype(int)
@@ -676,14 +674,8 @@ def from_shots(shots, moving, fps: float, frames=None) -> SequenceBatch:
         total_s=np.array(total, float), names=[r["names"] for r in rows])
 
 
-def _pace_word(ratio: float) -> str:
-    """The pace word whose factor is nearest (in log) to ``ratio`` of the normal pace."""
-    words = list(M.PACE_FACTOR)
-    logs = np.log([M.PACE_FACTOR[w] for w in words])
-    return words[int(np.argmin(np.abs(logs - np.log(max(ratio, 1e-9)))))]
-
-
-_SPEED_OF_EASING = {EASE[e]: sp for sp, e in M.SPEED_EASING.items()}
+#: easing code -> the speed class whose default easing it is (the sequence simulator uses those)
+SPEED_OF_EASING = {EASE[e]: sp for sp, e in M.SPEED_EASING.items()}
 
 
 def resolved_shots(seq: SequenceBatch, amount, duration, subjects: SubjectBatch) -> list[dict]:
@@ -711,17 +703,14 @@ def resolved_shots(seq: SequenceBatch, amount, duration, subjects: SubjectBatch)
     timed = driven & np.isfinite(normal) & (mag > 0)
     with np.errstate(divide="ignore", invalid="ignore"):
         factor = np.where(timed, mag / normal, 0.0).max(-1) / np.maximum(duration, 1e-12)
-    words = list(M.PACE_FACTOR)
-    logs = np.log([M.PACE_FACTOR[w] for w in words])
-    pace_idx = np.argmin(np.abs(logs[None] - np.log(np.maximum(factor, 1e-9))[:, None]), -1)
-    asked_pace = {v: k for k, v in M.PACE_FACTOR.items()}
+    pace_idx = M.nearest_pace(factor)
     out: list[dict] = [{"initial": {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(SETUP, seq.initial[b])},
                         "segments": [], "style": V.STYLES[int(seq.style[b])]} for b in range(seq.n_shots)]
     for r in np.lexsort((seq.k, seq.shot)):
         names = seq.names[r]
-        pace = words[int(pace_idx[r])] if timed[r].any() else asked_pace.get(float(seq.pace[r]), "normal")
+        pace = V.PACES[int(pace_idx[r])] if timed[r].any() else M.PACE_OF_FACTOR.get(float(seq.pace[r]), "normal")
         movement = {"type": list(names) if len(names) > 1 else names[0],
-                    "speed": _SPEED_OF_EASING.get(int(seq.easing[r]), "smoothStartStop"), "pace": pace}
+                    "speed": SPEED_OF_EASING.get(int(seq.easing[r]), "smoothStartStop"), "pace": pace}
         amt = {key: round(float(val[r]), 6) for key, (has, val) in per_unit.items() if has[r]}
         if amt:
             movement["amount"] = amt
