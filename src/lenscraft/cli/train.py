@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import typer
@@ -17,13 +18,17 @@ def register(app: typer.Typer) -> None:
         batch_size: int = typer.Option(128, "--batch-size", help="Shots per step (per device)."),
         out: Path = typer.Option(Path("runs/model"), "--out", help="Checkpoints, CSV logs, model.safetensors."),
         simulate_n: int = typer.Option(50_000, "--simulate-n", help="Shots to simulate with --data simulate."),
+        data_mix: str = typer.Option("paper", "--data-mix",
+                                     help="paper | v2 | mixed: v2 and mixed train v2-conditioned weights (docs/model.md)."),
         frame: str = typer.Option(None, "--frame", help="canonical | world (ablation)."),
         rotation: str = typer.Option(None, "--rotation", help="6d | euler (ablation)."),
         condition: str = typer.Option(None, "--condition",
                                       help="readout | linear: how the decoder reads the text (ablation)."),
         motion_gate: bool = typer.Option(False, "--motion-gate",
                                          help="Per-shot gates on the offsets from frame 0 (not in the paper; docs/model.md)."),
-        precision: str = typer.Option("32-true", "--precision", help="32-true | bf16-mixed | 16-mixed."),
+        precision: str = typer.Option("auto", "--precision",
+                                      help="auto (bf16 where it is faster: a bf16 GPU, an AMX CPU; else fp32) "
+                                           "| 32-true | bf16-mixed | 16-mixed."),
         no_teacher: bool = typer.Option(False, "--no-teacher", help="Ablation: no teacher forcing."),
         weights: str = typer.Option(None, "--weights",
                                     help="Loss weights init,rel,speed,clip,cycle (default 1,8,20,50,5)."),
@@ -50,8 +55,14 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Train the network; writes OUT/model.safetensors (resumes from OUT/checkpoints/last.ckpt)."""
         from lenscraft.errors import InputError
+        from lenscraft.train.precision import check_precision
         from lenscraft.train.run import run
 
+        check_precision(precision, "--precision")
+        log = logging.getLogger("lenscraft.train")  # fit says which precision it chose, and why
+        if not log.handlers:
+            log.addHandler(logging.StreamHandler())
+            log.setLevel(logging.INFO)
         extra = {"precision": precision, "teacher_forcing": not no_teacher, "lr": lr,
                  "schedule_steps": schedule_steps, "val_every": val_every, "seed": seed,
                  "w_feat": feat_weight, "lr_schedule": lr_schedule, "field_dropout": field_dropout,
@@ -66,6 +77,8 @@ def register(app: typer.Typer) -> None:
             extra.update(zip(("w_init", "alpha", "beta", "gamma", "lam"), w))
         result = run(data, config, out=out, devices=devices, max_steps=max_steps, batch_size=batch_size,
                      simulate_n=simulate_n, frame=frame, rotation=rotation, condition=condition,
-                     motion_gate=motion_gate, accelerator=accelerator, init_weights=init_weights, **extra)
+                     motion_gate=motion_gate, accelerator=accelerator, init_weights=init_weights,
+                     data_mix=data_mix, **extra)
         typer.echo(f"trained {result.steps} steps in {result.seconds:.0f} s "
-                   f"({result.shots_per_second:.0f} shots/s); weights: {result.weights}")
+                   f"({result.shots_per_second:.0f} shots/s, precision {result.precision}: "
+                   f"{result.precision_reason}); weights: {result.weights}")

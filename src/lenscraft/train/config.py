@@ -11,6 +11,9 @@ linear warm-up over the first 2% of ``max_steps``, then a cosine decay to 5% of 
 asked high-level field is hidden from the decoder in a training step, so that it also
 learns to film a description that leaves fields open (the dataset's descriptions give all
 ten).
+
+``precision`` "auto" (the default) runs bf16 autocast only where it is faster: a CUDA GPU
+with bf16, or a CPU with AMX-BF16 (``train/precision.py``); elsewhere fp32, the paper's.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import dataclasses
 from dataclasses import dataclass
 
 from lenscraft.errors import InputError
+from lenscraft.train.precision import check_precision
 
 
 @dataclass(frozen=True)
@@ -51,7 +55,8 @@ class TrainConfig:
     field_dropout: float = 0.0
     val_every: int = 200  # optimizer steps between validations
     patience: int = 10  # validations without improvement before early stop
-    precision: str = "32-true"  # or "bf16-mixed" (CPU autocast) / "16-mixed" (CUDA)
+    precision: str = "auto"  # "auto" (train/precision.py: bf16 where it is faster), "32-true",
+    # "bf16-mixed" (CPU autocast / CUDA) or "16-mixed" (CUDA)
     seed: int = 0
 
     def __post_init__(self):
@@ -63,6 +68,7 @@ class TrainConfig:
         if min(self.w_screen, self.w_feat, self.w_motion, self.w_size) < 0:
             raise InputError(f"train config: loss weights must be >= 0 (w_screen {self.w_screen}, "
                              f"w_feat {self.w_feat}, w_motion {self.w_motion}, w_size {self.w_size})")
+        check_precision(self.precision, "train config precision")
         if not 0.0 <= self.field_dropout < 1.0:
             raise InputError(f"train config field_dropout: got {self.field_dropout}; expected 0 <= p < 1")
 

@@ -4,12 +4,21 @@ Writes under ``out_dir``: ``checkpoints/`` (``last.ckpt`` for resume, the best b
 ``logs/version_*/metrics.csv`` (CSV logger), ``model.safetensors`` (the best weights with
 config, normalization and phrase embeddings; ``lenscraft.model.checkpoint``) and
 ``summary.json``.
+
+The precision (``TrainConfig.precision``, default "auto") is resolved here by
+``train/precision.py``: bf16 autocast only where it is faster. The choice and its reason
+are logged (logger ``lenscraft.train``), returned in ``FitResult`` and kept in the
+checkpoint's ``info["precision"]``.
 """
 
 from __future__ import annotations
 
+import copy
+import datetime
 import json
+import logging
 import time
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,6 +31,7 @@ from lenscraft.model.network import LensCraftNet
 from lenscraft.model.phrases import PhraseTable
 from lenscraft.train.config import TrainConfig
 from lenscraft.train.data import make_features
+from lenscraft.train.precision import choose
 from lenscraft.trajectory import write_text_atomic
 
 
@@ -33,6 +43,8 @@ class FitResult:
     seconds: float
     shots_per_second: float
     best_val_loss: float | None
+    precision: str = "32-true"
+    precision_reason: str = ""
 
 
 def _callbacks(out: Path, tcfg: TrainConfig, progress: bool, meter):
@@ -65,9 +77,12 @@ def _strategy(accelerator: str, devices: int):
 def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: TrainConfig,
         phrases: PhraseTable, out_dir: str | Path, *, devices: int = 1, accelerator: str = "auto",
         progress: bool = True, resume: bool = True, info: dict | None = None,
-        init_weights: str | Path | None = None) -> FitResult:
+        init_weights: str | Path | None = None, max_seconds: float | None = None) -> FitResult:
     """Train on ``train_rows``, validate on ``val_rows`` (dicts of world arrays, see
     ``train/data.py``), export the best weights to ``out_dir/model.safetensors``.
+
+    ``max_seconds``: a wall-clock limit on the training loop (Lightning's ``max_time``):
+    training stops after the step that passes it, whatever ``max_steps`` says.
 
     ``init_weights``: a LensCraft safetensors checkpoint to start from (fine-tuning): its
     network weights and its feature normalization are used; its config must be
@@ -99,9 +114,14 @@ def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: Tra
     meter = Throughput()
     if accelerator == "auto":
         accelerator = "cuda" if torch.cuda.is_available() else "cpu"
+    chosen = choose(train_cfg.precision, accelerator=accelerator,
+                    step=_probe_step(module, train_fs, train_cfg.batch_size))
+    logging.getLogger("lenscraft.train").info("precision %s: %s", chosen.precision, chosen.reason)
+    info = dict(info or {}, precision=chosen.to_dict())
     trainer = L.Trainer(
         max_steps=train_cfg.max_steps, accelerator=accelerator, devices=devices,
-        strategy=_strategy(accelerator, devices), precision=train_cfg.precision,
+        strategy=_strategy(accelerator, devices), precision=chosen.precision,
+        max_time=None if max_seconds is None else datetime.timedelta(seconds=max_seconds),
         val_check_interval=min(train_cfg.val_every, train_cfg.max_steps), check_val_every_n_epoch=None,
         logger=CSVLogger(out, name="logs"), callbacks=_callbacks(out, train_cfg, progress, meter),
         enable_progress_bar=progress, log_every_n_steps=max(1, min(10, train_cfg.val_every)), enable_model_summary=False,
@@ -126,10 +146,27 @@ def fit(train_rows: dict, val_rows: dict, model_cfg: ModelConfig, train_cfg: Tra
     weights = export(best, out / "model.safetensors", facts)
     result = FitResult(weights, best, steps, seconds,
                        samples / span,
-                       None if score is None else float(score))
+                       None if score is None else float(score), chosen.precision, chosen.reason)
     summary = {k: str(v) if isinstance(v, Path) else v for k, v in result.__dict__.items()}
     write_text_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     return result
+
+
+def _probe_step(module, train_fs, batch_size: int):
+    """One training step (forward + backward) of a copy of ``module`` on the first batch, for
+    ``precision.choose`` to time in fp32 and bf16 (it only calls it on an AMX CPU). The copy
+    and a forked RNG leave the real run as it would be without the probe."""
+    def step():
+        probe = getattr(step, "probe", None)
+        if probe is None:
+            probe = step.probe = copy.deepcopy(module)
+            probe.on_fit_start()
+        batch = train_fs[: min(batch_size, len(train_fs))]
+        with torch.random.fork_rng(), warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # self.log outside a Trainer
+            probe.training_step(batch, 0).backward()
+        probe.zero_grad(set_to_none=True)
+    return step
 
 
 def checked_init_weights(path, model_cfg: ModelConfig, phrases: PhraseTable):
