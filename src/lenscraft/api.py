@@ -97,13 +97,19 @@ def shoot(
         spec, translation = _first_fileable(readings, probe, prompt)
         if subject is None:
             subject_in = spec.subject
-    if engine != "simulator" and spec.shot().is_v2:
+    v2_model = engine == "model" and spec.shot().is_v2 and _model_takes_v2()
+    if engine != "simulator" and spec.shot().is_v2 and not v2_model:
+        if engine == "model":
+            from lenscraft.model.pipeline import v1_only_message
+
+            raise InputError(v1_only_message())
         raise InputError(
             f"engine: the {engine!r} engine films v1 descriptions only (one movement, at its "
             "trained length); this shot uses shot language v2 (segments, a compound move, "
             "pace, amount, duration or style). Film it with --engine simulator")
     if frames is None:
-        frames = shot_frames(spec.shot(), subject_in, fps, seed) if engine == "simulator" else 30
+        # v2 weights film a v2 shot as long as its moves take, as the simulator does
+        frames = shot_frames(spec.shot(), subject_in, fps, seed) if engine == "simulator" or v2_model else 30
     frames = int(frames)
     track = _as_track(subject_in, frames, fps, seed)
     keyframes = _check_keyframes(keyframes, frames)
@@ -298,6 +304,14 @@ def _numbers(v) -> bool:
         return True
     except (TypeError, ValueError):
         return False
+
+
+def _model_takes_v2() -> bool:
+    """Whether the model engine's weights (``$LENSCRAFT_MODEL_WEIGHTS``, else the shipped
+    ones) were trained with v2 conditioning (docs/model.md "v2 conditioning")."""
+    from lenscraft.model.pipeline import takes_v2
+
+    return takes_v2()
 
 
 def _load_engine(name: str):

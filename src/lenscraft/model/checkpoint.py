@@ -34,6 +34,16 @@ def _low_phrase_hash() -> str:
 FORMAT = "lenscraft.model"
 VERSION = "1"
 DEFAULT_WEIGHTS = WEIGHTS_DIR / "model_small.safetensors"
+#: environment variable naming the model engine's weights instead of the shipped ones
+WEIGHTS_ENV = "LENSCRAFT_MODEL_WEIGHTS"
+
+
+def default_path() -> Path:
+    """``$LENSCRAFT_MODEL_WEIGHTS`` when set, else the shipped small weights."""
+    import os
+
+    env = os.environ.get(WEIGHTS_ENV)
+    return Path(env) if env else DEFAULT_WEIGHTS
 
 
 @dataclass
@@ -74,15 +84,22 @@ def save(path: str | Path, net: LensCraftNet, phrases: PhraseTable, normalizatio
     return write_text_atomic(path, save(tensors, metadata=meta))
 
 
+def weights_from_env(path: Path) -> bool:
+    import os
+
+    return os.environ.get(WEIGHTS_ENV) == str(path)
+
+
 def load(path: str | Path | None = None) -> Checkpoint:
     """Load a checkpoint (default: the shipped ``small`` weights). ``InputError`` when the file
     is missing, not a LensCraft model, or made for another vocabulary / phrase table /
     network shape."""
     from safetensors import safe_open
 
-    path = Path(path) if path is not None else DEFAULT_WEIGHTS
+    path = Path(path) if path is not None else default_path()
     if not path.is_file():
         raise InputError(f"model weights: {path} does not exist"
+                         + (f" (named by ${WEIGHTS_ENV})" if weights_from_env(path) else "")
                          + ("; train with `lenscraft train` or reinstall LensCraft" if path == DEFAULT_WEIGHTS else ""))
     try:
         with safe_open(str(path), framework="pt") as fh:

@@ -19,6 +19,7 @@ from lenscraft.language.vocabulary import FIELD_KEYS
 FRAMES = ("canonical", "world")
 ROTATIONS = ("6d", "euler")
 CONDITIONS = ("readout", "linear")
+SHOT_LANGUAGES = ("v1", "v2")
 
 #: Dotted names of the 10 high-level fields in token order ("initial.camera_angle", ...).
 HIGH_FIELD_KEYS: tuple[str, ...] = FIELD_KEYS
@@ -49,6 +50,10 @@ class ModelConfig:
     motion_gate: ours, off by default: three per-shot gates read from the condition scale
         every frame's position, rotation and focal offset from frame 0 (docs/model.md
         "Motion gate"), so that "the camera does not travel / turn / zoom" is one decision.
+    shot_language: "v1" (the paper's and the shipped weights': the decoder reads the 10
+        high-level field tokens) or "v2" (ours: also one row per segment with its time span,
+        movement set, pace, amount, style and cut, ``model/condition.py``; docs/model.md
+        "v2 conditioning"). A checkpoint without the key is v1.
     """
 
     name: str = "small"
@@ -65,6 +70,7 @@ class ModelConfig:
     rotation: str = "6d"
     condition: str = "readout"
     motion_gate: bool = False
+    shot_language: str = "v1"
 
     def __post_init__(self):
         if self.frame not in FRAMES:
@@ -77,6 +83,9 @@ class ModelConfig:
             raise InputError(
                 f"model config condition: got {self.condition!r}; allowed: {', '.join(CONDITIONS)}"
             )
+        if self.shot_language not in SHOT_LANGUAGES:
+            raise InputError(f"model config shot_language: got {self.shot_language!r}; "
+                             f"allowed: {', '.join(SHOT_LANGUAGES)}")
         if self.d_model % self.n_heads:
             raise InputError(f"model config: d_model {self.d_model} not divisible by n_heads {self.n_heads}")
         object.__setattr__(self, "low_fields", tuple(self.low_fields))

@@ -216,7 +216,8 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
     """One training forward pass. ``batch``: camera (B, T, C), subject (B, T, 5), vbox (B, 9),
     frame_valid (B, T) bool, codes (B, F) long (-1 missing): the resolved fields, targets of
     the encoder; asked (B, 10) long, optional: the high-level fields as the description gave
-    them (missing -> the field's mean embedding), the decoder's text. ``teacher`` is the
+    them (missing -> the field's mean embedding), the decoder's text; segments (B, S,
+    SEG_DIM) and seg_valid (B, S), for v2 weights (``model/condition.py``). ``teacher`` is the
     teacher-forcing ratio: the decoder gets ``teacher * text + (1 - teacher) * encoder token``
     (both unit vectors in text space). ``norm``: the feature normalization as tensors
     (``Normalization.tensors()``), needed by L_screen. Returns every loss and their weighted
@@ -235,7 +236,8 @@ def objective(net: LensCraftNet, phrases: PhraseTable, batch: dict, *, teacher: 
     else:
         given, given_present = phrases.targets(asked)
     cond = teacher * given + (1.0 - teacher) * high
-    pred = net.decode(cond, batch["subject"], batch["vbox"], valid, given_present)
+    seg = {k: batch[k] for k in ("segments", "seg_valid") if k in batch}  # v2 weights
+    pred = net.decode(cond, batch["subject"], batch["vbox"], valid, given_present, **seg)
     init, rel, speed = pose_losses(pred, camera, valid, cfg.rotation)
     out = {"init": init, "rel": rel, "speed": speed, "clip": clip,
            "feat": _masked_mean(((pred.float() - camera.float()) ** 2).mean(-1), valid)}

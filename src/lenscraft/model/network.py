@@ -56,15 +56,41 @@ READOUT_SCALE = 500.0
 TIME_FREQS = 8
 
 
-def time_encoding(frame_valid: torch.Tensor) -> torch.Tensor:
-    """(B, T) bool -> (B, T, 1 + 2 TIME_FREQS) features of each frame's progress
-    u = t / (n_valid - 1) (frames past the valid ones get u > 1; they are masked anyway)."""
+def progress(frame_valid: torch.Tensor) -> torch.Tensor:
+    """(B, T) bool -> (B, T) each frame's progress u = t / (n_valid - 1) (frames past the
+    valid ones get u > 1; they are masked anyway)."""
     b, t = frame_valid.shape
     n = frame_valid.sum(1, keepdim=True).clamp(min=2).to(torch.float32)
-    u = torch.arange(t, device=frame_valid.device, dtype=torch.float32)[None] / (n - 1)  # (B, T)
-    k = torch.arange(1, TIME_FREQS + 1, device=frame_valid.device, dtype=torch.float32)
-    a = torch.pi * u[..., None] * k  # (B, T, K)
+    return torch.arange(t, device=frame_valid.device, dtype=torch.float32)[None] / (n - 1)
+
+
+def encode_progress(u: torch.Tensor) -> torch.Tensor:
+    """(...) progress -> (..., 1 + 2 TIME_FREQS): [u, sin(pi k u), cos(pi k u)], k = 1..K."""
+    k = torch.arange(1, TIME_FREQS + 1, device=u.device, dtype=torch.float32)
+    a = torch.pi * u[..., None] * k
     return torch.cat([u[..., None], torch.sin(a), torch.cos(a)], dim=-1)
+
+
+def time_encoding(frame_valid: torch.Tensor) -> torch.Tensor:
+    """(B, T) bool -> (B, T, 1 + 2 TIME_FREQS) features of each frame's progress."""
+    return encode_progress(progress(frame_valid))
+
+
+def frame_segments(segments: torch.Tensor, seg_valid: torch.Tensor, frame_valid: torch.Tensor):
+    """Which segment holds each frame, and how far through it the frame is.
+
+    segments (B, S, SEG_DIM) rows of ``model/condition.py`` (columns 0, 1: the span u0, u1,
+    in order), seg_valid (B, S) bool (valid rows first), frame_valid (B, T) -> (rows
+    (B, T, SEG_DIM) of the segment holding each frame: the last whose u0 <= u; local
+    progress (B, T) in [0, 1] through it)."""
+    u = progress(frame_valid)  # (B, T)
+    u0, u1 = segments[..., 0].float(), segments[..., 1].float()  # (B, S)
+    starts = (u[:, :, None] >= u0[:, None, :] - 1e-6) & seg_valid[:, None, :]
+    idx = (starts.sum(-1) - 1).clamp(min=0)  # (B, T)
+    rows = torch.gather(segments, 1, idx[..., None].expand(-1, -1, segments.shape[-1]))
+    a, b = torch.gather(u0, 1, idx), torch.gather(u1, 1, idx)
+    local = ((u - a) / (b - a).clamp(min=1e-6)).clamp(0.0, 1.0)
+    return rows, local
 
 
 class TokenType(enum.IntEnum):
@@ -134,11 +160,11 @@ class Block(nn.Module):
         self.mlp = nn.Sequential(nn.Linear(cfg.d_model, cfg.d_mlp), nn.GELU(),
                                  nn.Linear(cfg.d_mlp, cfg.d_model), nn.Dropout(cfg.dropout))
 
-    def forward(self, x, key_pad=None, memory=None):
+    def forward(self, x, key_pad=None, memory=None, memory_pad=None):
         h = self.ln1(x)
         x = x + self.attn(h, h, key_pad)
         if self.cross:
-            x = x + self.xattn(self.ln_x(x), memory)
+            x = x + self.xattn(self.ln_x(x), memory, memory_pad)
         return x + self.mlp(self.ln2(x))
 
 
@@ -180,6 +206,14 @@ class LensCraftNet(nn.Module):
             self.gate = nn.Linear(cfg.n_high * d, 3)
             nn.init.zeros_(self.gate.weight)
             nn.init.zeros_(self.gate.bias)
+        if cfg.shot_language == "v2":
+            from lenscraft.model.condition import SEG_DIM
+
+            # segment rows (model/condition.py): tokens of the decoder's memory, and per
+            # frame (the row holding the frame + its progress through it) on the camera query
+            self.seg_in = nn.Linear(SEG_DIM, d)
+            self.seg_type = nn.Parameter(0.02 * torch.randn(d))
+            self.seg_frame = nn.Linear(SEG_DIM + 1 + 2 * TIME_FREQS, d)
         # Small embeddings (as nanoGPT's 0.02): torch's N(0, 1) default would drown the
         # inputs and the text condition under constant type vectors of norm ~sqrt(d).
         nn.init.normal_(self.type_emb.weight, std=0.02)
@@ -233,23 +267,36 @@ class LensCraftNet(nn.Module):
             val = torch.where(present[..., None], val, self.open_emb)
         return val
 
-    def decode(self, condition, subject, vbox, frame_valid, present=None):
+    def decode(self, condition, subject, vbox, frame_valid, present=None, segments=None,
+               seg_valid=None):
         """condition (B, 10, E) high-level embeddings in text space; present (B, 10) bool,
         optional: False where the description leaves the field open (its condition is then
-        the field's mean embedding); subject, vbox, frame_valid as in ``encode``. Returns
-        camera features (B, T, C)."""
+        the field's mean embedding); subject, vbox, frame_valid as in ``encode``;
+        segments (B, S, SEG_DIM) and seg_valid (B, S) bool: the segment rows of
+        ``model/condition.py``, needed (only) by ``shot_language == "v2"`` weights.
+        Returns camera features (B, T, C)."""
         b, t, _ = subject.shape
         s, v, pos = self._subject_tokens(subject, vbox, frame_valid)
         cam = self.camera_query + pos + self.type_emb.weight[TokenType.CAMERA_QUERY]
-        x = torch.cat([s, v, cam], dim=1)  # (B, 2T + 1, D), see decoder_layout
         mem = self.cond_in(condition) + self.cond_field + self.type_emb.weight[TokenType.CONDITION]
         if self.cfg.condition == "readout":
             mem = mem + self.readout(condition, present)
+        high, mem_pad = mem, None
+        if self.cfg.shot_language == "v2":
+            if segments is None or seg_valid is None:
+                raise ValueError("v2 weights decode with segment rows (segments, seg_valid)")
+            segments = segments.to(cam.dtype)
+            rows, local = frame_segments(segments, seg_valid, frame_valid)
+            cam = cam + self.seg_frame(torch.cat([rows, encode_progress(local).to(rows.dtype)], -1))
+            mem = torch.cat([mem, self.seg_in(segments) + self.seg_type], dim=1)
+            mem_pad = torch.cat([torch.zeros(b, high.shape[1], dtype=torch.bool, device=mem.device),
+                                 ~seg_valid], dim=1)
+        x = torch.cat([s, v, cam], dim=1)  # (B, 2T + 1, D), see decoder_layout
         pad = padding_mask(frame_valid, decoder_layout(t))
         for block in self.decoder:
-            x = block(x, pad, mem)
+            x = block(x, pad, mem, mem_pad)
         out = self.camera_out(self.dec_ln(x[:, decoder_layout(t)["camera"]]))
-        return self.gate_motion(out, mem) if self.cfg.motion_gate else out
+        return self.gate_motion(out, high) if self.cfg.motion_gate else out
 
     def gate_motion(self, out, mem):
         """Scale each frame's offset from frame 0 (B, T, C) by three per-shot gates in (0, 2)
