@@ -14,7 +14,6 @@ for (seed, shard index), like the paper mix.
 from __future__ import annotations
 
 import json
-import math
 from typing import Any
 
 import numpy as np
@@ -41,45 +40,65 @@ FRAME_ARRAYS = {"camera.position": 3, "camera.rotation": 4, "camera.focal_length
 ROW_ARRAYS = ("subject.size", "subject.abox_offset", "subject.abox_size")
 
 
-def _asked(seq: Q.SequenceBatch, b: int, rows, total_s: float | None, rng) -> dict:
-    """The description a director would have written for shot ``b`` (JSON-ready): its
-    start setup (some fields open), each segment's movement names, pace, profile, amount
-    (the word or the numbers drawn) or duration, cut and new setup, and the style."""
-    initial = {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(Q.SETUP, seq.initial[b])
-               if rng.random() >= OPEN_RATE}
-    segs = []
-    for r in rows:
-        names = seq.names[r]
-        mv: dict[str, Any] = {"type": list(names) if len(names) > 1 else names[0]}
-        if names != ("static",):
-            mv["speed"] = Q.SPEED_OF_EASING[int(seq.easing[r])]
-            mv["pace"] = M.PACE_OF_FACTOR[float(seq.pace[r])]
-        driven = [a for a in moves.AXES if seq.sign[r, moves.AX[a]] != 0 and a != "ride"]
-        if driven and np.all(seq.kind[r, [moves.AX[a] for a in driven]] != Q.KIND_NONE):
-            mv["amount"] = _amount_of(seq, r, driven)
-        seg: dict[str, Any] = {"movement": mv}
-        if np.isfinite(seq.duration[r]):
-            seg["duration_s"] = round(float(seq.duration[r]), 3)
-        if seq.cut[r]:
-            seg["cut"] = True
-            seg["initial"] = {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(Q.SETUP, seq.cut_setup[r]) if c >= 0}
-        segs.append(seg)
-    out: dict[str, Any] = {"initial": initial, "segments": segs, "style": V.STYLES[int(seq.style[b])]}
-    if total_s is not None:
-        out["duration_s"] = round(total_s, 3)
+#: axes that carry an amount (ride says only "with the subject")
+_AMOUNT_AXES = np.array([a != "ride" for a in moves.AXES])
+_AXIS_UNIT = [V.AXIS_UNIT[a] for a in moves.AXES]
+_AMOUNT_WORDS = ("slight", "small", "medium", "large")
+
+
+def _word_values() -> np.ndarray:
+    """(words, A) each amount word's value on each axis (NaN where it has none: ride)."""
+    out = np.full((len(_AMOUNT_WORDS), len(moves.AXES)), np.nan)
+    for w, word in enumerate(_AMOUNT_WORDS):
+        for a in moves.AXES:
+            if a != "ride":
+                out[w, moves.AX[a]] = Q._word_amount(a, word, "")[1]
     return out
 
 
-def _amount_of(seq, r, driven):
-    """The amount as asked: the word when every axis holds its word's value, else numbers."""
-    for word in ("slight", "small", "medium", "large"):
-        if all(math.isclose(seq.value[r, moves.AX[a]], Q._word_amount(a, word, "")[1], rel_tol=1e-9)
-               for a in driven):
-            return word
+_WORD_VALUES = _word_values()
+
+
+def _asked_segments(seq: Q.SequenceBatch) -> list[dict]:
+    """Each segment row's part of the asked description (JSON-ready): its movement names,
+    profile, pace, amount (the word when every driven axis holds its word's value, else
+    the numbers drawn) or duration, cut and new setup."""
+    driven = (seq.sign != 0) & _AMOUNT_AXES[None]
+    amounted = driven.any(1) & np.all(~driven | (seq.kind != Q.KIND_NONE), axis=1)
+    # math.isclose(v, word value, rel_tol=1e-9) on every driven axis
+    close = np.abs(seq.value[:, None] - _WORD_VALUES[None]) <= \
+        1e-9 * np.maximum(np.abs(seq.value[:, None]), np.abs(_WORD_VALUES[None]))
+    fits = np.all(~driven[:, None] | close, axis=2)  # (n, words)
+    word = np.where(fits.any(1), fits.argmax(1), -1)
+    timed = np.isfinite(seq.duration)
+    dur = np.where(timed, seq.duration, 0.0).tolist()
+    easing, pace = seq.easing.tolist(), seq.pace.tolist()
+    cut, cut_setup = seq.cut.tolist(), seq.cut_setup.tolist()
+    out = []
+    for r, names in enumerate(seq.names):
+        mv: dict[str, Any] = {"type": list(names) if len(names) > 1 else names[0]}
+        if names != ("static",):
+            mv["speed"] = Q.SPEED_OF_EASING[easing[r]]
+            mv["pace"] = M.PACE_OF_FACTOR[pace[r]]
+        if amounted[r]:
+            mv["amount"] = _AMOUNT_WORDS[word[r]] if word[r] >= 0 else \
+                _amount_numbers(seq.value[r], np.flatnonzero(driven[r]))
+        seg: dict[str, Any] = {"movement": mv}
+        if timed[r]:
+            seg["duration_s"] = round(dur[r], 3)
+        if cut[r]:
+            seg["cut"] = True
+            seg["initial"] = {f: V.SETUP_FIELDS[f][c] for f, c in zip(Q.SETUP, cut_setup[r]) if c >= 0}
+        out.append(seg)
+    return out
+
+
+def _amount_numbers(value: np.ndarray, axes) -> dict[str, float]:
+    """The amount asked in numbers, one per unit (the last driven axis of each unit)."""
     amt: dict[str, float] = {}
-    for a in driven:
-        v = float(seq.value[r, moves.AX[a]])
-        unit = V.AXIS_UNIT[a]
+    for i in axes:
+        v = float(value[i])
+        unit = _AXIS_UNIT[i]
         if unit == "angle":
             amt["angle_deg"] = round(float(np.degrees(v)), 3)
         elif unit == "distance":
@@ -89,40 +108,46 @@ def _amount_of(seq, r, driven):
     return amt
 
 
-def _low_caption(seq, rows, amount, duration) -> str:
-    """Each segment's axes with signed amounts in units, duration, easing, cut."""
-    parts = []
-    for j, r in enumerate(rows):
+def _low_bodies(seq: Q.SequenceBatch, amount, duration) -> list[str]:
+    """Each segment row's low-level words: its axes with signed amounts in units, the
+    duration and the easing ("yaw +12.0 deg, focal x1.2 over 2.50 s, easeInOut")."""
+    deg = np.degrees(amount).tolist()
+    dist = amount.tolist()
+    zoom = np.exp(amount).tolist()
+    driven = (seq.sign != 0).tolist()
+    dz = seq.dolly_zoom.tolist()
+    easing = seq.easing.tolist()
+    dur = np.asarray(duration, float).tolist()
+    axes = list(enumerate(moves.AXES))
+    out = []
+    for r in range(len(dur)):
         bits = []
-        for a in moves.AXES:
-            if seq.sign[r, moves.AX[a]] == 0:
+        on = driven[r]
+        for i, a in axes:
+            if not on[i]:
                 continue
-            v = amount[r, moves.AX[a]]
-            unit = V.AXIS_UNIT[a]
+            unit = _AXIS_UNIT[i]
             if a == "ride":
                 bits.append("ride with the subject")
             elif unit == "angle":
-                bits.append(f"{a} {np.degrees(v):+.1f} deg")
+                bits.append(f"{a} {deg[r][i]:+.1f} deg")
             elif unit == "distance":
-                bits.append(f"{a} {v:+.3g} m")
+                bits.append(f"{a} {dist[r][i]:+.3g} m")
             else:
-                bits.append(f"focal x{np.exp(v):.3g}")
-        if seq.dolly_zoom[r]:
+                bits.append(f"focal x{zoom[r][i]:.3g}")
+        if dz[r]:
             bits.append("focal keeps the subject's size")
-        head = f"segment {j + 1}" + (" (cut to a new setup)" if seq.cut[r] else "")
-        parts.append(f"{head}: {', '.join(bits) or 'hold'} over {duration[r]:.2f} s, "
-                     f"{V.EASINGS[int(seq.easing[r])]}")
-    return "; ".join(parts)
+        out.append(f"{', '.join(bits) or 'hold'} over {dur[r]:.2f} s, {V.EASINGS[easing[r]]}")
+    return out
 
 
-def _list_column(arrays: list[np.ndarray], channels: int) -> pa.Array:
-    """list<fixed_size_list<float32, C>> (or list<float32>) from per-row (T_i, C) arrays."""
-    offsets = np.concatenate([[0], np.cumsum([len(a) for a in arrays])]).astype(np.int32)
-    flat = np.concatenate(arrays).astype(np.float32) if arrays else np.zeros((0, channels), np.float32)
-    values: pa.Array = pa.array(flat.reshape(-1))
-    if channels:
-        values = pa.FixedSizeListArray.from_arrays(values, channels)
-    return pa.ListArray.from_arrays(pa.array(offsets), values)
+def _low_join(bodies: list[str], cuts: list[bool]) -> str:
+    return "; ".join(f"segment {j + 1}" + (" (cut to a new setup): " if c else ": ") + body
+                     for j, (body, c) in enumerate(zip(bodies, cuts)))
+
+
+_ROW_FIELDS = ("shot", "k", "sign", "kind", "value", "final", "duration", "pace", "easing", "cut",
+               "cut_setup", "dolly_zoom", "ride", "seg_style")
 
 
 def _masked_sums(canonical: dict[str, np.ndarray], valid: np.ndarray) -> dict[str, list]:
@@ -137,22 +162,49 @@ def _masked_sums(canonical: dict[str, np.ndarray], valid: np.ndarray) -> dict[st
 
 
 def _film_group(seq: Q.SequenceBatch, cls, mot, fps: float, r_subject, r_sim):
-    """Resolve, bound the durations, sample the subjects and film one fps group."""
+    """Resolve, bound the durations, sample the subjects and film one fps group.
+
+    ``resolve`` reads each subject at its first frame only, so it runs once, on a
+    two-frame probe of the same subjects (same seed: same sizes, start poses and
+    headings); a squeezed shot's durations are then scaled as ``resolve`` scales a fixed
+    total (every segment in proportion, the amounts kept)."""
     from lenscraft.subject import sample_subjects
 
     seed = int(r_subject.integers(2**31))
     probe = sample_subjects(cls, mot, 2, fps, np.random.default_rng(seed))
-    _, duration, reason = Q.resolve(seq, probe, fps)
+    start: list = []
+    amount, duration, reason = Q.resolve(seq, probe, fps, start_out=start)
     total = np.bincount(seq.shot, duration, minlength=seq.n_shots)
     lo, hi = DURATION_RANGE_S
     squeeze = (total < lo) | (total > hi)
     seq.total_s = np.where(squeeze, np.clip(total, lo, hi), np.nan)
+    scale = np.where(np.isfinite(seq.total_s), seq.total_s / np.maximum(total, 1e-12), 1.0)
+    duration = duration * scale[seq.shot]
     frames = int(round(fps * min(max(total.max(), lo), hi))) + 1
     subjects = sample_subjects(cls, mot, frames, fps, np.random.default_rng(seed))
-    start: list = []
-    amount, duration, reason = Q.resolve(seq, subjects, fps, start_out=start)
     out = Q.render(seq, subjects, fps, amount, duration, r_sim, start=start[0])
     return out, subjects, amount, duration, reason, squeeze
+
+
+def _gather(parts: list[np.ndarray], lengths: list[np.ndarray], where: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Concatenated rows of ragged groups in shard order: ``parts[g]`` the group's rows
+    back to back (sum(lengths[g]), ...), ``where`` (B, 2) each shard row's (group, index
+    in the group) -> (values (sum, ...), offsets (B + 1,) int32)."""
+    sizes = np.concatenate(lengths).astype(np.int64)  # every group's rows, group after group
+    first = np.cumsum([0] + [len(n) for n in lengths])[where[:, 0]] + where[:, 1]
+    n = sizes[first]
+    src = (np.cumsum(sizes) - sizes)[first]
+    offsets = np.concatenate([[0], np.cumsum(n)])
+    idx = np.arange(offsets[-1]) - np.repeat(offsets[:-1] - src, n)
+    return np.concatenate(parts)[idx], offsets.astype(np.int32)
+
+
+def _list_array(values: np.ndarray, offsets: np.ndarray, channels: int, dtype) -> pa.Array:
+    """list<fixed_size_list<T, C>> (or list<T>) from values (N, C) or (N,) and offsets."""
+    flat: pa.Array = pa.array(np.ascontiguousarray(values, dtype).reshape(-1))
+    if channels:
+        flat = pa.FixedSizeListArray.from_arrays(flat, channels)
+    return pa.ListArray.from_arrays(pa.array(offsets), flat)
 
 
 def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
@@ -166,60 +218,92 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
     r_shot, r_subject, r_sim, r_text = (np.random.default_rng(s) for s in seeds)
     fps_of = np.asarray(FPS_CHOICES)[r_shot.integers(0, len(FPS_CHOICES), n)]
     seq_all, cls_all, mot_all = sample_sequences(n, r_shot)
-    per_row: list[dict[str, Any]] = [None] * n  # type: ignore[list-item]
-    sums = []
+    col: dict[str, Any] = {k: [None] * n for k in ("shot", "shot_resolved", "caption", "caption_low")}
+    n_frames, valid_of = np.zeros(n, np.int32), np.zeros(n, bool)
+    moving_of, class_of, motion_of = np.zeros(n, bool), np.zeros(n, int), np.zeros(n, int)
+    row_arrays = {name: np.zeros((n, 3)) for name in ROW_ARRAYS}
+    where = np.zeros((n, 2), np.int64)  # (fps group, shot in the group)
+    frames: dict[str, list] = {name: [] for name in FRAME_ARRAYS}
+    seg_parts: dict[str, list] = {"first": [], "last": [], "cut": []}
+    lengths, n_segs, sums = [], [], []
+    random, integers = r_text.random, r_text.integers
+    styles = [V.STYLES[int(s)] for s in seq_all.style]
     for fps in FPS_CHOICES:
         shots = np.flatnonzero(fps_of == fps)
         if not len(shots):
             continue
+        g = len(lengths)
         seq = _subset(seq_all, shots)
         out, subjects, amount, duration, reason, squeeze = _film_group(
             seq, cls_all[shots], mot_all[shots], fps, r_subject, r_sim)
-        moving = np.asarray(subjects.moving)
         resolved = Q.resolved_shots(seq, amount, duration, subjects)
-        for j, b in enumerate(shots):
-            rows = np.flatnonzero(seq.shot == j)
-            rows = rows[np.argsort(seq.k[rows])]
-            t = int(out.n_frames[j])
-            asked = _asked(seq, j, rows, float(seq.total_s[j]) if squeeze[j] else None, r_text)
-            per_row[b] = {
-                "fps": fps, "n_frames": t, "valid": reason[j] == "",
-                "first": out.first[rows].tolist(), "last": out.last[rows].tolist(),
-                "cut": seq.cut[rows].tolist(), "shot": json.dumps(asked, sort_keys=True),
-                "resolved": json.dumps(resolved[j], sort_keys=True),
-                "caption": caption_doc(asked, int(r_text.integers(3))),
-                "caption_low": _low_caption(seq, rows, amount, duration),
-                "camera.position": out.position[j, :t], "camera.rotation": out.rotation[j, :t],
-                "camera.focal_length_mm": out.focal_length_mm[j, :t],
-                "subject.center": subjects.center[j, :t], "subject.yaw": subjects.yaw[j, :t],
-                "subject.size": subjects.size[j], "subject.abox_offset": subjects.abox_offset[j],
-                "subject.abox_size": subjects.abox_size[j], "class": int(subjects.class_index[j]),
-                "motion": int(subjects.motion_index[j]), "moving": bool(moving[j]),
-                "n_segments": len(rows), "style": int(seq.style[j]),
-            }
-        valid = np.arange(out.position.shape[1])[None] < out.n_frames[:, None]
+        order = np.lexsort((seq.k, seq.shot))  # rows shot by shot, in segment order
+        per_shot = np.bincount(seq.shot, minlength=len(shots))
+        bounds = np.concatenate([[0], np.cumsum(per_shot)]).tolist()
+        asked_segs = _asked_segments(seq)
+        bodies = _low_bodies(seq, amount, duration)
+        cut = seq.cut.tolist()
+        initial = seq.initial.tolist()
+        total_s = seq.total_s.tolist()
+        order_l = order.tolist()
+        for j, b in enumerate(shots.tolist()):
+            rows = order_l[bounds[j]:bounds[j + 1]]
+            # the asked start setup leaves each field open at OPEN_RATE (one draw a field)
+            opened = {f: V.SETUP_FIELDS[f][c] for f, c in zip(Q.SETUP, initial[j]) if random() >= OPEN_RATE}
+            asked: dict[str, Any] = {"initial": opened, "segments": [asked_segs[r] for r in rows],
+                                     "style": styles[b]}
+            if squeeze[j]:
+                asked["duration_s"] = round(total_s[j], 3)
+            col["shot"][b] = json.dumps(asked, sort_keys=True)
+            col["shot_resolved"][b] = json.dumps(resolved[j], sort_keys=True)
+            col["caption"][b] = caption_doc(asked, int(integers(3)))
+            col["caption_low"][b] = _low_join([bodies[r] for r in rows], [cut[r] for r in rows])
+        t = out.n_frames
+        valid = np.arange(out.position.shape[1])[None] < t[:, None]
+        frames["camera.position"].append(out.position[valid])
+        frames["camera.rotation"].append(out.rotation[valid])
+        frames["camera.focal_length_mm"].append(out.focal_length_mm[valid])
+        frames["subject.center"].append(subjects.center[:, :valid.shape[1]][valid])
+        frames["subject.yaw"].append(subjects.yaw[:, :valid.shape[1]][valid])
+        seg_parts["first"].append(out.first[order])
+        seg_parts["last"].append(out.last[order])
+        seg_parts["cut"].append(seq.cut[order])
+        lengths.append(t)
+        n_segs.append(per_shot)
+        where[shots, 0], where[shots, 1] = g, np.arange(len(shots))
+        n_frames[shots], valid_of[shots] = t, reason == ""
+        moving_of[shots] = np.asarray(subjects.moving)
+        class_of[shots], motion_of[shots] = subjects.class_index, subjects.motion_index
+        for name, key in zip(ROW_ARRAYS, ("size", "abox_offset", "abox_size")):
+            row_arrays[name][shots] = getattr(subjects, key)
         f32 = lambda a: np.asarray(a, np.float32)  # noqa: E731  (stats of the stored values)
         canonical = N.to_canonical(f32(out.position), f32(out.rotation), f32(out.focal_length_mm),
                                    f32(subjects.center[:, :out.position.shape[1]]), f32(subjects.size),
                                    f32(subjects.yaw[:, :out.position.shape[1]]))
         sums.append(_masked_sums(canonical, valid))
-    for row in per_row:
-        for name in FRAME_ARRAYS:
-            if not np.all(np.isfinite(row[name])):
-                raise LensCraftError(f"shard {index}: the simulator returned non-finite {name}")
+    columns: dict[str, pa.Array] = {}
+    for name, ch in FRAME_ARRAYS.items():
+        values, offsets = _gather(frames[name], lengths, where)
+        if not np.all(np.isfinite(values)):
+            raise LensCraftError(f"shard {index}: the simulator returned non-finite {name}")
+        columns[name] = _list_array(values, offsets, ch, np.float32)
+    for key, dtype in (("first", np.int32), ("last", np.int32), ("cut", np.bool_)):
+        values, offsets = _gather(seg_parts[key], n_segs, where)
+        columns[f"segments.{key}"] = _list_array(values, offsets, 0, dtype)
+    n_segments = np.diff(offsets)
     ids = index * settings.shard_size + np.arange(n, dtype=np.int64)
-    table = _table(per_row, ids, settings, index)
+    table = _table(ids, settings, index, columns, col, row_arrays, fps_of, n_frames, n_segments,
+                   moving_of, class_of, motion_of, seq_all.style)
     data = S.to_parquet_bytes(table)
-    counts = {"n_segments": _count([r["n_segments"] for r in per_row]),
-              "style": _count([V.STYLES[r["style"]] for r in per_row]),
-              "fps": _count([f"{r['fps']:g}" for r in per_row]),
-              "moving": {"static": sum(not r["moving"] for r in per_row),
-                         "moving": sum(r["moving"] for r in per_row)},
-              "movement.type": _count([n for r in range(len(seq_all.names)) for n in seq_all.names[r]])}
+    counts = {"n_segments": _count(n_segments.tolist()),
+              "style": _count(styles),
+              "fps": _count([f"{f:g}" for f in fps_of.tolist()]),
+              "moving": {"static": int(n - moving_of.sum()), "moving": int(moving_of.sum())},
+              "movement.type": _count([m for names in seq_all.names for m in names])}
     summary = {
         "index": int(index), "file": S.file_name(index), "rows": int(n),
         "sha256": S.sha256_bytes(data), "bytes": len(data), "sensor_mm": [36.0, 20.25],
-        "value_counts": counts, "rejections": {"cannot_reach_final": sum(not r["valid"] for r in per_row)},
+        "value_counts": counts, "rejections": {"cannot_reach_final": int(n - valid_of.sum())},
         "sums": N.merge_sums(sums),
     }
     return summary, data
@@ -237,39 +321,38 @@ def _subset(seq: Q.SequenceBatch, shots: np.ndarray) -> Q.SequenceBatch:
     new = -np.ones(seq.n_shots, int)
     new[shots] = np.arange(len(shots))
     keep = np.flatnonzero(new[seq.shot] >= 0)
-    per_row = {f: getattr(seq, f)[keep] for f in ("k", "sign", "kind", "value", "final", "duration",
-                                                  "pace", "easing", "cut", "cut_setup",
-                                                  "dolly_zoom", "ride", "seg_style")}
+    per_row = {f: getattr(seq, f)[keep] for f in _ROW_FIELDS if f != "shot"}
     return Q.SequenceBatch(shot=new[seq.shot[keep]], initial=seq.initial[shots], style=seq.style[shots],
                            total_s=seq.total_s[shots].copy(), names=[seq.names[i] for i in keep],
                            **per_row)
 
 
-def _table(rows: list[dict], ids, settings, index: int) -> pa.Table:
+def _table(ids, settings, index: int, arrays: dict[str, pa.Array], text: dict[str, list],
+           row_arrays: dict[str, np.ndarray], fps, n_frames, n_segments, moving, class_index,
+           motion_index, style) -> pa.Table:
     cols: dict[str, pa.Array] = {
         "sample_id": pa.array(ids),
         "seed": pa.array(np.full(len(ids), settings.seed, np.int64)),
         "split": S.dictionary(S.split_of(ids), S.SPLITS),
-        "moving": pa.array([r["moving"] for r in rows]),
-        "subject.class": S.dictionary(np.array([r["class"] for r in rows]), S.CATEGORICAL["subject.class"]),
-        "subject.motion": S.dictionary(np.array([r["motion"] for r in rows]), V.SUBJECT_MOTIONS),
-        "fps": pa.array(np.array([r["fps"] for r in rows], np.float32)),
-        "n_frames": pa.array(np.array([r["n_frames"] for r in rows], np.int32)),
-        "n_segments": pa.array(np.array([r["n_segments"] for r in rows], np.int8)),
-        "style": S.dictionary(np.array([r["style"] for r in rows]), V.STYLES),
-        "segments.first": pa.array([r["first"] for r in rows], pa.list_(pa.int32())),
-        "segments.last": pa.array([r["last"] for r in rows], pa.list_(pa.int32())),
-        "segments.cut": pa.array([r["cut"] for r in rows], pa.list_(pa.bool_())),
-        "shot": pa.array([r["shot"] for r in rows], pa.string()),
-        "shot_resolved": pa.array([r["resolved"] for r in rows], pa.string()),
-        "caption": pa.array([r["caption"] for r in rows], pa.string()),
-        "caption_low": pa.array([r["caption_low"] for r in rows], pa.string()),
+        "moving": pa.array(moving),
+        "subject.class": S.dictionary(class_index, S.CATEGORICAL["subject.class"]),
+        "subject.motion": S.dictionary(motion_index, V.SUBJECT_MOTIONS),
+        "fps": pa.array(np.asarray(fps, np.float32)),
+        "n_frames": pa.array(np.asarray(n_frames, np.int32)),
+        "n_segments": pa.array(np.asarray(n_segments, np.int8)),
+        "style": S.dictionary(np.asarray(style), V.STYLES),
+        "segments.first": arrays["segments.first"],
+        "segments.last": arrays["segments.last"],
+        "segments.cut": arrays["segments.cut"],
+        "shot": pa.array(text["shot"], pa.string()),
+        "shot_resolved": pa.array(text["shot_resolved"], pa.string()),
+        "caption": pa.array(text["caption"], pa.string()),
+        "caption_low": pa.array(text["caption_low"], pa.string()),
     }
-    for name, ch in FRAME_ARRAYS.items():
-        cols[name] = _list_column([np.asarray(r[name]).reshape(len(r[name]), -1) if ch else
-                                   np.asarray(r[name]) for r in rows], ch)
+    for name in FRAME_ARRAYS:
+        cols[name] = arrays[name]
     for name in ROW_ARRAYS:
-        cols[name] = S.fixed_list(np.stack([r[name] for r in rows]))
+        cols[name] = S.fixed_list(row_arrays[name])
     meta = {"format": S.FORMAT_NAME, "format_version": S.FORMAT_VERSION, "mix": "v2",
             "shard": int(index), "seed": int(settings.seed), "shard_size": int(settings.shard_size),
             "fps_choices": list(FPS_CHOICES), "duration_range_s": list(DURATION_RANGE_S),
