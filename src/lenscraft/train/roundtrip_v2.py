@@ -1,0 +1,146 @@
+"""The v2 round trip of the learned engine: sampled v2 shots (``dataset.sequences``, as the
+v2 mix draws them) filmed by the sequence simulator and by the model engine with v2
+weights, both read back by the inspector alone and compared segment by segment with the
+same truth (``inspect/roundtrip_v2.py``: segment count, movement set per segment, pace,
+style).
+
+    python -m lenscraft.train.roundtrip_v2 --weights runs/v2/model.safetensors [--shots 500] [--seed 9]
+
+The model films each shot from its description (``asked_shot``: words or numbers, paces,
+durations, cuts, style), around the same subject and at the simulator's frame count.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+
+import numpy as np
+
+
+def asked_shot(seq, b: int, rows) -> dict:
+    """The description of sampled shot ``b`` (segment ``rows`` in order), JSON-ready: its
+    start setup, each segment's movement names, profile, pace, amount (the word when every
+    driven axis holds that word's value, else the numbers drawn) or duration, cut and new
+    setup, and the style: what the v2 mix's ``shot`` column says, with no field left open."""
+    from lenscraft.language import meaning as M
+    from lenscraft.language import vocabulary as V
+    from lenscraft.simulate import moves
+    from lenscraft.simulate import sequence as Q
+
+    setup = lambda codes: {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(Q.SETUP, codes) if c >= 0}  # noqa: E731
+    segs = []
+    for r in rows:
+        names = seq.names[r]
+        mv: dict = {"type": list(names) if len(names) > 1 else names[0]}
+        if names != ("static",):
+            mv["speed"] = Q.SPEED_OF_EASING[int(seq.easing[r])]
+            mv["pace"] = M.PACE_OF_FACTOR[float(seq.pace[r])]
+        driven = [a for a in moves.AXES if seq.sign[r, moves.AX[a]] != 0 and a != "ride"]
+        if driven and all(seq.kind[r, moves.AX[a]] != Q.KIND_NONE for a in driven):
+            mv["amount"] = _amount(seq, r, driven)
+        seg: dict = {"movement": mv}
+        if np.isfinite(seq.duration[r]):
+            seg["duration_s"] = round(float(seq.duration[r]), 3)
+        if seq.cut[r]:
+            seg["cut"] = True
+            seg["initial"] = setup(seq.cut_setup[r])
+        segs.append(seg)
+    return {"initial": setup(seq.initial[b]), "segments": segs, "style": V.STYLES[int(seq.style[b])]}
+
+
+def _amount(seq, r, driven):
+    from lenscraft.language import vocabulary as V
+    from lenscraft.simulate import moves
+    from lenscraft.simulate import sequence as Q
+
+    for word in ("slight", "small", "medium", "large"):
+        if all(np.isclose(seq.value[r, moves.AX[a]], Q._word_amount(a, word, "")[1], rtol=1e-9, atol=0)
+               for a in driven):
+            return word
+    amt: dict = {}
+    for a in driven:
+        v = float(seq.value[r, moves.AX[a]])
+        unit = V.AXIS_UNIT[a]
+        if unit == "angle":
+            amt["angle_deg"] = round(float(np.degrees(v)), 3)
+        elif unit == "distance":
+            amt["distance_ratio"] = round(v, 4)
+        else:
+            amt["zoom_ratio"] = round(float(np.exp(v)), 4)
+    return amt
+
+
+def film_model(weights, out, seq, subjects, fps: float, seed: int = 0):
+    """The model engine's cameras for the shots of ``out`` (a ``Filmed`` of ``seq``), as a
+    copy of ``out``; a shot the engine refuses is marked not valid."""
+    from lenscraft.errors import InputError
+    from lenscraft.language.schema import parse_shot
+    from lenscraft.model.pipeline import generate
+    from lenscraft.subject.classes import SUBJECT_CLASSES
+    from lenscraft.trajectory import SubjectTrack
+
+    names = list(SUBJECT_CLASSES)
+    pos, rot, foc = out.position.copy(), out.rotation.copy(), out.focal_length_mm.copy()
+    valid = out.valid.copy()
+    for b in range(len(out.n_frames)):
+        if not valid[b]:
+            continue
+        n = int(out.n_frames[b])
+        rows = np.flatnonzero(seq.shot == b)
+        rows = rows[np.argsort(seq.k[rows])]
+        shot = parse_shot(asked_shot(seq, b, rows))
+        track = SubjectTrack(center=subjects.center[b, :n], size=subjects.size[b], yaw=subjects.yaw[b, :n],
+                             class_name=names[int(subjects.class_index[b])],
+                             attention_center=subjects.abox_offset[b], attention_size=subjects.abox_size[b])
+        try:
+            traj = generate(shot, track, n, fps, seed=seed + b, weights=weights)
+        except InputError:
+            valid[b] = False
+            continue
+        pos[b, :n], rot[b, :n], foc[b, :n] = traj.position, traj.rotation, traj.focal_length_mm
+    return dataclasses.replace(out, position=pos, rotation=rot, focal_length_mm=foc, valid=valid)
+
+
+def roundtrip(weights, shots: int = 500, seed: int = 9) -> dict:
+    """{"simulator": rates, "model": rates} on the same sampled v2 shots (``shots`` drawn;
+    rates as ``inspect.roundtrip_v2.compare``, misses as their 10 commonest causes)."""
+    from lenscraft.inspect.roundtrip_v2 import compare, film_sample, read_filmed
+
+    fps = 30.0
+    out, seq, subjects, pace = film_sample(shots, seed, fps)
+    model = film_model(weights, out, seq, subjects, fps, seed)
+    # the same shots for both: those the engine refuses (an initial setup the move cannot
+    # start from, as lenscraft shoot refuses it) are left out of the simulator's figures too
+    out = dataclasses.replace(out, valid=model.valid)
+    res = {}
+    for name, filmed in (("simulator", out), ("model", model)):
+        r = compare(filmed, seq, pace, read_filmed(filmed, subjects, fps))
+        r["misses"] = r["misses"].most_common(10)
+        res[name] = r
+    return res
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--weights", required=True, help="v2 model weights (lenscraft train --data-mix v2)")
+    ap.add_argument("--shots", type=int, default=500)
+    ap.add_argument("--seed", type=int, default=9)
+    ap.add_argument("--json", action="store_true", help="print the full result as JSON")
+    args = ap.parse_args()
+    res = roundtrip(args.weights, args.shots, args.seed)
+    if args.json:
+        print(json.dumps(res, indent=2, default=str))
+        return
+    for name, r in res.items():
+        print(f"{name:9s} {r['shots']} shots: segment count {r['count']:.1%}, movement set "
+              f"{r['sets']:.1%} ({r['sets_or_trade']:.1%} with trades), pace {r['pace']:.1%}, "
+              f"style {r['style']:.1%}")
+    print("model misses:")
+    for cause, k in res["model"]["misses"]:
+        print(f"{k:5d}  {cause}")
+
+
+if __name__ == "__main__":
+    main()
