@@ -376,3 +376,42 @@ def test_a_spec_file_given_where_the_prompt_goes_is_read_as_the_spec(tmp_path):
                    capture_output=True)
     doc = json.loads((tmp_path / "d" / "trajectory.json").read_text())
     assert len(doc["segments"]) == 3 and "translation" not in doc
+
+
+def test_sampled_v2_shots_have_no_jump_but_at_their_cuts():
+    """Sampled v2 shots (every subject class, half of them moving, weaving ones included;
+    dollies into long subjects; rides after other moves), filmed locked: no step in position
+    or aim is a jump except at a cut, i.e. larger than four times the largest step within
+    three frames either side (plus a hair of the subject distance), other than where a
+    moving subject walks into the camera's place (the camera is pushed out of its box). Dollies crossing into a long
+    subject's box used to flip between its front and back faces, and rides started with a
+    turn by the heading's smoothing."""
+    from lenscraft.dataset.sequences import sample_sequences
+    from lenscraft.simulate import sequence as S
+    from lenscraft.subject import sample_subjects
+
+    fps = 30.0
+    seq, cls, mot = sample_sequences(300, np.random.default_rng(11))
+    seq.style[:] = 0
+    probe = sample_subjects(cls, mot, 2, fps, np.random.default_rng(3))
+    _, duration, _ = S.resolve(seq, probe, fps)
+    frames = int(np.round(np.bincount(seq.shot, duration, minlength=300).max() * fps)) + 2
+    subjects = sample_subjects(cls, mot, frames, fps, np.random.default_rng(3))
+    out = S.film(seq, subjects, fps, np.random.default_rng(4))
+    moving = np.linalg.norm(np.ptp(subjects.center, axis=1), axis=-1) > 1e-6
+    jumps = []
+    for b in np.flatnonzero(out.valid):
+        t = out.n_frames[b]
+        pos = np.linalg.norm(np.diff(out.position[b, :t], axis=0), axis=-1)
+        rot = Rotation.from_quat(out.rotation[b, :t])
+        ang = (rot[1:] * rot[:-1].inv()).magnitude()
+        dist = np.linalg.norm(out.position[b, :t] - subjects.center[b, :t], axis=-1)
+        cuts = {int(out.first[r]) - 1 for r in np.flatnonzero((seq.shot == b) & seq.cut)}
+        for i in range(len(pos)):
+            if i in cuts:
+                continue
+            near = [j for j in range(max(i - 3, 0), min(i + 4, len(pos))) if j != i and j not in cuts]
+            if pos[i] > 4 * pos[near].max() + 1e-3 * dist[i] or ang[i] > 4 * ang[near].max() + 1e-4:
+                if not (moving[b] and dist[max(i - 3, 0):i + 4].min() < subjects.size[b].max()):
+                    jumps.append((int(b), i, float(pos[i]), float(ang[i])))
+    assert not jumps, f"{len(jumps)} jumps, first {jumps[:5]}"

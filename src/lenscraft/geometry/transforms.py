@@ -132,6 +132,22 @@ def ray_exit(origin, direction, box_center, box_half, box_rot):
     return np.min(t, axis=-1)
 
 
+def ray_enter(origin, direction, box_center, box_half, box_rot):
+    """Distance (...,) along unit ``direction`` from ``origin`` to where the ray enters the
+    box (the slab test's near root): 0 from inside, inf where the ray misses it."""
+    cs = _yaw_cs(box_rot)
+    o = yaw_unapply(*cs, origin - box_center)
+    d = yaw_unapply(*cs, direction)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1 = np.where(np.abs(d) > 1e-12, (-box_half - o) / d, -np.inf)
+        t2 = np.where(np.abs(d) > 1e-12, (box_half - o) / d, np.inf)
+    parallel_out = (np.abs(d) <= 1e-12) & (np.abs(o) >= box_half)
+    near = np.max(np.minimum(t1, t2), axis=-1)
+    far = np.min(np.maximum(t1, t2), axis=-1)
+    hit = (near <= far) & (far > 0) & ~parallel_out.any(-1)
+    return np.where(hit, np.maximum(near, 0.0), np.inf)
+
+
 def push_out(points, box_center, box_half, box_rot):
     """Points (..., 3) moved out of the box through its nearest face other than the bottom
     (the ground); points outside are returned unchanged."""
@@ -152,6 +168,32 @@ def push_out(points, box_center, box_half, box_rot):
     moved[..., 1] = np.where(sel, box_half[..., 1], moved[..., 1])
     world = box_center + yaw_apply(*cs, moved)
     return np.where(inside[..., None], world, points)
+
+
+def push_out_radial(points, box_center, box_half, box_rot):
+    """Points (..., 3) inside the box moved out along the line from its centre, to the face
+    that line crosses (not the bottom: the ground); points outside are returned unchanged.
+
+    Unlike ``push_out`` (the nearest face), this is continuous along a path that crosses
+    the box off its centre: a dolly into a long subject stops at the face it came through
+    instead of flipping between the front and back faces from frame to frame."""
+    cs = _yaw_cs(box_rot)
+    local = yaw_unapply(*cs, points - box_center)
+    inside = np.all(np.abs(local) < box_half, axis=-1)
+    if not np.any(inside):
+        return points
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.where(np.abs(local) > 1e-12, box_half / np.abs(local), np.inf)
+    scale[..., 1] = np.where(local[..., 1] > 0, scale[..., 1], np.inf)  # never out through the bottom
+    t = scale.min(-1)
+    # straight below the centre (or at it) the line leaves through no side: the nearest face
+    fallback = inside & ~np.isfinite(t)
+    moved = np.where(inside[..., None], local * np.where(np.isfinite(t), t, 1.0)[..., None], local)
+    world = box_center + yaw_apply(*cs, moved)
+    out = np.where(inside[..., None], world, points)
+    if np.any(fallback):
+        out = np.where(fallback[..., None], push_out(points, box_center, box_half, box_rot), out)
+    return out
 
 
 def matrix_to_quat_fast(m):

@@ -28,9 +28,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.ndimage import gaussian_filter1d
 
 from lenscraft.errors import InputError
 from lenscraft.geometry.rotations import yaw_matrix
+from lenscraft.geometry.transforms import push_out_radial, ray_enter
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 from lenscraft.simulate import moves
@@ -45,7 +47,6 @@ from lenscraft.simulate.framing import (
     matrix_to_quat_fast,
     occupancy_and_half,
     project,
-    push_out,
     solve_setup,
 )
 from lenscraft.simulate.style import add_style
@@ -265,16 +266,21 @@ def _amounts(seq, rows, st, shot, subjects, c, yaw):
     dur = np.where(np.isfinite(seq.duration[rows]), seq.duration[rows], np.where(need > 0, need, default))
     amt = np.where(kind == KIND_NONE, sign * speed * dur[:, None], amt)
     amt = np.where(sign == 0, 0.0, amt)
-    return _clamp(amt, st, shot, subjects, pivot, dist), dur, reason
+    return _clamp(amt, st, shot, subjects, pivot, dist, c, yaw), dur, reason
 
 
-def _clamp(amt, st, shot, subjects, pivot, dist):
-    """Keep planned moves physical: a dolly in stops short of the pivot, a pedestal or crane
-    above the ground clearance and short of straight overhead, a tilt short of vertical."""
+def _clamp(amt, st, shot, subjects, pivot, dist, c, yaw):
+    """Keep planned moves physical: a dolly in stops short of the pivot and at the subject's
+    box (with its margin) where its line enters it, a pedestal or crane above the ground
+    clearance and short of straight overhead, a tilt short of vertical."""
     amt = amt.copy()
     clear = M.ground_clearance(subjects.size[shot, 1])
     p = st.p[shot]
-    amt[:, AX["forward"]] = np.minimum(amt[:, AX["forward"]], DOLLY_IN_MAX * dist)
+    size = subjects.size[shot]
+    half = size / 2.0 + (BOX_MARGIN * size.max(-1))[:, None]
+    towards = (pivot - p) / np.maximum(dist, 1e-12)[:, None]
+    enter = ray_enter(p, towards, c, half, (np.cos(yaw), np.sin(yaw)))
+    amt[:, AX["forward"]] = np.minimum(amt[:, AX["forward"]], np.minimum(DOLLY_IN_MAX * dist, enter))
     amt[:, AX["vertical"]] = np.maximum(amt[:, AX["vertical"]], clear - p[:, 1])
     el_now = np.arcsin(np.clip((p[:, 1] - pivot[:, 1]) / np.maximum(dist, 1e-12), -1, 1))
     el_low = np.arcsin(np.clip((clear - pivot[:, 1]) / np.maximum(dist, 1e-12), -1, 1))
@@ -317,15 +323,17 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps, frames=None
         c_t, yaw_t = _pose_at(subjects, np.repeat(shot, tn), times.ravel(), fps)
         c_t, yaw_t = c_t.reshape(m, tn, 3), yaw_t.reshape(m, tn)
     ride = seq.ride[rows]
-    if np.any(ride):  # follow / track ride with a smoothed heading
-        w = max(1, int(round(RIDE_SMOOTH_S * fps)))
-        yaw_t = np.where(ride[:, None], _box_smooth(yaw_t, w), yaw_t)
     sign = seq.sign[rows]
     travels = np.any(sign[:, _TRAVEL] != 0, -1) | ride
-    # carried: the plan rides rigidly with the subject (translation and heading)
+    # carried: the plan rides with the subject, its translation and its heading smoothed
+    # over the whole track (a camera carried with a weaving subject does not mirror every
+    # swing; one smoothed track keeps the heading continuous across segment boundaries)
     i = np.flatnonzero(travels)
     if len(i):
-        d_yaw = yaw_t[i] - yaw0[i, None]
+        heading = _heading(subjects, shot[i], fps)
+        h_t = _interp_rows(heading, times[i] * fps)
+        h0 = _interp_rows(heading, t0[i, None] * fps)
+        d_yaw = h_t - h0
         pos[i] = c_t[i] + moves.turn_world_y_vec(pos[i] - c0[i, None], d_yaw)
         rot[i] = moves.turn_world_y(rot[i], d_yaw, inplace=True)
     # fixed point (turns, zooms and holds): keep the position, pan so that a moving pivot
@@ -352,12 +360,22 @@ def _bearing_change(pos, pivot0, pivot_t):
     return (ang + np.pi) % (2 * np.pi) - np.pi
 
 
-def _box_smooth(y, w):
-    pad = np.concatenate([np.repeat(y[:, :1], w, 1), y, np.repeat(y[:, -1:], w, 1)], 1)
-    cs = np.concatenate([np.zeros((len(y), 1)), np.cumsum(pad, 1)], 1)
-    n = y.shape[1]
-    lo = np.arange(n) + w - w // 2
-    return (cs[:, lo + w] - cs[:, lo]) / w
+def _heading(subjects: SubjectBatch, shot, fps):
+    """The subjects' headings (n, T) of shots ``shot``: their unwrapped yaw smoothed over
+    ``RIDE_SMOOTH_S`` (a Gaussian with that long a box's spread, width / sqrt(12))."""
+    yaw = subjects.yaw[shot]
+    sigma = RIDE_SMOOTH_S * fps / np.sqrt(12.0)
+    return gaussian_filter1d(yaw, sigma, axis=1, mode="nearest") if sigma > 0.2 else yaw
+
+
+def _interp_rows(track, x):
+    """Rows of ``track`` (n, T) at fractional frame indices ``x`` (n, K), linear, clamped."""
+    t_n = track.shape[1]
+    x = np.clip(x, 0.0, t_n - 1.0)
+    i0 = np.minimum(np.floor(x).astype(int), max(t_n - 2, 0))
+    w = x - i0
+    r = np.arange(len(track))[:, None]
+    return track[r, i0] * (1 - w) + track[r, np.minimum(i0 + 1, t_n - 1)] * w
 
 
 # --- the two passes --------------------------------------------------------------------------
@@ -494,7 +512,9 @@ def render(seq: SequenceBatch, subjects: SubjectBatch, fps: float, amount, durat
     yaw = subjects.yaw[:, :t_max]
     pos[..., 1] = np.maximum(pos[..., 1], M.ground_clearance(size[:, 1])[:, None])
     half = size / 2.0 + (BOX_MARGIN * size.max(-1))[:, None]
-    pos = push_out(pos, c, np.broadcast_to(half[:, None], pos.shape) * 1.0001, (np.cos(yaw), np.sin(yaw)))
+    # radially from the box's centre: continuous where a move crosses into the box (the
+    # nearest face flips between front and back when the camera nears the middle)
+    pos = push_out_radial(pos, c, np.broadcast_to(half[:, None], pos.shape) * 1.0001, (np.cos(yaw), np.sin(yaw)))
     style = np.where(seq.seg_style >= 0, seq.seg_style, seq.style[seq.shot])
     frame_style = np.where(frame_seg >= 0, style[np.maximum(frame_seg, 0)], 0)
     pivot = c + np.einsum("btij,bj->bti", yaw_matrix(yaw), st.off)  # the last setup's ROI
