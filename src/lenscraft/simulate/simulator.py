@@ -30,18 +30,7 @@ from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 from lenscraft.language.instruction import Instruction
 from lenscraft.simulate.context import ShotContext, shot_context
-from lenscraft.simulate.families import (  # noqa: F401  (the constants: re-exported)
-    CRANE_EYE_TOP,
-    DOLLY_MIN_CHANGE,
-    DOLLY_ZOOM_MIN_RADII,
-    FAMILIES,
-    HEADING_SMOOTHING,
-    STEEP_VIEW_SIN,
-    VISIBLE_NDC,
-    End,
-    Family,
-    View,
-)
+from lenscraft.simulate.families import FAMILIES, End, Family, View
 from lenscraft.simulate.framing import SENSOR, matrix_to_quat_fast, push_out, yaw_unapply
 from lenscraft.simulate.instruction_batch import InstructionBatch
 from lenscraft.subject.batch import SubjectBatch
@@ -99,6 +88,7 @@ Units = list[tuple[Family, np.ndarray]]  # each family with the rows (n,) it fil
 
 
 def _ends(ctx: ShotContext, units: Units) -> End:
+    """Every row's end, each from its own family."""
     b = ctx.n_shots
     end = End(np.empty((b, 3)), np.empty(b), np.empty((b, 2)), np.empty(b))
     for fam, rows in units:
@@ -120,6 +110,7 @@ def _paths(ctx: ShotContext, units: Units, end: End, p, rows=None):
 
 
 def _aims(ctx: ShotContext, units: Units, end: End, pos, view: View):
+    """Every row's world_from_camera (B, T, 3, 3) and focal length (B, T), each from its family."""
     rot = np.empty((ctx.n_shots, ctx.n_frames, 3, 3))
     focal = np.empty((ctx.n_shots, ctx.n_frames))
     for fam, rows in units:
