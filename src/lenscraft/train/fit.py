@@ -175,11 +175,13 @@ def checked_init_weights(path, model_cfg: ModelConfig, phrases: PhraseTable):
 
     ck = ckpt_io.load(path)
     have, want = ck.net.cfg.to_dict(), model_cfg.to_dict()
-    # the one change a fine-tune may make: add the motion gate (it starts as the identity)
-    if have != want and dict(have, motion_gate=want["motion_gate"]) == want and want["motion_gate"]:
+    # the changes a fine-tune may make: add the motion gate (it starts as the identity), and
+    # add v2 conditioning to v1 weights (new decoder layers: seg_*)
+    added = {k: want[k] for k in ("motion_gate", "shot_language") if want.get(k) in (True, "v2")}
+    if have != want and added and dict(have, **added) == want:
         net = LensCraftNet(model_cfg)
         missing, unexpected = net.load_state_dict(ck.net.state_dict(), strict=False)
-        if unexpected or not all(k.startswith("gate.") for k in missing):
+        if unexpected or not all(k.startswith(("gate.", "seg_")) for k in missing):
             raise InputError(f"--init-weights: {path} does not fit this network ({missing}, {unexpected})")
         ck.net = net
         have = want
