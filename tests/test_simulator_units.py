@@ -147,6 +147,12 @@ def test_families_cover_every_movement_once_and_the_context_is_frozen():
         ctx.p0[0, 0] = 1.0  # read-only: a unit cannot leak into another family's rows
     with pytest.raises(ValueError):
         ctx.center[0, 0, 0] = 1.0
+    with pytest.raises(ValueError):
+        ctx.final["shot_size"][0] = 0
+    # ... while the caller's own arrays stay writable
+    ins, sub = ctx.instruction, _load_block(np.load(GOLDEN), "b")[1]
+    simulate(ins.subset(np.arange(4)), sub.subset(np.arange(4)), 9, 24.0)
+    assert ins.codes["final.shot_size"].flags.writeable and sub.center.flags.writeable
 
 
 def test_static_holds_position_orientation_and_lens():

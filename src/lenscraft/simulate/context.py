@@ -84,8 +84,9 @@ class ShotContext:
     def __post_init__(self):
         for f in fields(self):
             v = getattr(self, f.name)
-            if isinstance(v, np.ndarray):
-                v.flags.writeable = False
+            for a in v.values() if isinstance(v, dict) else (v,):
+                if isinstance(a, np.ndarray):
+                    a.flags.writeable = False
 
     @property
     def n_shots(self) -> int:
@@ -128,8 +129,9 @@ def shot_context(ins: InstructionBatch, subjects: SubjectBatch, n_frames: int, f
     """Solve the frozen context of B shots. ``solve_final`` (B,) bool: the rows whose movement
     ends on its own solved setup (``Family.solves_final``)."""
     codes = ins.codes
-    initial = {f: codes[f"initial.{f}"] for f in V.SETUP_FIELDS}
-    final = {f: codes[f"final.{f}"] for f in V.SETUP_FIELDS}
+    # views: the context freezes its own arrays, never the caller's
+    initial = {f: codes[f"initial.{f}"].view() for f in V.SETUP_FIELDS}
+    final = {f: codes[f"final.{f}"].view() for f in V.SETUP_FIELDS}
     c, yaw, size = subjects.center, subjects.yaw, subjects.size
     half = size / 2.0
     rot0, rot1 = yaw_matrix(yaw[:, 0]), yaw_matrix(yaw[:, -1])
@@ -152,11 +154,10 @@ def shot_context(ins: InstructionBatch, subjects: SubjectBatch, n_frames: int, f
                          yaw[e, -1] + VIEW_AZ[final["subject_view"][e]], SHOT_OCCUPANCY[final["shot_size"][e]],
                          final["subject_framing"][e], clear[e], c[e, -1], half[e])
         fin_p[e], fin_f[e], fin_ndc[e] = s1["position"], s1["focal"], s1["ndc"]
-    c_view, yaw_view = c.view(), yaw.view()  # read-only views: the caller's arrays stay writable
     return ShotContext(
         instruction=ins, fps=float(fps), times=np.linspace(0.0, 1.0, int(n_frames)),
         movement=codes["movement.type"].view(), initial=initial, final=final,
-        center=c_view, yaw=yaw_view, cos_yaw=np.cos(yaw), sin_yaw=np.sin(yaw),
+        center=c.view(), yaw=yaw.view(), cos_yaw=np.cos(yaw), sin_yaw=np.sin(yaw),
         subject_rot0=rot0, subject_rot1=rot1, size=size.view(), clearance=clear, box_half=box_half,
         moving=np.asarray(subjects.moving),
         roi0_center=roi0_c, roi0_size=roi0_s, roi0_offset=off0,
