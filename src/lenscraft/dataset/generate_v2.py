@@ -14,6 +14,7 @@ for (seed, shard index), like the paper mix.
 from __future__ import annotations
 
 import json
+from dataclasses import fields, replace
 from typing import Any
 
 import numpy as np
@@ -161,14 +162,36 @@ def _masked_sums(canonical: dict[str, np.ndarray], valid: np.ndarray) -> dict[st
     return out
 
 
-def _film_group(seq: Q.SequenceBatch, cls, mot, fps: float, r_subject, r_sim):
+#: shots of one fps group are filmed in this many batches of like length (fewer padded
+#: frames; each batch costs a pass over the segment index)
+LENGTH_BATCHES = 3
+#: a batch's subject tracks run this many seconds past its longest shot (the simulator
+#: smooths the heading a carried camera turns with over the track: its end must not be near)
+SUBJECT_SPARE_S = 1
+
+
+class _Film:
+    """One fps group filmed: per shot (B,) the frame count, subjects, validity and squeeze;
+    per row the resolved amounts, durations and frame spans; and the batches of like length
+    it was rendered in (``parts``: (shots of the group, ``Filmed``, trimmed subjects))."""
+
+    def __init__(self, subjects, amount, duration, reason, squeeze, first, last, n_frames, parts):
+        self.subjects, self.amount, self.duration, self.reason = subjects, amount, duration, reason
+        self.squeeze, self.first, self.last, self.n_frames = squeeze, first, last, n_frames
+        self.parts = parts
+
+
+def _film_group(seq: Q.SequenceBatch, cls, mot, fps: float, r_subject, r_sim) -> _Film:
     """Resolve, bound the durations, sample the subjects and film one fps group.
 
     ``resolve`` reads each subject at its first frame only, so it runs once, on a
     two-frame probe of the same subjects (same seed: same sizes, start poses and
     headings); a squeezed shot's durations are then scaled as ``resolve`` scales a fixed
-    total (every segment in proportion, the amounts kept)."""
-    from lenscraft.subject import sample_subjects
+    total (every segment in proportion, the amounts kept). The shots are rendered in
+    ``LENGTH_BATCHES`` batches of like frame count, each padded only to its longest shot
+    (the subjects trimmed alike, ``SUBJECT_SPARE_S`` to spare), drawing the style noise
+    from ``r_sim`` batch after batch: only the style noise differs from one batch."""
+    from lenscraft.subject import SubjectBatch, sample_subjects
 
     seed = int(r_subject.integers(2**31))
     probe = sample_subjects(cls, mot, 2, fps, np.random.default_rng(seed))
@@ -182,8 +205,21 @@ def _film_group(seq: Q.SequenceBatch, cls, mot, fps: float, r_subject, r_sim):
     duration = duration * scale[seq.shot]
     frames = int(round(fps * min(max(total.max(), lo), hi))) + 1
     subjects = sample_subjects(cls, mot, frames, fps, np.random.default_rng(seed))
-    out = Q.render(seq, subjects, fps, amount, duration, r_sim, start=start[0])
-    return out, subjects, amount, duration, reason, squeeze
+    _, _, first, last, n_frames = Q.frame_spans(seq, duration, fps)
+    state = start[0]
+    parts = []
+    for shots in np.array_split(np.argsort(n_frames, kind="stable"), min(LENGTH_BATCHES, seq.n_shots)):
+        shots = np.sort(shots)
+        t_sub = min(int(n_frames[shots].max()) + SUBJECT_SPARE_S * int(round(fps)) + 2, subjects.n_frames)
+        part, keep = _subset(seq, shots, rows_too=True)
+        trimmed = SubjectBatch(subjects.center[shots, :t_sub], subjects.size[shots],
+                               subjects.yaw[shots, :t_sub], subjects.abox_offset[shots],
+                               subjects.abox_size[shots], subjects.class_index[shots],
+                               subjects.motion_index[shots])
+        st = replace(state, **{f.name: getattr(state, f.name)[shots] for f in fields(state)})
+        out = Q.render(part, trimmed, fps, amount[keep], duration[keep], r_sim, start=st)
+        parts.append((shots, out, trimmed))
+    return _Film(subjects, amount, duration, reason, squeeze, first, last, n_frames, parts)
 
 
 def _gather(parts: list[np.ndarray], lengths: list[np.ndarray], where: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -225,17 +261,20 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
     where = np.zeros((n, 2), np.int64)  # (fps group, shot in the group)
     frames: dict[str, list] = {name: [] for name in FRAME_ARRAYS}
     seg_parts: dict[str, list] = {"first": [], "last": [], "cut": []}
-    lengths, n_segs, sums = [], [], []
+    frame_where = np.zeros((n, 2), np.int64)  # (length batch, shot in the batch)
+    frame_lengths: list[np.ndarray] = []
+    n_segs: list[np.ndarray] = []
+    sums = []
     random, integers = r_text.random, r_text.integers
     styles = [V.STYLES[int(s)] for s in seq_all.style]
     for fps in FPS_CHOICES:
         shots = np.flatnonzero(fps_of == fps)
         if not len(shots):
             continue
-        g = len(lengths)
+        g = len(n_segs)
         seq = _subset(seq_all, shots)
-        out, subjects, amount, duration, reason, squeeze = _film_group(
-            seq, cls_all[shots], mot_all[shots], fps, r_subject, r_sim)
+        film = _film_group(seq, cls_all[shots], mot_all[shots], fps, r_subject, r_sim)
+        subjects, amount, duration, squeeze = film.subjects, film.amount, film.duration, film.squeeze
         resolved = Q.resolved_shots(seq, amount, duration, subjects)
         order = np.lexsort((seq.k, seq.shot))  # rows shot by shot, in segment order
         per_shot = np.bincount(seq.shot, minlength=len(shots))
@@ -258,32 +297,36 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
             col["shot_resolved"][b] = json.dumps(resolved[j], sort_keys=True)
             col["caption"][b] = caption_doc(asked, int(integers(3)))
             col["caption_low"][b] = _low_join([bodies[r] for r in rows], [cut[r] for r in rows])
-        t = out.n_frames
-        valid = np.arange(out.position.shape[1])[None] < t[:, None]
-        frames["camera.position"].append(out.position[valid])
-        frames["camera.rotation"].append(out.rotation[valid])
-        frames["camera.focal_length_mm"].append(out.focal_length_mm[valid])
-        frames["subject.center"].append(subjects.center[:, :valid.shape[1]][valid])
-        frames["subject.yaw"].append(subjects.yaw[:, :valid.shape[1]][valid])
-        seg_parts["first"].append(out.first[order])
-        seg_parts["last"].append(out.last[order])
+        for part, out, trimmed in film.parts:
+            t = out.n_frames
+            t_n = out.position.shape[1]
+            valid = np.arange(t_n)[None] < t[:, None]
+            frames["camera.position"].append(out.position[valid])
+            frames["camera.rotation"].append(out.rotation[valid])
+            frames["camera.focal_length_mm"].append(out.focal_length_mm[valid])
+            frames["subject.center"].append(trimmed.center[:, :t_n][valid])
+            frames["subject.yaw"].append(trimmed.yaw[:, :t_n][valid])
+            frame_where[shots[part], 0] = len(frame_lengths)
+            frame_where[shots[part], 1] = np.arange(len(part))
+            frame_lengths.append(t)
+            f32 = lambda a: np.asarray(a, np.float32)  # noqa: E731  (stats of the stored values)
+            canonical = N.to_canonical(f32(out.position), f32(out.rotation), f32(out.focal_length_mm),
+                                       f32(trimmed.center[:, :t_n]), f32(trimmed.size),
+                                       f32(trimmed.yaw[:, :t_n]))
+            sums.append(_masked_sums(canonical, valid))
+        seg_parts["first"].append(film.first[order])
+        seg_parts["last"].append(film.last[order])
         seg_parts["cut"].append(seq.cut[order])
-        lengths.append(t)
         n_segs.append(per_shot)
         where[shots, 0], where[shots, 1] = g, np.arange(len(shots))
-        n_frames[shots], valid_of[shots] = t, reason == ""
+        n_frames[shots], valid_of[shots] = film.n_frames, film.reason == ""
         moving_of[shots] = np.asarray(subjects.moving)
         class_of[shots], motion_of[shots] = subjects.class_index, subjects.motion_index
         for name, key in zip(ROW_ARRAYS, ("size", "abox_offset", "abox_size")):
             row_arrays[name][shots] = getattr(subjects, key)
-        f32 = lambda a: np.asarray(a, np.float32)  # noqa: E731  (stats of the stored values)
-        canonical = N.to_canonical(f32(out.position), f32(out.rotation), f32(out.focal_length_mm),
-                                   f32(subjects.center[:, :out.position.shape[1]]), f32(subjects.size),
-                                   f32(subjects.yaw[:, :out.position.shape[1]]))
-        sums.append(_masked_sums(canonical, valid))
     columns: dict[str, pa.Array] = {}
     for name, ch in FRAME_ARRAYS.items():
-        values, offsets = _gather(frames[name], lengths, where)
+        values, offsets = _gather(frames[name], frame_lengths, frame_where)
         if not np.all(np.isfinite(values)):
             raise LensCraftError(f"shard {index}: the simulator returned non-finite {name}")
         columns[name] = _list_array(values, offsets, ch, np.float32)
@@ -316,15 +359,17 @@ def _count(values) -> dict[str, int]:
     return dict(sorted(out.items()))
 
 
-def _subset(seq: Q.SequenceBatch, shots: np.ndarray) -> Q.SequenceBatch:
-    """The rows of shots ``shots`` (renumbered 0..len-1)."""
+def _subset(seq: Q.SequenceBatch, shots: np.ndarray, rows_too: bool = False):
+    """The rows of shots ``shots`` (renumbered 0..len-1) (and, with ``rows_too``, the
+    indices of those rows in ``seq``)."""
     new = -np.ones(seq.n_shots, int)
     new[shots] = np.arange(len(shots))
     keep = np.flatnonzero(new[seq.shot] >= 0)
     per_row = {f: getattr(seq, f)[keep] for f in _ROW_FIELDS if f != "shot"}
-    return Q.SequenceBatch(shot=new[seq.shot[keep]], initial=seq.initial[shots], style=seq.style[shots],
-                           total_s=seq.total_s[shots].copy(), names=[seq.names[i] for i in keep],
-                           **per_row)
+    out = Q.SequenceBatch(shot=new[seq.shot[keep]], initial=seq.initial[shots], style=seq.style[shots],
+                          total_s=seq.total_s[shots].copy(), names=[seq.names[i] for i in keep],
+                          **per_row)
+    return (out, keep) if rows_too else out
 
 
 def _table(ids, settings, index: int, arrays: dict[str, pa.Array], text: dict[str, list],
