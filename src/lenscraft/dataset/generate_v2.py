@@ -39,6 +39,8 @@ OPEN_RATE = 0.15
 FRAME_ARRAYS = {"camera.position": 3, "camera.rotation": 4, "camera.focal_length_mm": 0,
                 "subject.center": 3, "subject.yaw": 0}
 ROW_ARRAYS = ("subject.size", "subject.abox_offset", "subject.abox_size")
+#: the description columns' JSON (``json.dumps(..., sort_keys=True)``)
+_JSON = json.JSONEncoder(sort_keys=True)
 
 
 #: axes that carry an amount (ride says only "with the subject")
@@ -152,13 +154,19 @@ _ROW_FIELDS = ("shot", "k", "sign", "kind", "value", "final", "duration", "pace"
 
 
 def _masked_sums(canonical: dict[str, np.ndarray], valid: np.ndarray) -> dict[str, list]:
-    """``normalization.partial_sums`` over the valid frames (B, T) only."""
+    """``normalization.partial_sums`` over the valid frames (B, T) only (the padding
+    weighted 0)."""
+    w = valid.reshape(-1).astype(np.float64)
+    n_valid = int(valid.sum())
     out = {}
     for name, ch in N.FEATURES.items():
         x = canonical[name]
-        x = x[valid] if x.shape[1] == valid.shape[1] else x.reshape(-1, ch)
-        x = x.reshape(-1, ch)
-        out[name] = [len(x), x.sum(axis=0).tolist(), np.square(x).sum(axis=0).tolist()]
+        if x.shape[1] == valid.shape[1]:
+            x = x.reshape(-1, ch)
+            out[name] = [n_valid, (w @ x).tolist(), (w @ np.square(x)).tolist()]
+        else:
+            x = x.reshape(-1, ch)
+            out[name] = [len(x), x.sum(axis=0).tolist(), np.square(x).sum(axis=0).tolist()]
     return out
 
 
@@ -235,6 +243,21 @@ def _gather(parts: list[np.ndarray], lengths: list[np.ndarray], where: np.ndarra
     return np.concatenate(parts)[idx], offsets.astype(np.int32)
 
 
+def _frames_column(batches: list[tuple[np.ndarray, np.ndarray]], offsets: np.ndarray,
+                   channels: int) -> np.ndarray:
+    """float32 (sum of frames, C) or (sum,) of the valid frames of padded batches
+    ``(shard rows (B_i,), array (B_i, T_i, ...))``, row after row in shard order
+    (``offsets`` (rows + 1,) where each shard row starts)."""
+    out = np.empty((int(offsets[-1]),) + ((channels,) if channels else ()), np.float32)
+    for rows, arr in batches:
+        n = np.diff(offsets)[rows]
+        valid = np.arange(arr.shape[1])[None] < n[:, None]
+        src = np.flatnonzero(valid)
+        dst = np.arange(len(src)) - np.repeat(np.cumsum(n) - n - offsets[rows], n)
+        out[dst] = arr.reshape((-1,) + out.shape[1:])[src]
+    return out
+
+
 def _list_array(values: np.ndarray, offsets: np.ndarray, channels: int, dtype) -> pa.Array:
     """list<fixed_size_list<T, C>> (or list<T>) from values (N, C) or (N,) and offsets."""
     flat: pa.Array = pa.array(np.ascontiguousarray(values, dtype).reshape(-1))
@@ -259,10 +282,8 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
     moving_of, class_of, motion_of = np.zeros(n, bool), np.zeros(n, int), np.zeros(n, int)
     row_arrays = {name: np.zeros((n, 3)) for name in ROW_ARRAYS}
     where = np.zeros((n, 2), np.int64)  # (fps group, shot in the group)
-    frames: dict[str, list] = {name: [] for name in FRAME_ARRAYS}
+    frames: dict[str, list] = {name: [] for name in FRAME_ARRAYS}  # (shard rows, padded array)
     seg_parts: dict[str, list] = {"first": [], "last": [], "cut": []}
-    frame_where = np.zeros((n, 2), np.int64)  # (length batch, shot in the batch)
-    frame_lengths: list[np.ndarray] = []
     n_segs: list[np.ndarray] = []
     sums = []
     random, integers = r_text.random, r_text.integers
@@ -293,22 +314,20 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
                                      "style": styles[b]}
             if squeeze[j]:
                 asked["duration_s"] = round(total_s[j], 3)
-            col["shot"][b] = json.dumps(asked, sort_keys=True)
-            col["shot_resolved"][b] = json.dumps(resolved[j], sort_keys=True)
+            col["shot"][b] = _JSON.encode(asked)
+            col["shot_resolved"][b] = _JSON.encode(resolved[j])
             col["caption"][b] = caption_doc(asked, int(integers(3)))
             col["caption_low"][b] = _low_join([bodies[r] for r in rows], [cut[r] for r in rows])
         for part, out, trimmed in film.parts:
             t = out.n_frames
             t_n = out.position.shape[1]
             valid = np.arange(t_n)[None] < t[:, None]
-            frames["camera.position"].append(out.position[valid])
-            frames["camera.rotation"].append(out.rotation[valid])
-            frames["camera.focal_length_mm"].append(out.focal_length_mm[valid])
-            frames["subject.center"].append(trimmed.center[:, :t_n][valid])
-            frames["subject.yaw"].append(trimmed.yaw[:, :t_n][valid])
-            frame_where[shots[part], 0] = len(frame_lengths)
-            frame_where[shots[part], 1] = np.arange(len(part))
-            frame_lengths.append(t)
+            b_rows = shots[part]
+            frames["camera.position"].append((b_rows, out.position))
+            frames["camera.rotation"].append((b_rows, out.rotation))
+            frames["camera.focal_length_mm"].append((b_rows, out.focal_length_mm))
+            frames["subject.center"].append((b_rows, trimmed.center[:, :t_n]))
+            frames["subject.yaw"].append((b_rows, trimmed.yaw[:, :t_n]))
             f32 = lambda a: np.asarray(a, np.float32)  # noqa: E731  (stats of the stored values)
             canonical = N.to_canonical(f32(out.position), f32(out.rotation), f32(out.focal_length_mm),
                                        f32(trimmed.center[:, :t_n]), f32(trimmed.size),
@@ -325,11 +344,12 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
         for name, key in zip(ROW_ARRAYS, ("size", "abox_offset", "abox_size")):
             row_arrays[name][shots] = getattr(subjects, key)
     columns: dict[str, pa.Array] = {}
+    frame_offsets = np.concatenate([[0], np.cumsum(n_frames)]).astype(np.int32)
     for name, ch in FRAME_ARRAYS.items():
-        values, offsets = _gather(frames[name], frame_lengths, frame_where)
+        values = _frames_column(frames[name], frame_offsets, ch)
         if not np.all(np.isfinite(values)):
             raise LensCraftError(f"shard {index}: the simulator returned non-finite {name}")
-        columns[name] = _list_array(values, offsets, ch, np.float32)
+        columns[name] = _list_array(values, frame_offsets, ch, np.float32)
     for key, dtype in (("first", np.int32), ("last", np.int32), ("cut", np.bool_)):
         values, offsets = _gather(seg_parts[key], n_segs, where)
         columns[f"segments.{key}"] = _list_array(values, offsets, 0, dtype)
