@@ -104,16 +104,16 @@ class LensCraftModule(L.LightningModule):
 
 
 class Throughput(L.Callback):
-    """Counts training samples and wall time from the first to the last batch (in the
-    process that runs it: with spawned DDP workers the parent sees nothing)."""
+    """Counts training samples and wall time from the end of the first batch to the end of
+    the last (the first, warm-up batch is left out: on a GPU it holds the kernels' start-up;
+    in the process that runs it: with spawned DDP workers the parent sees nothing)."""
 
     def __init__(self):
         self.samples, self.t0, self.t1 = 0, None, None
 
-    def on_train_batch_start(self, trainer, module, batch, batch_idx):
+    def on_train_batch_end(self, trainer, module, outputs, batch, batch_idx):
         if self.t0 is None:
             self.t0 = time.perf_counter()
-
-    def on_train_batch_end(self, trainer, module, outputs, batch, batch_idx):
+            return
         self.samples += len(batch["camera"]) * trainer.world_size
         self.t1 = time.perf_counter()
