@@ -154,8 +154,9 @@ _ROW_FIELDS = ("shot", "k", "sign", "kind", "value", "final", "duration", "pace"
 
 
 def _masked_sums(canonical: dict[str, np.ndarray], valid: np.ndarray) -> dict[str, list]:
-    """``normalization.partial_sums`` over the valid frames (B, T) only (the padding
-    weighted 0)."""
+    """``normalization.partial_sums`` over the valid frames (B, T) only: the padding weighted
+    0, a channel at a time (a 1-D sum is pairwise and fast; no BLAS, whose threads a
+    one-worker run does not limit)."""
     w = valid.reshape(-1).astype(np.float64)
     n_valid = int(valid.sum())
     out = {}
@@ -163,7 +164,9 @@ def _masked_sums(canonical: dict[str, np.ndarray], valid: np.ndarray) -> dict[st
         x = canonical[name]
         if x.shape[1] == valid.shape[1]:
             x = x.reshape(-1, ch)
-            out[name] = [n_valid, (w @ x).tolist(), (w @ np.square(x)).tolist()]
+            wx = [w * x[:, c] for c in range(ch)]
+            out[name] = [n_valid, [float(v.sum()) for v in wx],
+                         [float((v * x[:, c]).sum()) for c, v in enumerate(wx)]]
         else:
             x = x.reshape(-1, ch)
             out[name] = [len(x), x.sum(axis=0).tolist(), np.square(x).sum(axis=0).tolist()]
