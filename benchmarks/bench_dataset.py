@@ -8,11 +8,13 @@ sampled every 0.1 s from /proc over the process and all its descendants: the sum
 split between the processes sharing them). Linux only (/proc).
 
     python benchmarks/bench_dataset.py --samples 100000 --workers 1 2
+    python benchmarks/bench_dataset.py --mix v2 --samples 100000 --workers 2 --repeat 2
 
 Also reported: CPU seconds of the tree (user + sys; on a shared machine the wall time
 depends on the others' load, the CPU time much less) and the load average around the run.
 
-Targets (issue 3): 100,000 shots of 30 frames in <= 60 s wall, peak memory <= 2 GB.
+Targets: 100,000 shots of 30 frames (issue 3), and 100,000 shots of the v2 mix (1-12 s at
+24/25/30 fps, issue 13), each in <= 60 s wall with peak memory <= 2 GB.
 """
 
 from __future__ import annotations
@@ -87,11 +89,12 @@ class TreeMemory(threading.Thread):
         self.join()
 
 
-def run_once(samples: int, workers: int, frames: int, shard_size: int, seed: int, engine: str) -> dict:
+def run_once(samples: int, workers: int, frames: int, shard_size: int, seed: int, engine: str,
+             mix: str = "paper") -> dict:
     out = Path(tempfile.mkdtemp(prefix="bench-dataset-"))
     cmd = [sys.executable, "-m", "lenscraft", "dataset", "generate", "--samples", str(samples),
            "--frames", str(frames), "--workers", str(workers), "--shard-size", str(shard_size),
-           "--seed", str(seed), "--engine", engine, "--out", str(out / "data")]
+           "--seed", str(seed), "--engine", engine, "--mix", mix, "--out", str(out / "data")]
     load_before = os.getloadavg()
     cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
@@ -110,7 +113,8 @@ def run_once(samples: int, workers: int, frames: int, shard_size: int, seed: int
     shards = {k: v["sha256"] for k, v in manifest["shards"].items()}
     shutil.rmtree(out)
     return {
-        "samples": samples, "frames": frames, "workers": workers, "engine": engine,
+        "samples": samples, "mix": mix, "frames": frames if mix == "paper" else "1-12 s",
+        "workers": workers, "engine": engine,
         "wall_s": round(wall, 2), "shots_per_s": round(samples / wall, 1),
         "generate_s": manifest["last_run"]["seconds"],
         "cpu_s": round(cpu, 2), "cpu_shots_per_s": round(samples / cpu, 1),
@@ -131,15 +135,18 @@ def main() -> None:
     ap.add_argument("--shard-size", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--engine", default="local")
+    ap.add_argument("--mix", default="paper", choices=("paper", "v2"))
+    ap.add_argument("--repeat", type=int, default=1, help="runs of each worker count")
     args = ap.parse_args()
     results = []
-    for w in args.workers:
-        r = run_once(args.samples, w, args.frames, args.shard_size, args.seed, args.engine)
-        results.append(r)
-        print(json.dumps({k: v for k, v in r.items() if k != "shard_sha256"}), flush=True)
+    for _ in range(args.repeat):
+        for w in args.workers:
+            r = run_once(args.samples, w, args.frames, args.shard_size, args.seed, args.engine, args.mix)
+            results.append(r)
+            print(json.dumps({k: v for k, v in r.items() if k != "shard_sha256"}), flush=True)
     if len(results) > 1:
         same = all(r["shard_sha256"] == results[0]["shard_sha256"] for r in results)
-        print(json.dumps({"same_bytes_across_workers": same}))
+        print(json.dumps({"same_bytes_across_runs_and_workers": same}))
     print(f"cpus: {os.cpu_count()}")
 
 
