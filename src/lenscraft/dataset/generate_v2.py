@@ -246,18 +246,20 @@ def _gather(parts: list[np.ndarray], lengths: list[np.ndarray], where: np.ndarra
     return np.concatenate(parts)[idx], offsets.astype(np.int32)
 
 
-def _frames_column(batches: list[tuple[np.ndarray, np.ndarray]], offsets: np.ndarray,
-                   channels: int) -> np.ndarray:
-    """float32 (sum of frames, C) or (sum,) of the valid frames of padded batches
-    ``(shard rows (B_i,), array (B_i, T_i, ...))``, row after row in shard order
-    (``offsets`` (rows + 1,) where each shard row starts)."""
-    out = np.empty((int(offsets[-1]),) + ((channels,) if channels else ()), np.float32)
-    for rows, arr in batches:
+def _frame_columns(batches: list[tuple[np.ndarray, dict[str, np.ndarray]]],
+                   offsets: np.ndarray) -> dict[str, np.ndarray]:
+    """float32 (sum of frames, C) or (sum,) per ``FRAME_ARRAYS`` column: the valid frames of
+    padded batches ``(shard rows (B_i,), {column: (B_i, T_i, ...)})``, row after row in
+    shard order (``offsets`` (rows + 1,) where each shard row starts)."""
+    out = {name: np.empty((int(offsets[-1]),) + ((ch,) if ch else ()), np.float32)
+           for name, ch in FRAME_ARRAYS.items()}
+    for rows, arrays in batches:
         n = np.diff(offsets)[rows]
-        valid = np.arange(arr.shape[1])[None] < n[:, None]
-        src = np.flatnonzero(valid)
+        t_n = next(iter(arrays.values())).shape[1]
+        src = np.flatnonzero(np.arange(t_n)[None] < n[:, None])
         dst = np.arange(len(src)) - np.repeat(np.cumsum(n) - n - offsets[rows], n)
-        out[dst] = arr.reshape((-1,) + out.shape[1:])[src]
+        for name, arr in arrays.items():
+            out[name][dst] = arr.reshape((-1,) + out[name].shape[1:])[src]
     return out
 
 
@@ -285,7 +287,7 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
     moving_of, class_of, motion_of = np.zeros(n, bool), np.zeros(n, int), np.zeros(n, int)
     row_arrays = {name: np.zeros((n, 3)) for name in ROW_ARRAYS}
     where = np.zeros((n, 2), np.int64)  # (fps group, shot in the group)
-    frames: dict[str, list] = {name: [] for name in FRAME_ARRAYS}  # (shard rows, padded array)
+    frames: list[tuple[np.ndarray, dict[str, np.ndarray]]] = []  # (shard rows, padded arrays)
     seg_parts: dict[str, list] = {"first": [], "last": [], "cut": []}
     n_segs: list[np.ndarray] = []
     sums = []
@@ -325,12 +327,10 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
             t = out.n_frames
             t_n = out.position.shape[1]
             valid = np.arange(t_n)[None] < t[:, None]
-            b_rows = shots[part]
-            frames["camera.position"].append((b_rows, out.position))
-            frames["camera.rotation"].append((b_rows, out.rotation))
-            frames["camera.focal_length_mm"].append((b_rows, out.focal_length_mm))
-            frames["subject.center"].append((b_rows, trimmed.center[:, :t_n]))
-            frames["subject.yaw"].append((b_rows, trimmed.yaw[:, :t_n]))
+            frames.append((shots[part], {
+                "camera.position": out.position, "camera.rotation": out.rotation,
+                "camera.focal_length_mm": out.focal_length_mm,
+                "subject.center": trimmed.center[:, :t_n], "subject.yaw": trimmed.yaw[:, :t_n]}))
             f32 = lambda a: np.asarray(a, np.float32)  # noqa: E731  (stats of the stored values)
             canonical = N.to_canonical(f32(out.position), f32(out.rotation), f32(out.focal_length_mm),
                                        f32(trimmed.center[:, :t_n]), f32(trimmed.size),
@@ -348,8 +348,9 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
             row_arrays[name][shots] = getattr(subjects, key)
     columns: dict[str, pa.Array] = {}
     frame_offsets = np.concatenate([[0], np.cumsum(n_frames)]).astype(np.int32)
+    frame_values = _frame_columns(frames, frame_offsets)
     for name, ch in FRAME_ARRAYS.items():
-        values = _frames_column(frames[name], frame_offsets, ch)
+        values = frame_values[name]
         if not np.all(np.isfinite(values)):
             raise LensCraftError(f"shard {index}: the simulator returned non-finite {name}")
         columns[name] = _list_array(values, frame_offsets, ch, np.float32)
