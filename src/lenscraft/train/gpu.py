@@ -75,8 +75,10 @@ def simulate_rows(n: int, seed: int, mix: str, cfg, workers: int) -> dict:
     jobs = [(m, 1000 * (seed + 1) + i, mix, cfg) for i, m in enumerate(sizes)]
     if k == 1:
         return _chunk(jobs[0])
+    from lenscraft.train import gpu  # by its import name: pickles the same under ``python -m``
+
     with multiprocessing.get_context("fork").Pool(k) as pool:
-        return _concat(pool.map(_chunk, jobs))
+        return _concat(pool.map(gpu._chunk, jobs))
 
 
 def phrase_table_for(low: dict, source: str):
@@ -220,7 +222,7 @@ def train(a: argparse.Namespace) -> dict:
     steps = max(1, int(a.fill * train_s * probe.shots_per_second / a.batch_size))
     if a.max_steps:
         steps = min(steps, a.max_steps)
-    say(f"probe: {probe.shots_per_second:.0f} shots/s ({probe.precision}); {train_s:.0f} s to train: "
+    say(f"probe: {probe.shots_per_second:.1f} shots/s ({probe.precision}); {train_s:.0f} s to train: "
         f"{steps:,} steps of {a.batch_size}")
     val_every = max(1, min(steps, a.val_every or steps // 8 or 1))
     t = time.perf_counter()
@@ -229,7 +231,7 @@ def train(a: argparse.Namespace) -> dict:
               info={"data": "simulate", "data_mix": a.data_mix, "config": a.config,
                     "script": "lenscraft.train.gpu", "budget_s": a.budget_s})
     timings["train_s"] = round(time.perf_counter() - t, 1)
-    say(f"trained {res.steps:,} steps at {res.shots_per_second:.0f} shots/s; best val_loss {res.best_val_loss}")
+    say(f"trained {res.steps:,} steps at {res.shots_per_second:.1f} shots/s; best val_loss {res.best_val_loss}")
 
     t = time.perf_counter()
     shards = write_shards(res.weights, out, max_bytes=int(a.shard_mib * MIB),
