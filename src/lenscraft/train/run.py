@@ -29,7 +29,8 @@ def load_rows(data: str, split: str, simulate_n: int, seed: int, data_mix: str =
               cfg=None) -> dict:
     """Rows of ``split`` from a dataset folder, or ``simulate_n`` shots simulated in memory
     when ``data`` is "simulate": the paper mix, the v2 mix (``data_mix`` "v2"), or half of
-    each ("mixed": v1 descriptions as one-segment shots beside v2 ones)."""
+    each ("mixed": v1 descriptions as one-segment shots beside v2 ones; with a dataset
+    folder, as many shots of the other mix are simulated beside its rows)."""
     from lenscraft.train import data as D
 
     if data == "simulate":
@@ -48,6 +49,12 @@ def load_rows(data: str, split: str, simulate_n: int, seed: int, data_mix: str =
     if D.is_v2_rows(rows) and data_mix == "paper":
         raise InputError(f"--data: {data} is a v2 dataset (shot language v2, variable length); "
                          "train on it with --data-mix v2")
+    if data_mix == "mixed":  # as many paper-mix shots beside them, simulated (v2 rows) or read
+        s = seed + {"train": 0, "val": 1, "test": 2}[split]
+        if D.is_v2_rows(rows):
+            return D.concat_rows(D.v1_rows_as_v2(D.rows_from_simulator(len(rows["shot"]), s), cfg), rows)
+        n = len(rows["camera.position"])
+        return D.concat_rows(D.v1_rows_as_v2(rows, cfg), D.rows_from_v2_simulator(n, s))
     return rows
 
 
