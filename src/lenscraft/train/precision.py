@@ -3,9 +3,8 @@
 CPU bf16 autocast pays off only where the CPU multiplies bf16 matrices in hardware: AMX
 (``amx_bf16`` in ``/proc/cpuinfo``, Intel Sapphire Rapids and later). Elsewhere it runs
 through conversions and is slower than fp32: on an AVX-512 CPU without AMX the paper-size
-decoder took 9.0 s against 2.8 s at batch 128 (issue 16), and on this project's AVX2 AMD
-EPYC the ``small`` config's training step 3.67 s against 2.19 s (docs/training.md). So
-``"auto"`` picks:
+decoder took 9.0 s against 2.8 s at batch 128 (issue 16), on an AVX2 AMD EPYC 85.8 s
+against 13.1 s (docs/performance.md "Model", 2026-12-17). So ``"auto"`` picks:
 
 - CUDA: ``bf16-mixed`` where the GPU supports bf16 (Ampere and later), else ``32-true``;
 - CPU without AMX-BF16: ``32-true`` (nothing is measured);
@@ -140,7 +139,7 @@ def choose(precision: str = "auto", *, accelerator: str = "cpu", cpuinfo: str | 
     name = cpu_name(cpuinfo)
     if not has_amx_bf16(cpuinfo):
         return PrecisionChoice("32-true", f"{name} has no AMX-BF16 (amx_bf16 not in /proc/cpuinfo): "
-                                          "bf16 autocast is slower than fp32 there")
+                                          "fp32 (bf16 autocast gains only with AMX)")
     if step is None:
         return PrecisionChoice("bf16-mixed", f"{name} has AMX-BF16 (not measured)")
     seconds = measure(step)
