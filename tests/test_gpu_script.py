@@ -97,3 +97,26 @@ def test_shard_checks(run, tmp_path):
         assemble(tmp_path / "b", tmp_path / "j.safetensors")
     proc = _run("train", "--out", str(out), "--config", "tiny", timeout=120)
     assert proc.returncode == 2 and "already holds" in proc.stderr
+
+
+def test_phrase_table_file_for_a_machine_without_minilm(tmp_path):
+    from safetensors.torch import load_file, save_file
+
+    from lenscraft.train.fit import phrase_table
+    from lenscraft.train.gpu import load_phrases, phrase_table_for
+    from lenscraft.train.run import low_level_fields
+
+    low = low_level_fields()
+    proc = _run("phrases", "--out", str(tmp_path / "phrases.safetensors"), timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    table, source = phrase_table_for(low, str(tmp_path / "phrases.safetensors"))
+    want = phrase_table(low)
+    assert table.fields == want.fields and table.values == want.values
+    np.testing.assert_array_equal(table.flat.numpy(), want.flat.numpy())
+    assert "phrases.safetensors" in source
+    with safe_open(str(tmp_path / "phrases.safetensors"), "pt") as fh:
+        meta = dict(fh.metadata())
+    save_file(load_file(str(tmp_path / "phrases.safetensors")), str(tmp_path / "old.safetensors"),
+              metadata=dict(meta, phrase_table_hash="0000"))
+    with pytest.raises(InputError, match="another phrase_table_hash"):
+        load_phrases(tmp_path / "old.safetensors")

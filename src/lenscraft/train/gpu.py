@@ -3,11 +3,14 @@ H200, at most 10 minutes a command, results back as at most 8 files of at most 1
 
     PYTHONPATH=src python -m lenscraft.train.gpu train --out $OUT [--budget-s 480] [--config paper]
     python -m lenscraft.train.gpu assemble OUT_DIR --out model.safetensors
+    python -m lenscraft.train.gpu phrases --out .whl/phrases.safetensors   # for --phrases FILE
 
 ``train`` does, in order, all on the machine itself (docs/training.md "A GPU run"):
 
 1. the phrase embeddings: MiniLM where ``lenscraft.text`` can load it, else the shipped
-   ``small`` weights' table (the same MiniLM embeddings of the same vocabulary, checked);
+   ``small`` weights' table (the same MiniLM embeddings of the same vocabulary, checked), or
+   a table written beforehand by ``phrases`` (``--phrases FILE``; for a vocabulary the
+   shipped weights were not made for);
 2. the training shots, simulated in memory on every CPU core (``--workers``), as
    ``lenscraft train --data simulate`` does, in chunks of their own seeds;
 3. a short probe run (``--probe-steps``) that measures the shots/s of this machine, so that
@@ -81,13 +84,66 @@ def simulate_rows(n: int, seed: int, mix: str, cfg, workers: int) -> dict:
         return _concat(pool.map(gpu._chunk, jobs))
 
 
+def _phrase_hashes() -> dict:
+    from lenscraft.language.captions import phrase_table_hash
+    from lenscraft.language.vocabulary import vocabulary_hash
+    from lenscraft.model.checkpoint import _low_phrase_hash
+
+    return {"vocabulary_hash": vocabulary_hash(), "phrase_table_hash": phrase_table_hash(),
+            "low_phrase_hash": _low_phrase_hash()}
+
+
+def save_phrases(path: str | Path, low: dict | None = None) -> Path:
+    """The MiniLM phrase table of this vocabulary in a small safetensors file, for a machine
+    without MiniLM (``train --phrases FILE``)."""
+    from safetensors.torch import save
+
+    from lenscraft.train.fit import phrase_table
+    from lenscraft.train.run import low_level_fields
+    from lenscraft.trajectory import write_text_atomic
+
+    table = phrase_table(low_level_fields() if low is None else low)
+    meta = dict(_phrase_hashes(), phrases=json.dumps(table.state()), encoder_id=table.encoder_id)
+    return write_text_atomic(Path(path), save({"flat": table.flat.float().contiguous()}, metadata=meta))
+
+
+def load_phrases(path: str | Path):
+    """A phrase table written by ``save_phrases``; ``InputError`` when it was made for another
+    vocabulary or phrase text."""
+    from safetensors import safe_open
+
+    from lenscraft.model.phrases import PhraseTable
+
+    with safe_open(str(path), framework="pt") as fh:
+        meta, flat = dict(fh.metadata() or {}), fh.get_tensor("flat").numpy()
+    stale = [k for k, v in _phrase_hashes().items() if meta.get(k) != v]
+    if stale:
+        raise InputError(f"--phrases: {path} was made for another {', '.join(stale)}; "
+                         "make it again with `python -m lenscraft.train.gpu phrases`")
+    ph = json.loads(meta["phrases"])
+    sizes = np.cumsum([len(v) for v in ph["values"]])[:-1]
+    return PhraseTable(ph["fields"], ph["values"], np.split(flat, sizes), meta.get("encoder_id", "unknown"))
+
+
 def phrase_table_for(low: dict, source: str):
-    """(PhraseTable, where it came from). ``source``: "minilm", "shipped" or "auto"."""
+    """(PhraseTable, where it came from). ``source``: "minilm", "shipped", "auto" (MiniLM if
+    installed, else the shipped weights' table) or the path of a ``save_phrases`` file."""
     from lenscraft.errors import MissingDependencyError
     from lenscraft.language.vocabulary import HIGH_LEVEL_FIELDS, field_key, field_values
     from lenscraft.model import checkpoint
     from lenscraft.train.fit import phrase_table
 
+    if source not in ("auto", "minilm", "shipped"):
+        if not Path(source).is_file():
+            raise InputError(f"--phrases: expected auto, minilm, shipped or a phrases file, got {source!r}")
+        table = load_phrases(source)
+    else:
+        table = None
+    if table is not None:
+        fields = [field_key(s, f) for s, f in HIGH_LEVEL_FIELDS] + list(low)
+        if table.fields != fields:
+            raise InputError(f"--phrases: {source} holds fields {table.fields}, this run needs {fields}")
+        return table, f"{source} ({table.encoder_id})"
     if source in ("auto", "minilm"):
         try:
             return phrase_table(low), "MiniLM (lenscraft.text)"
@@ -319,7 +375,9 @@ def _parser() -> argparse.ArgumentParser:
     t.add_argument("--no-motion-gate", action="store_true", help="train without the motion gate")
     t.add_argument("--precision", default="auto", help="auto | 32-true | bf16-mixed | 16-mixed")
     t.add_argument("--accelerator", default="auto", help="auto | cuda | cpu")
-    t.add_argument("--phrases", default="auto", choices=("auto", "minilm", "shipped"))
+    t.add_argument("--phrases", default="auto",
+                   help="auto (MiniLM if installed, else the shipped weights' table) | minilm | shipped "
+                        "| a file written by `phrases`")
     t.add_argument("--workers", type=int, default=None, help="simulation processes (default: all cores)")
     t.add_argument("--probe-steps", type=int, default=30)
     t.add_argument("--max-steps", type=int, default=None, help="cap on the planned steps")
@@ -335,6 +393,8 @@ def _parser() -> argparse.ArgumentParser:
     t.add_argument("--max-files", type=int, default=8, help="files under --out, reports included")
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("--work", default=None, help="checkpoints and logs (default: a new temp folder)")
+    f = sub.add_parser("phrases", help="write this vocabulary's MiniLM phrase table (for --phrases FILE)")
+    f.add_argument("--out", required=True, help="the .safetensors file to write")
     s = sub.add_parser("assemble", help="join the shards of a folder into one model.safetensors")
     s.add_argument("shards", help="folder holding model-NNNNN-of-NNNNN.safetensors")
     s.add_argument("--out", required=True, help="the joined checkpoint to write")
@@ -350,6 +410,9 @@ def main(argv: list[str] | None = None) -> int:
             from lenscraft.train.shards import assemble
 
             print(assemble(a.shards, a.out))
+            return 0
+        if a.command == "phrases":
+            print(save_phrases(a.out))
             return 0
         report = train(a)
     except InputError as err:
