@@ -224,6 +224,7 @@ def train(a: argparse.Namespace) -> dict:
 
     def say(msg: str) -> None:  # progress on stderr (the device returns the output's tail)
         print(f"[{elapsed():6.1f} s] {msg}", file=sys.stderr, flush=True)
+
     check_precision(a.precision, "--precision")
     if a.data_mix not in DATA_MIXES:
         raise InputError(f"--data-mix: got {a.data_mix!r}; allowed: {', '.join(DATA_MIXES)}")
