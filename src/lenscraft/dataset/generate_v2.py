@@ -192,6 +192,12 @@ class _Film:
         self.parts = parts
 
 
+def _batches(n_frames: np.ndarray, seq: Q.SequenceBatch) -> list[np.ndarray]:
+    """The shots of a group in ``LENGTH_BATCHES`` batches of like frame count (each sorted)."""
+    order = np.argsort(n_frames, kind="stable")
+    return [np.sort(b) for b in np.array_split(order, min(LENGTH_BATCHES, len(n_frames))) if len(b)]
+
+
 def _film_group(seq: Q.SequenceBatch, cls, mot, fps: float, r_subject, r_sim) -> _Film:
     """Resolve, bound the durations, sample the subjects and film one fps group.
 
@@ -219,8 +225,7 @@ def _film_group(seq: Q.SequenceBatch, cls, mot, fps: float, r_subject, r_sim) ->
     _, _, first, last, n_frames = Q.frame_spans(seq, duration, fps)
     state = start[0]
     parts = []
-    for shots in np.array_split(np.argsort(n_frames, kind="stable"), min(LENGTH_BATCHES, seq.n_shots)):
-        shots = np.sort(shots)
+    for shots in _batches(n_frames, seq):
         t_sub = min(int(n_frames[shots].max()) + SUBJECT_SPARE_S * int(round(fps)) + 2, subjects.n_frames)
         part, keep = _subset(seq, shots, rows_too=True)
         trimmed = SubjectBatch(subjects.center[shots, :t_sub], subjects.size[shots],
