@@ -10,6 +10,12 @@ split between the processes sharing them). Linux only (/proc).
     python benchmarks/bench_dataset.py --samples 100000 --workers 1 2
     python benchmarks/bench_dataset.py --mix v2 --samples 100000 --workers 2 --repeat 2
 
+``--in-process N`` instead makes N shards spread over the run in this process (no CLI,
+no workers) and reports the CPU seconds per shard and where they go: the simulator's
+resolve and render, the subjects, the sampler, the statistics, Parquet, the rest.
+
+    OMP_NUM_THREADS=1 python benchmarks/bench_dataset.py --mix v2 --in-process 10
+
 Also reported: CPU seconds of the tree (user + sys; on a shared machine the wall time
 depends on the others' load, the CPU time much less) and the load average around the run.
 
@@ -30,6 +36,8 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+
+import numpy as np
 
 
 def _children(pid: int, table: dict[int, int]) -> list[int]:
@@ -127,6 +135,54 @@ def run_once(samples: int, workers: int, frames: int, shard_size: int, seed: int
     }
 
 
+def in_process(samples: int, shards: int, frames: int, shard_size: int, seed: int, mix: str) -> dict:
+    """CPU seconds per shard of ``make_shard`` over ``shards`` shards spread over the run,
+    and the share of each part (wrapped callables; the rest is the shard's own code)."""
+    import collections
+    import importlib
+
+    from lenscraft.dataset.generate import GenerateSettings, make_shard
+
+    acc: dict[str, float] = collections.defaultdict(float)
+
+    def wrap(module: str, name: str, label: str) -> None:
+        mod = importlib.import_module(module)
+        fn = getattr(mod, name)
+
+        def timed(*a, **k):
+            t = time.process_time()
+            try:
+                return fn(*a, **k)
+            finally:
+                acc[label] += time.process_time() - t
+        setattr(mod, name, timed)
+
+    parts = [("lenscraft.simulate.sequence", "render", "simulator render"),
+             ("lenscraft.simulate.sequence", "resolve", "simulator resolve"),
+             ("lenscraft.simulate.sequence", "resolved_shots", "resolved descriptions"),
+             ("lenscraft.subject", "sample_subjects", "subjects"),
+             ("lenscraft.dataset.normalization", "to_canonical", "normalization features"),
+             ("lenscraft.dataset.shard", "to_parquet_bytes", "Parquet"),
+             ("lenscraft.language.captions", "caption_doc", "captions")]
+    if mix == "v2":
+        parts.append(("lenscraft.dataset.generate_v2", "sample_sequences", "sampler"))
+    for module, name, label in parts:
+        wrap(module, name, label)
+    settings = GenerateSettings(samples=samples, seed=seed, frames=frames, shard_size=shard_size,
+                                mix=mix).validate()
+    make_shard(settings, settings.n_shards - 1)  # warm-up (first calls, caches)
+    acc.clear()
+    pick = sorted({int(i) for i in np.linspace(0, settings.n_shards - 1, shards)})
+    t0 = time.process_time()
+    for i in pick:
+        make_shard(settings, i)
+    total = time.process_time() - t0
+    acc["the rest"] = total - sum(acc.values())
+    return {"mix": mix, "shards": pick, "cpu_s_per_shard": round(total / len(pick), 3),
+            "parts_s_per_shard": {k: round(v / len(pick), 3) for k, v in sorted(acc.items(), key=lambda kv: -kv[1])},
+            "load_avg": [round(x, 2) for x in os.getloadavg()]}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--samples", type=int, default=100_000)
@@ -137,7 +193,13 @@ def main() -> None:
     ap.add_argument("--engine", default="local")
     ap.add_argument("--mix", default="paper", choices=("paper", "v2"))
     ap.add_argument("--repeat", type=int, default=1, help="runs of each worker count")
+    ap.add_argument("--in-process", type=int, default=0, metavar="N",
+                    help="make N shards in this process and say where the CPU time goes")
     args = ap.parse_args()
+    if args.in_process:
+        print(json.dumps(in_process(args.samples, args.in_process, args.frames, args.shard_size,
+                                    args.seed, args.mix)))
+        return
     results = []
     for _ in range(args.repeat):
         for w in args.workers:
