@@ -123,3 +123,6 @@ def test_paper_mix_training_refuses_a_v2_dataset(v2_weights, tmp_path):
                  "--out", str(tmp_path / "r")], check=False)
     assert done.returncode == 2 and "--data-mix v2" in done.stderr
     assert not (tmp_path / "r" / "model.safetensors").exists()
+    done = _run(["train", "--data", str(data), "--data-mix", "v3", "--config", "tiny", "--max-steps", "1",
+                 "--out", str(tmp_path / "r")], check=False)
+    assert done.returncode == 2 and "--data-mix" in done.stderr and "v3" in done.stderr
