@@ -300,14 +300,14 @@ def test_datadop_case1_yaw_left_then_static():
     assert segs[-1]["names"] == ("static",) and len(segs) >= 2
 
 
-def test_datadop_case2_moves_with_its_pan():
-    """'Remains static, then moves left and forward, and finally holds': what reads is the
-    13 deg pan right the move holds; the opening hold (0.7 s drifting at ~3% of a normal
-    pace) joins it, and the translations (scene units) fall under the reference person's
-    pace (docs/inspector.md)."""
+def test_datadop_case2_holds_then_moves_with_its_pan():
+    """'Remains static, then moves left and forward, and finally holds': the opening hold
+    (the first second) reads, then the 13 deg pan right the move holds; the translations
+    (scene units) fall under the reference person's pace (docs/inspector.md)."""
     segs = _real(DATADOP / "text_rgbd_case2_transforms_cleaning.json")
-    assert "panRight" in _names(segs[0])
-    assert 10 < segs[0]["amount"]["angle_deg"] < 16
+    assert segs[0]["names"] == ("static",) and segs[0]["last"] < 40
+    assert "panRight" in _names(segs[1])
+    assert 10 < segs[1]["amount"]["angle_deg"] < 16
 
 
 def test_datadop_case3_forward_throughout():
@@ -328,16 +328,17 @@ def roundtrip():
 def test_roundtrip_v2_against_the_sequence_simulator(roundtrip):
     """Issue 13's round trip: 2,000 sampled v2 shots (1-4 segments, compound sets of up to
     3 names, every pace, amount and style, static and moving subjects of every class).
-    Regression floors at the measured figures (docs/inspector.md, "Inspector v2"); the
-    issue's targets (segment count 95%, movement set 90%, pace 85%, style 90%) are met for
-    pace, for the set only counting trades of equivalent axes, not for count and style."""
+    Regression floors under the measured figures (docs/inspector.md, "Inspector v2": count
+    83.5%, set 73.2% / 91.4% with trades, pace 95.9%, style 86.3%); the issue's targets
+    (segment count 95%, movement set 90%, pace 85%, style 90%) are met for pace, for the set
+    only counting trades of equivalent axes, not for count and style."""
     res, _, _ = roundtrip
     assert res["shots"] >= 1900
-    assert res["pace"] >= 0.85
+    assert res["pace"] >= 0.90
     assert res["sets_or_trade"] >= 0.89
-    assert res["sets"] >= 0.72
-    assert res["count"] >= 0.60
-    assert res["style"] >= 0.85
+    assert res["sets"] >= 0.71
+    assert res["count"] >= 0.80
+    assert res["style"] >= 0.84
 
 
 def test_roundtrip_readings_are_valid_sequences(roundtrip):

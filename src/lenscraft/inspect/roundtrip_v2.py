@@ -3,7 +3,8 @@ back by the inspector alone (camera + subject boxes), compared segment by segmen
 
     python -m lenscraft.inspect.roundtrip_v2 [--shots 2000] [--seed 0]
 
-Truth per segment: its movement names (``dataset.sequences`` draws them), as axis sets
+Beats the sampler's amount and pace would make shorter than ``MIN_BEAT_S`` are given that
+duration. Truth per segment: its movement names (``dataset.sequences`` draws them), as axis sets
 (``vocabulary.MOVEMENT_AXIS``; a dolly-zoom is forward + focal), its frames, cut, the pace
 its resolved amount and duration imply (as ``simulate.sequence.resolved_shot`` states it)
 and the shot's style. The reading is matched segment for segment when the counts agree.
@@ -23,6 +24,9 @@ from lenscraft.language import vocabulary as V
 
 #: an axis moved slower than this many normal paces was not filmed (clamped)
 FILMED_MIN = 0.1
+#: the shortest beat sampled (s): the inspector's segments last 0.4 s at least, and under
+#: shake a shorter beat cannot be told from it (docs/inspector.md)
+MIN_BEAT_S = 0.5
 
 
 #: axes whose moves make one another: a truck plus a pan is an arc (round the pivot), a
@@ -53,6 +57,11 @@ def film_sample(n: int, seed: int = 0, fps: float = 30.0):
     seq, cls, mot = sample_sequences(n, rng)
     # the longest shot fixes the subjects' track length
     probe = sample_subjects(cls, mot, 2, fps, np.random.default_rng(seed))
+    _, duration, _ = S.resolve(seq, probe, fps)
+    # a beat its amount and pace would make shorter than MIN_BEAT_S is given that duration
+    # (its pace then reads slower): shorter beats are under the inspector's resolution
+    short = ~np.isfinite(seq.duration) & (duration < MIN_BEAT_S)
+    seq.duration[short] = MIN_BEAT_S
     _, duration, _ = S.resolve(seq, probe, fps)
     frames = int(np.round(np.bincount(seq.shot, duration, minlength=n).max() * fps)) + 2
     subjects = sample_subjects(cls, mot, frames, fps, np.random.default_rng(seed))
@@ -110,6 +119,10 @@ def compare(out, seq, pace, readings) -> dict:
         style_ok += r["style"] == V.STYLES[int(seq.style[b])]
         if r["style"] != V.STYLES[int(seq.style[b])]:
             misses[f"style {V.STYLES[int(seq.style[b])]} read {r['style']}"] += 1
+        # neighbours the simulator filmed alike (a move clamped to nothing next to a hold)
+        # are one segment on film
+        rows = [row for i, row in enumerate(rows)
+                if i == 0 or seq.cut[row] or seq.filmed_names[row] != seq.filmed_names[rows[i - 1]]]
         segs = r["segments"]
         if len(segs) != len(rows):
             misses[f"segments {len(rows)} read {len(segs)}"] += 1

@@ -19,12 +19,16 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
    makes every axis 1.0 at its normal pace. Arcs and cranes are turns about the pivot:
    in this basis a lateral (vertical) move plus a turn; they are told apart in step 5.
    With a moving subject the same is done in the subject's carried frame.
-4. **Segments.** Change points of those (Gaussian-smoothed, shake soft-thresholded)
-   velocities, in the world or, for a moving subject, in its carried frame: holds where
-   they stand still for ``MIN_HOLD_S``, direction turns beyond ``SPLIT_COS`` between the
-   windows either side, speed dips between two moves; pieces shorter than
-   ``MIN_SEGMENT_S`` join a neighbour, and neighbours that read the same (without a cut
-   between) are merged until none do.
+4. **Segments.** The cheapest partition (dynamic programming over boundaries on a
+   ``GRID_S`` grid, and at every cut) of the integrated velocities into pieces that each
+   hold still or move along one direction with one easing's progress (the simulator's, and
+   an operator's, beat). Each piece is costed in whichever frame of reference explains it
+   best: the world's camera basis or fixed axes; for a moving subject its carried frame
+   (both bases) or turns relative to the sight line to it. Channels are weighted by the
+   measured shake (plus ``FLOOR``) and each segment costs ``BETA_MOVE`` / ``BETA_HOLD``,
+   raised with the shake, so a split must explain more than shake can; pieces last
+   ``MIN_SEGMENT_S`` at least. Neighbours that read the same (without a cut between) are
+   then merged until none do.
 5. **Movement set.** A segment's mean normalized velocity, in the translation basis of its
    first frame (a truck goes along the start's right), is explained by the fewest of the
    nine axes (the seven of the basis, plus azimuth and elevation about the pivot) that fit
@@ -46,6 +50,7 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
 from __future__ import annotations
 
 from itertools import combinations
+from math import comb
 
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
@@ -70,16 +75,11 @@ CUT_RATIO = 8.0
 CUT_MIN = 0.05
 SMOOTH_S = 0.15
 STILL = 0.12
-HOLD_SPEED = 0.02
-#: smoothed shake ~ this x the RMS of (smoothed - twice as smoothed) features
-NOISE_GAIN = 0.5
-MIN_HOLD_S = 0.5
 MIN_SEGMENT_S = 0.4
-SPLIT_COS = 0.85
-WINDOW_S = 0.2
-DIP = 0.5
-#: a dip is measured against the fastest speed this far (s) either side of it
-DIP_SPAN_S = 3.0
+#: a still run (paths without a subject): the smoothed speed (normal paces) under this for
+#: MIN_HOLD_S (s) at least
+STILL_SPEED = 0.08
+MIN_HOLD_S = 0.5
 #: a set explains a segment when its residual is below FIT_ABS + FIT_REL x the motion
 FIT_ABS = 0.06
 FIT_REL = 0.12
@@ -276,84 +276,156 @@ def pace_scale(size_len, d) -> np.ndarray:
 
 # --- segmentation -------------------------------------------------------------------------
 
-def _local_min(x, w):
-    """(B, N) True where x is the minimum of its +-w window."""
-    pad = np.pad(x, ((0, 0), (w, w)), mode="edge")
-    win = np.lib.stride_tricks.sliding_window_view(pad, 2 * w + 1, axis=1)
-    return x <= win.min(-1)
+#: the progress curves P(tau) of the four easings (``meaning.SPEED_EASING``) as cubics in
+#: tau (coefficients of 1, tau, tau^2, tau^3); easeInOutSine as smoothstep (within 0.011)
+PROGRESS_POLY = np.array([[0, 1, 0, 0], [0, 0, 1, 0], [0, 2, -1, 0], [0, 0, 3, -2]], float)
+#: segment boundaries are placed on a grid this fine (s), and at every cut
+GRID_S = 0.2
+#: a channel's tolerance: its measured shake and this floor (normal paces x s), in quadrature
+FLOOR = 0.1
+#: the cost of one more segment (a move; a hold), in units of the weighted residual
+BETA_MOVE = 20.0
+BETA_HOLD = 10.0
+#: ... raised by this x the share of the weighted signal that is shake (a split fits shake)
+KAPPA = 1.0
+#: a move's residual is forgiven in proportion to its size (the frame of reference bends a
+#: long compound move a little): divided by 1 + (RHO x its amount)^2; twice that for a path
+#: without a subject (tracked footage: no planned easing, scene units)
+RHO = 0.03
+RHO_FREE = 0.06
 
 
-def _window_means(x, w):
-    """Means (B, N, C) of x over the w pairs before and the w pairs from each pair."""
-    b, n, c = x.shape
-    cum = np.concatenate([np.zeros((b, 1, c)), np.cumsum(x, 1)], 1)
-    i = np.arange(n)
-    lo, hi = np.maximum(i - w, 0), np.minimum(i + w, n)
-    left = (cum[:, i] - cum[:, lo]) / np.maximum(i - lo, 1)[:, None]
-    right = (cum[:, hi] - cum[:, i]) / np.maximum(hi - i, 1)[:, None]
-    return left, right
+def noise_rms(vel, fps, smooth_s=0.15):
+    """Shake amplitude (B, C) of per-pair velocities (B, N, C), in their integrated units:
+    the RMS of the path less its Gaussian smoothing over ``smooth_s``."""
+    sm = gaussian_filter1d(vel, smooth_s * fps, axis=1, mode="nearest")
+    drift = np.cumsum(vel - sm, 1) / fps
+    return np.sqrt(np.mean((drift - drift.mean(1, keepdims=True)) ** 2, 1))
 
 
-def change_points(feat, cut, fps) -> list[list[int]]:
-    """Segment starts (pair indices, first 0) of B paths from normalized velocities
-    ``feat`` (B, N, C) and cut pairs ``cut`` (B, N) (a cut at pair i starts a segment at
-    frame i + 1)."""
-    b, n, _ = feat.shape
-    speed = np.linalg.norm(feat, axis=-1)
-    # a hold is where the (shake-free) features stand nearly still, far below a move's
-    # speed: the slow ramp of an eased move is not a hold
-    still = speed < HOLD_SPEED
-    w = max(2, int(round(WINDOW_S * fps)))
-    left, right = _window_means(feat, w)
-    cos = np.sum(left * right, -1) / np.maximum(
-        np.linalg.norm(left, axis=-1) * np.linalg.norm(right, axis=-1), 1e-12)
-    strong = (np.linalg.norm(left, axis=-1) > STILL) & (np.linalg.norm(right, axis=-1) > STILL)
-    turn = strong & (cos < SPLIT_COS) & _local_min(np.where(strong, cos, 1.0), w)
-    span = max(2, int(round(DIP_SPAN_S * fps)))
-    pad = np.pad(speed, ((0, 0), (span, span)), mode="edge")
-    win = np.lib.stride_tricks.sliding_window_view(pad, span + 1, axis=1)
-    before, after = win[:, :n].max(-1), win[:, span:span + n].max(-1)
-    # a dip: a local minimum well below the moves either side (within a still stretch
-    # the stretch itself decides: a hold, or a dip at its middle)
-    dip = _local_min(speed, w) & (speed < DIP * np.minimum(before, after)) & (
-        np.minimum(before, after) > HOLD_SPEED) & ~still
-    min_hold = max(2, int(round(MIN_HOLD_S * fps)))
-    min_seg = max(3, int(round(MIN_SEGMENT_S * fps)))
-    starts_all = []
-    for k in range(b):
-        starts = {0}
-        cuts = set((np.flatnonzero(cut[k]) + 1).tolist())
-        starts |= {c for c in cuts if c < n}
-        # holds: still runs long enough
-        s = still[k].astype(np.int8)
-        edges = np.flatnonzero(np.diff(np.concatenate([[0], s, [0]])))
-        for a, e in zip(edges[::2], edges[1::2]):
-            if e - a >= min_hold:
-                starts.add(int(a))
-                if e < n:
-                    starts.add(int(e))
-            elif 0 < a and e < n:
-                starts.add(int((a + e) // 2))
-        for i in np.flatnonzero(turn[k] | dip[k]):
-            starts.add(int(i))
-        starts = sorted(starts)
-        # pieces too short join a neighbour (a cut always stays)
-        changed = True
-        while changed and len(starts) > 1:
-            changed = False
-            bounds = starts + [n]
-            lengths = np.diff(bounds)
-            j = int(np.argmin(lengths))
-            if lengths[j] < min_seg:
-                # drop the start of the short piece, or the next one's
-                drop = j if (j > 0 and starts[j] not in cuts) else j + 1
-                if drop == 0 or drop >= len(starts) or starts[drop] in cuts:
-                    drop = j if j > 0 and starts[j] not in cuts else None
-                if drop is not None and drop > 0:
-                    starts.pop(drop)
-                    changed = True
-        starts_all.append(starts)
-    return starts_all
+def _power_sums(n_max, k_max=6):
+    """S[k, n] = sum_{j<n} j^k for n <= n_max."""
+    j = np.arange(n_max + 1, dtype=float)
+    return np.stack([np.concatenate([[0.0], np.cumsum(j[:-1] ** k)]) for k in range(k_max + 1)])
+
+
+def segment_costs(x, grid, beta_move, beta_hold, rho):
+    """Cost (B, G, G) of one segment over samples [grid[a], grid[b]) of weighted paths x
+    (B, T, C), grid (B, G) sample indices: the best of a hold (x constant) and a move (x =
+    c + a P(tau) for one easing's progress P), plus its penalty (B,). All pairs at once from
+    prefix sums of x t^j (j <= 3): sum x tau^k is a binomial sum of them. ``rho`` (B,):
+    see ``RHO``."""
+    bsz, t, c = x.shape
+    tt = np.arange(t, dtype=float)
+    mom = np.stack([np.concatenate([np.zeros((bsz, 1, c)), np.cumsum(x * tt[None, :, None] ** j, 1)], 1)
+                    for j in range(4)])  # (4, B, T+1, C)
+    q = np.concatenate([np.zeros((bsz, 1)), np.cumsum(np.sum(x * x, -1), 1)], 1)  # (B, T+1)
+    a = grid[:, :, None].astype(float)
+    n = np.maximum((grid[:, None, :] - grid[:, :, None]).astype(float), 1.0)  # (B, Ga, Gb)
+    mg = np.take_along_axis(mom, grid[None, :, :, None], 2)  # (4, B, G, C)
+    diff = mg[:, :, None, :, :] - mg[:, :, :, None, :]  # (4, B, Ga, Gb, C): sums over [a, b)
+    # xs[k] = sum x tau^k, tau = (t - a) / n
+    xs = np.stack([sum(comb(k, j) * ((-a) ** (k - j))[..., None] * diff[j] for j in range(k + 1))
+                   / (n ** k)[..., None] for k in range(4)])
+    ps = _power_sums(int(n.max()))
+    st = np.stack([ps[k][n.astype(int)] / n ** k for k in range(7)])  # sum tau^k
+    qg = np.take_along_axis(q, grid, 1)
+    qq = qg[:, None, :] - qg[:, :, None]
+    sx = xs[0]
+    best = qq - np.sum(sx * sx, -1) / n + beta_hold[:, None, None]
+    for poly in PROGRESS_POLY:
+        s_p = sum(poly[k] * st[k] for k in range(4))
+        s_pp = sum(poly[k] * poly[m] * st[k + m] for k in range(4) for m in range(4))
+        s_xp = sum(poly[k] * xs[k] for k in range(4))  # (B, G, G, C)
+        det = n * s_pp - s_p * s_p
+        det = np.where(np.abs(det) > 1e-9, det, np.inf)[..., None]
+        # least squares on [1, P] per channel: the energy it explains, and the amount a
+        explained = (s_pp[..., None] * sx * sx - 2 * s_p[..., None] * sx * s_xp
+                     + n[..., None] * s_xp * s_xp) / det
+        amount = (n[..., None] * s_xp - s_p[..., None] * sx) / det
+        res = (qq - np.sum(explained, -1)) / (1.0 + (rho ** 2)[:, None, None] * np.sum(amount * amount, -1))
+        best = np.minimum(best, res + beta_move[:, None, None])
+    return best
+
+
+def _partition(cost):
+    """The cheapest partition of each grid 0..G-1 under segment costs (B, G, G) (dynamic
+    programming over the segments' ends) -> per shot, the grid indices segments start at."""
+    bsz, gn, _ = cost.shape
+    f = np.full((bsz, gn), np.inf)
+    f[:, 0] = 0.0
+    arg = np.zeros((bsz, gn), int)
+    rows = np.arange(bsz)
+    for j in range(1, gn):
+        tot = f[:, :j] + cost[:, :j, j]
+        arg[:, j] = np.argmin(tot, 1)
+        f[:, j] = tot[rows, arg[:, j]]
+    out = []
+    for k in range(bsz):
+        idx = [gn - 1]
+        while idx[-1] > 0:
+            idx.append(arg[k, idx[-1]])
+        out.append(idx[::-1][:-1])
+    return out
+
+
+def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
+    """Segment starts (pair indices, first 0) of B paths: the partition whose segments each
+    hold still or move along one direction with one easing's progress, at least cost.
+
+    ``signals``: (velocities (B, N, C) in normal paces, use (B,) bool) pairs, the same path
+    in different frames of reference or bases; each segment is costed in the one that
+    explains it best. The paths (integrated velocities: shake stays small there, unlike in
+    the velocities) are weighted per channel by 1 / (shake + ``FLOOR``) so a split must
+    explain more than the shake does. ``cut`` (B, N): a cut at pair i starts a segment at
+    pair i + 1; no segment spans one. Segments last ``MIN_SEGMENT_S`` at least, but
+    between cuts. ``rho`` (B,): see ``RHO`` (its value by default)."""
+    bsz, n = cut.shape
+    rho = np.full(bsz, RHO) if rho is None else np.asarray(rho, float)
+    step = max(1, int(round(GRID_S * fps)))
+    base = list(range(0, n, step))
+    if n - base[-1] < step / 2 and len(base) > 1:
+        base[-1] = n
+    else:
+        base.append(n)
+    grid = np.tile(np.array(base), (bsz, 1))
+    cut_at = [(int(k), int(i) + 1) for k, i in zip(*np.nonzero(cut)) if 0 < int(i) + 1 < n]
+    taken = np.zeros(grid.shape, bool)
+    taken[:, [0, -1]] = True
+    for k, s in cut_at:  # a cut's start replaces the free grid point nearest it
+        gap = np.where(taken[k], np.inf, np.abs(grid[k] - s))
+        if np.isfinite(gap).any():
+            gi = int(np.argmin(gap))
+            grid[k, gi], taken[k, gi] = s, True
+    grid = np.sort(grid, 1)
+    min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
+    if n < 2 * min_len:
+        min_len = 1
+    cost = np.full((bsz, grid.shape[1], grid.shape[1]), np.inf)
+    for vel, use in signals:
+        rows = np.flatnonzero(use)
+        if not len(rows):
+            continue
+        v = vel[rows]
+        shake = noise_rms(v, fps)
+        sig = np.sqrt(shake ** 2 + FLOOR ** 2)  # (B', C)
+        raise_by = 1.0 + KAPPA * np.sum(shake ** 2 / sig ** 2, -1)
+        x = np.concatenate([np.zeros((len(rows), 1, v.shape[-1])), np.cumsum(v, 1)[:, :-1] / fps], 1) / sig[:, None]
+        for c0 in range(0, len(rows), 64):  # in chunks: (B, G, G, C) arrays
+            r = rows[c0:c0 + 64]
+            cost[r] = np.minimum(cost[r], segment_costs(x[c0:c0 + 64], grid[r], BETA_MOVE * raise_by[c0:c0 + 64],
+                                                        BETA_HOLD * raise_by[c0:c0 + 64], rho[r]))
+    length = grid[:, None, :] - grid[:, :, None]
+    forced = np.zeros(grid.shape, bool)
+    forced[:, [0, -1]] = True
+    for k, s in cut_at:
+        for gi in np.flatnonzero(grid[k] == s)[:1]:
+            cost[k, :gi, gi + 1:] = np.inf  # no segment spans a cut
+            forced[k, gi] = True
+    # short pieces only between two forced boundaries (cuts, the ends)
+    ok = (length >= min_len) | (forced[:, :, None] & forced[:, None, :] & (length > 0))
+    cost = np.where(ok, cost, np.inf)
+    return [sorted({int(grid[k, i]) for i in idx}) for k, idx in enumerate(_partition(cost))]
 
 
 # --- reading one set of segments ------------------------------------------------------------
@@ -490,19 +562,8 @@ class _Frame:
         self.arc = arc * np.radians(M.NORMAL_PACE["azimuth"]) / self.scale[..., :7]
         self.crane = crane * np.radians(M.NORMAL_PACE["elevation"]) / self.scale[..., :7]
         self.fps = fps
-        sigma = SMOOTH_S * fps
-        self.smooth = gaussian_filter1d(self.norm, sigma, axis=1, mode="nearest") if sigma > 0.3 else self.norm
-        # what smoothing leaves of shake, per shot and axis (the high-passed part's RMS,
-        # halved: the smoothed noise is about that): axes below it carry no change point
-        # what smoothing leaves of shake: the smoothed features less a twice-as-smooth
-        # version (a planned move is smooth over a second; shake is not)
-        coarse = gaussian_filter1d(self.norm, 2 * sigma, axis=1, mode="nearest") if sigma > 0.3 else self.norm
-        self.noise = NOISE_GAIN * np.sqrt(np.mean((self.smooth - coarse) ** 2, 1))
-        mag = np.maximum(np.abs(self.smooth) - 2.0 * self.noise[:, None], 0.0)
         # the shake's amplitude (normal paces x s): the integrated path less its smoothing
-        drift = np.cumsum(self.norm - self.smooth, 1) / fps
-        self.amp = np.sqrt(np.mean((drift - drift.mean(1, keepdims=True)) ** 2, 1))
-        self.features = np.sign(self.smooth) * mag
+        self.amp = noise_rms(self.norm, fps, SMOOTH_S)
 
     def expand(self, rows, b: int) -> "_Frame":
         """This frame, computed for shots ``rows``, as a frame of all ``b`` shots (zeros
@@ -512,7 +573,7 @@ class _Frame:
             out[rows] = a
             return out
 
-        for key in ("coef", "d", "scale", "norm", "arc", "crane", "smooth", "noise", "features", "amp",
+        for key in ("coef", "d", "scale", "norm", "arc", "crane", "amp",
                     "size_len"):
             setattr(self, key, grow(getattr(self, key)))
         self.d[self.d == 0] = 1.0
@@ -626,10 +687,31 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             frames.append(carried)
     # change points: in the world, or for a moving subject in its carried frame (where a
     # move made with it does not curve with its path)
-    feat = world.features
+    # change points: each segment in whichever frame of reference and basis explains it
+    # best (the world's camera basis and fixed axes; for a moving subject its carried frame
+    # in both, or turns relative to the sight line to it: fully, or the operator's pan only)
+    lin = 1.0 / (M.NORMAL_PACE["forward"] * np.asarray(size_len, float))[:, None, None]
+
+    def fixed_axes(fr):  # translations along the world's axes, turns as in the camera basis
+        return np.concatenate([fr.parts["step"] * lin, fr.norm[..., 3:]], -1)
+
+    signals = [(world.norm, ~moving_subject), (fixed_axes(world), ~moving_subject)]
     if carried is not None:
-        feat = np.where(moving_subject[:, None, None], carried.features, feat)
-    starts = change_points(feat, cut, fps)
+        m = np.flatnonzero(moving_subject)
+        pan_only = sight_turn(position[m], pivot[m], fps)
+        pan_only[..., [0, 2]] = 0.0
+        aimed_pan = _Frame(position[m], world_from_cam[m], logf[m], pivot[m], fps, cut[m], size_len[m],
+                           follow=pan_only).expand(m, b)
+        signals += [(carried.norm, moving_subject), (fixed_axes(carried), moving_subject),
+                    (aimed.norm, moving_subject), (aimed_pan.norm, moving_subject)]
+    starts = change_points(signals, cut, fps, np.where(pivot_kind == "subject", RHO, RHO_FREE))
+    # on a path without a subject (tracked footage: no planned easing) the camera standing
+    # nearly still for MIN_HOLD_S is a hold of its own, however cheaply a slow move's tail
+    # would absorb it (a planned slow move's eased ends are that slow for longer)
+    if subject is None:
+        still = np.linalg.norm(gaussian_filter1d(world.norm, SMOOTH_S * fps, axis=1, mode="nearest"),
+                               axis=-1) < STILL_SPEED
+        starts = _split_still(starts, still, fps)
 
     # read, merge neighbours that read the same, read again: each pass only removes
     # boundaries, so this ends
@@ -643,6 +725,26 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         starts = merged
     return _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried,
                      aimed)
+
+
+def _split_still(starts, still, fps):
+    """Segment starts with a boundary added at both ends of every still run (B, N) of at
+    least ``MIN_HOLD_S`` (ends nearer than ``MIN_SEGMENT_S`` to a boundary are left out)."""
+    b, n = still.shape
+    min_hold = max(2, int(round(MIN_HOLD_S * fps)))
+    gap = max(3, int(round(MIN_SEGMENT_S * fps)))
+    out = []
+    for k in range(b):
+        st = list(starts[k])
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], still[k].astype(np.int8), [0]])))
+        for a, e in zip(edges[::2], edges[1::2]):
+            if e - a < min_hold:
+                continue
+            for x in (int(a), int(e)):
+                if 0 < x < n and min(abs(x - y) for y in st + [n]) >= gap:
+                    st.append(x)
+        out.append(sorted(st))
+    return out
 
 
 def _read_table(table, starts, world, carried, moving_subject, subject, position, pivot, keep,
