@@ -113,7 +113,7 @@ def _amount_numbers(value: np.ndarray, axes) -> dict[str, float]:
 
 def _low_bodies(seq: Q.SequenceBatch, amount, duration) -> list[str]:
     """Each segment row's low-level words: its axes with signed amounts in units, the
-    duration and the easing ("yaw +12.0 deg, focal x1.2 over 2.50 s, easeInOut")."""
+    duration and the easing ("yaw +12.0 deg, focal x1.2 over 2.50 s, easeInOutSine")."""
     deg = np.degrees(amount).tolist()
     dist = amount.tolist()
     zoom = np.exp(amount).tolist()
