@@ -312,40 +312,50 @@ def _power_sums(n_max, k_max=6):
 def segment_costs(x, grid, beta_move, beta_hold, rho):
     """Cost (B, G, G) of one segment over samples [grid[a], grid[b]) of weighted paths x
     (B, T, C), grid (B, G) sample indices: the best of a hold (x constant) and a move (x =
-    c + a P(tau) for one easing's progress P), plus its penalty (B,). All pairs at once from
-    prefix sums of x t^j (j <= 3): sum x tau^k is a binomial sum of them. ``rho`` (B,):
-    see ``RHO``."""
+    c + a P(tau) for one easing's progress P), plus its penalty (B,); inf where b <= a. All
+    pairs a < b at once from prefix sums of x t^j (j <= 3): sum x tau^k is a binomial sum
+    of them. ``rho`` (B,): see ``RHO``."""
     bsz, t, c = x.shape
+    g_n = grid.shape[1]
+    ia, ib = np.triu_indices(g_n, 1)  # the pairs a < b: P of them
     tt = np.arange(t, dtype=float)
     mom = np.stack([np.concatenate([np.zeros((bsz, 1, c)), np.cumsum(x * tt[None, :, None] ** j, 1)], 1)
                     for j in range(4)])  # (4, B, T+1, C)
     q = np.concatenate([np.zeros((bsz, 1)), np.cumsum(np.sum(x * x, -1), 1)], 1)  # (B, T+1)
-    a = grid[:, :, None].astype(float)
-    n = np.maximum((grid[:, None, :] - grid[:, :, None]).astype(float), 1.0)  # (B, Ga, Gb)
+    a = grid[:, ia].astype(float)  # (B, P)
+    n = (grid[:, ib] - grid[:, ia]).astype(float)
     mg = np.take_along_axis(mom, grid[None, :, :, None], 2)  # (4, B, G, C)
-    diff = mg[:, :, None, :, :] - mg[:, :, :, None, :]  # (4, B, Ga, Gb, C): sums over [a, b)
+    diff = mg[:, :, ib] - mg[:, :, ia]  # (4, B, P, C): sums over [a, b)
     # xs[k] = sum x tau^k, tau = (t - a) / n
-    xs = np.stack([sum(comb(k, j) * ((-a) ** (k - j))[..., None] * diff[j] for j in range(k + 1))
-                   / (n ** k)[..., None] for k in range(4)])
+    xs = [sum(comb(k, j) * ((-a) ** (k - j))[..., None] * diff[j] for j in range(k + 1)) / (n ** k)[..., None]
+          for k in range(4)]
     ps = _power_sums(int(n.max()))
-    st = np.stack([ps[k][n.astype(int)] / n ** k for k in range(7)])  # sum tau^k
+    st = [ps[k][n.astype(int)] / n ** k for k in range(7)]  # sum tau^k
     qg = np.take_along_axis(q, grid, 1)
-    qq = qg[:, None, :] - qg[:, :, None]
-    sx = xs[0]
-    best = qq - np.sum(sx * sx, -1) / n + beta_hold[:, None, None]
+    qq = qg[:, ib] - qg[:, ia]
+    # every fit below needs only the channels' inner products of the xs: gram[k][l]
+    gram = [[None] * 4 for _ in range(4)]
+    for k in range(4):
+        for m in range(k, 4):
+            gram[k][m] = gram[m][k] = np.einsum("bpc,bpc->bp", xs[k], xs[m])
+    best = qq - gram[0][0] / n + beta_hold[:, None]
+    rho2 = (rho ** 2)[:, None]
     for poly in PROGRESS_POLY:
         s_p = sum(poly[k] * st[k] for k in range(4))
         s_pp = sum(poly[k] * poly[m] * st[k + m] for k in range(4) for m in range(4))
-        s_xp = sum(poly[k] * xs[k] for k in range(4))  # (B, G, G, C)
+        # channel sums of sx * s_xp and s_xp^2, with s_xp = sum_k poly[k] xs[k]
+        x_xp = sum(poly[k] * gram[0][k] for k in range(4) if poly[k])
+        xp_xp = sum(poly[k] * poly[m] * gram[k][m] for k in range(4) for m in range(4) if poly[k] and poly[m])
         det = n * s_pp - s_p * s_p
-        det = np.where(np.abs(det) > 1e-9, det, np.inf)[..., None]
-        # least squares on [1, P] per channel: the energy it explains, and the amount a
-        explained = (s_pp[..., None] * sx * sx - 2 * s_p[..., None] * sx * s_xp
-                     + n[..., None] * s_xp * s_xp) / det
-        amount = (n[..., None] * s_xp - s_p[..., None] * sx) / det
-        res = (qq - np.sum(explained, -1)) / (1.0 + (rho ** 2)[:, None, None] * np.sum(amount * amount, -1))
-        best = np.minimum(best, res + beta_move[:, None, None])
-    return best
+        det = np.where(np.abs(det) > 1e-9, det, np.inf)
+        # least squares on [1, P] per channel: the energy it explains, and |amount|^2
+        explained = (s_pp * gram[0][0] - 2 * s_p * x_xp + n * xp_xp) / det
+        amount2 = (n * n * xp_xp - 2 * n * s_p * x_xp + s_p * s_p * gram[0][0]) / (det * det)
+        res = (qq - explained) / (1.0 + rho2 * amount2)
+        best = np.minimum(best, res + beta_move[:, None])
+    out = np.full((bsz, g_n, g_n), np.inf)
+    out[:, ia, ib] = best
+    return out
 
 
 def _partition(cost):
@@ -698,12 +708,13 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
     signals = [(world.norm, ~moving_subject), (fixed_axes(world), ~moving_subject)]
     if carried is not None:
         m = np.flatnonzero(moving_subject)
-        pan_only = sight_turn(position[m], pivot[m], fps)
-        pan_only[..., [0, 2]] = 0.0
-        aimed_pan = _Frame(position[m], world_from_cam[m], logf[m], pivot[m], fps, cut[m], size_len[m],
-                           follow=pan_only).expand(m, b)
+        # the operator's pan only: the sight line's turn about world +Y, which is the turn
+        # basis's first column, so it comes off the yaw channel alone
+        aimed_pan = world.norm.copy()
+        pan = sight_turn(position[m], pivot[m], fps)[..., 1] * ~cut[m]
+        aimed_pan[m, :, 3] -= pan / world.scale[m, :, 3]
         signals += [(carried.norm, moving_subject), (fixed_axes(carried), moving_subject),
-                    (aimed.norm, moving_subject), (aimed_pan.norm, moving_subject)]
+                    (aimed.norm, moving_subject), (aimed_pan, moving_subject)]
     starts = change_points(signals, cut, fps, np.where(pivot_kind == "subject", RHO, RHO_FREE))
     # on a path without a subject (tracked footage: no planned easing) the camera standing
     # nearly still for MIN_HOLD_S is a hold of its own, however cheaply a slow move's tail
