@@ -214,6 +214,11 @@ class LensCraftNet(nn.Module):
             self.seg_in = nn.Linear(SEG_DIM, d)
             self.seg_type = nn.Parameter(0.02 * torch.randn(d))
             self.seg_frame = nn.Linear(SEG_DIM + 1 + 2 * TIME_FREQS, d)
+            # zero init: the per-frame term starts at nothing (random weights on the local
+            # progress's sin/cos would add frame-to-frame wobble to every camera query; a
+            # fine-tune of v1 weights starts from their camera queries)
+            nn.init.zeros_(self.seg_frame.weight)
+            nn.init.zeros_(self.seg_frame.bias)
         # Small embeddings (as nanoGPT's 0.02): torch's N(0, 1) default would drown the
         # inputs and the text condition under constant type vectors of norm ~sqrt(d).
         nn.init.normal_(self.type_emb.weight, std=0.02)
