@@ -1,7 +1,7 @@
 """How much a model's frames wobble: on four 30-frame v1 shots (static, dolly in, pan left,
 arc left around the default person), the mean change of the camera's turn rate per frame
 (mrad) and of its velocity per frame (mm), for the simulator and each weights file given
-(none: the shipped weights). 2026-12-17, docs/training.md "Two short CPU runs".
+(none: the shipped weights). 2026-12-17, docs/training.md "Short CPU runs".
 
     python docs/scripts/model_wobble.py [WEIGHTS ...]
 """
