@@ -126,3 +126,20 @@ def test_paper_mix_training_refuses_a_v2_dataset(v2_weights, tmp_path):
     done = _run(["train", "--data", str(data), "--data-mix", "v3", "--config", "tiny", "--max-steps", "1",
                  "--out", str(tmp_path / "r")], check=False)
     assert done.returncode == 2 and "--data-mix" in done.stderr and "v3" in done.stderr
+
+
+def test_upsampling_across_a_cut_keeps_the_jump():
+    from lenscraft.model.pipeline import upsample, upsample_cuts
+
+    w, n, cut = 64, 253, 127  # the cut's first frame lies between native frames 31 and 32
+    t = np.linspace(0, 1, w)
+    pos = np.where(t[:, None] < cut / (n - 1), 0.0, 10.0) + np.stack([t, 0 * t, 0 * t], 1)
+    rot = np.tile([0.0, 0.0, 0.0, 1.0], (w, 1))
+    focal = np.where(t < cut / (n - 1), 35.0, 70.0)
+    p, _, f = upsample_cuts(pos, rot, focal, n, [cut])
+    before, after = p[:cut, 0] - np.linspace(0, 1, n)[:cut], p[cut:, 0] - np.linspace(0, 1, n)[cut:]
+    # each side is its own smooth piece: no ringing from the jump (a spline across it rings)
+    assert np.abs(before).max() < 0.02 and np.abs(after - 10.0).max() < 0.02
+    assert np.allclose(f[:cut], 35.0) and np.allclose(f[cut:], 70.0)
+    ringing = upsample(pos, rot, focal, n)[0][:cut, 0] - np.linspace(0, 1, n)[:cut]
+    assert np.abs(ringing).max() > 0.5
