@@ -156,7 +156,8 @@ def generate(shot, subject, n_frames: int, fps: float, *, keyframes: list[dict] 
              source=None, seed: int = 0, weights: str | Path | None = None):
     """Engine "model": a camera Trajectory in world metres (engine contract (E)).
 
-    shot: Shot | dict | None (the high-level description; None with a source reconstructs it);
+    shot: Shot | dict | None (the high-level description; None with a source reconstructs it;
+    a v2 shot needs weights trained with v2 conditioning, else ``InputError``);
     subject: trajectory.SubjectTrack with ``n_frames`` frames (or 1, held still);
     keyframes: [{"frame", "position"?, "rotation"?, "focal_length_mm"?}]; source: a
     Trajectory whose camera the network reads (resampled to ``n_frames`` if needed);
@@ -272,6 +273,7 @@ def takes_v2(weights: str | Path | None = None) -> bool:
 
 
 def v1_only_message(weights: str | Path | None = None) -> str:
+    """Why v1 weights do not film a v2 shot, and what to do (the exit-2 message)."""
     return (f"engine: the 'model' engine's weights ({weights_path(weights)}) were trained on v1 "
             "descriptions only (one movement, no v2 conditioning); this shot uses shot language v2 "
             "(segments, a compound move, pace, amount, duration or style). Film it with --engine "
@@ -287,7 +289,8 @@ def _generate_v2(model: ckpt_io.Checkpoint, shot, subject, n_frames: int, fps: f
        simulator's timing, ``condition.segment_table``), and the condition rows;
     2. the network at W = min(n_frames, max_frames) frames over the same duration (the
        subject and any source resampled to W; segment spans are progress, the same at any
-       W), upsampled through C2 splines when W < n_frames (``upsample``);
+       W), upsampled through C2 splines when W < n_frames, piece by piece between cuts
+       (``upsample_cuts``);
     3. the style layer (``simulate.style.add_style``, seeded by ``seed``) on the frames of
        styled segments: the shake is seeded noise, which a deterministic network trained
        with pose losses learns only as its mean;
