@@ -62,9 +62,10 @@ def _sets(shot: dict) -> list[frozenset]:
 def _e2e(n: int) -> dict:
     import lenscraft
     from lenscraft.inspect import inspect_trajectory
+    from lenscraft.inspect.roundtrip_v2 import axis_set, trade
     from lenscraft.text.paraphrase import generate_v2_corpus
 
-    agree = total = failed = 0
+    agree = total = failed = traded = 0
     for text in generate_v2_corpus(n, 5, "test", noise=False).texts:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -77,8 +78,12 @@ def _e2e(n: int) -> dict:
         got = _sets(inspect_trajectory(traj).shot)
         total += len(want)
         agree += sum(k < len(got) and got[k] == w for k, w in enumerate(want))
+        # a truck with a pan read as the arc it makes (and the like): the same path
+        traded += sum(k < len(got) and got[k] != w and trade(axis_set(w), axis_set(got[k]))
+                      for k, w in enumerate(want))
     return {"prompts": n, "segments": total, "agree": agree,
-            "agree_pct": round(100 * agree / max(total, 1), 1), "failed": failed}
+            "agree_pct": round(100 * agree / max(total, 1), 1),
+            "agree_or_trade_pct": round(100 * (agree + traded) / max(total, 1), 1), "failed": failed}
 
 
 def main() -> None:
