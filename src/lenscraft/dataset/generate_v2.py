@@ -332,14 +332,15 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
             t = out.n_frames
             t_n = out.position.shape[1]
             valid = np.arange(t_n)[None] < t[:, None]
-            frames.append((shots[part], {
-                "camera.position": out.position, "camera.rotation": out.rotation,
-                "camera.focal_length_mm": out.focal_length_mm,
-                "subject.center": trimmed.center[:, :t_n], "subject.yaw": trimmed.yaw[:, :t_n]}))
-            f32 = lambda a: np.asarray(a, np.float32)  # noqa: E731  (stats of the stored values)
-            canonical = N.to_canonical(f32(out.position), f32(out.rotation), f32(out.focal_length_mm),
-                                       f32(trimmed.center[:, :t_n]), f32(trimmed.size),
-                                       f32(trimmed.yaw[:, :t_n]))
+            # the stored values (float32), once for the columns and for their statistics
+            stored = {name: np.asarray(a, np.float32) for name, a in (
+                ("camera.position", out.position), ("camera.rotation", out.rotation),
+                ("camera.focal_length_mm", out.focal_length_mm),
+                ("subject.center", trimmed.center[:, :t_n]), ("subject.yaw", trimmed.yaw[:, :t_n]))}
+            frames.append((shots[part], stored))
+            canonical = N.to_canonical(stored["camera.position"], stored["camera.rotation"],
+                                       stored["camera.focal_length_mm"], stored["subject.center"],
+                                       np.asarray(trimmed.size, np.float32), stored["subject.yaw"])
             sums.append(_masked_sums(canonical, valid))
         seg_parts["first"].append(film.first[order])
         seg_parts["last"].append(film.last[order])
