@@ -43,7 +43,9 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
    travel (m and fraction of the pivot distance at the segment's start), focal ratio.
    **Speed profile**: the ``meaning.SPEED_EASING`` curve whose derivative best fits the
    segment's velocities. **Style**: the robust RMS of the rotation velocity left after
-   fitting that curve and a cubic per segment (in the frame the segment is read in), over
+   fitting that curve and a cubic per segment (a line for a still subject's shot; in the
+   frame the segment is read in, or with the operator's pan after a moving subject taken
+   off where that leaves less; its 0.35 quantile, scaled), over
    the vertical field of view, against the levels ``meaning.STYLE``'s bands give.
 """
 
@@ -54,6 +56,7 @@ from math import comb
 
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
+from scipy.stats import chi2
 
 from lenscraft.geometry.rotations import quat_to_matrix
 from lenscraft.language import meaning as M
@@ -102,6 +105,12 @@ PROFILE_RATE = tuple(_RATE[M.SPEED_EASING[s]] for s in V.MOVEMENT_SPEEDS)
 #: shake on yaw and pitch at the full RMS and on roll at half of it (Cinemachine's
 #: hand-held profiles roll least): the RMS of the three together, over one axis's
 SHAKE_AXES = 1.5
+#: the quantile of a shot's squared residual its jitter is read from, and that quantile of
+#: 3-D Gaussian shake's over its mean (chi-square, 3 degrees of freedom, / 3)
+STYLE_QUANTILE = 0.35
+_CHI2_Q = float(chi2.ppf(STYLE_QUANTILE, 3) / 3)
+#: the drift polynomial's order a still subject's shot is allowed when shake is measured
+SHAKE_ORDER_STILL = 1
 
 
 def _style_levels() -> np.ndarray:
@@ -679,7 +688,7 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
     world = _Frame(position, world_from_cam, logf, pivot, fps, cut, size_len)
     frames = [world]
     moving_subject = np.zeros(b, bool)
-    carried = aimed = None
+    carried = aimed = pan_after = None
     if subject is not None:
         moving_subject = (np.linalg.norm(subject.center - subject.center[:, :1], axis=-1).max(-1)
                           / np.maximum(d0[:, 0], 1e-9)) > 0.05
@@ -711,8 +720,9 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         # the operator's pan only: the sight line's turn about world +Y, which is the turn
         # basis's first column, so it comes off the yaw channel alone
         aimed_pan = world.norm.copy()
-        pan = sight_turn(position[m], pivot[m], fps)[..., 1] * ~cut[m]
-        aimed_pan[m, :, 3] -= pan / world.scale[m, :, 3]
+        pan_after = np.zeros((b, n))
+        pan_after[m] = sight_turn(position[m], pivot[m], fps)[..., 1] * ~cut[m]
+        aimed_pan[:, :, 3] -= pan_after / world.scale[:, :, 3]
         signals += [(carried.norm, moving_subject), (fixed_axes(carried), moving_subject),
                     (aimed.norm, moving_subject), (aimed_pan, moving_subject)]
     starts = change_points(signals, cut, fps, np.where(pivot_kind == "subject", RHO, RHO_FREE))
@@ -735,7 +745,7 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             break
         starts = merged
     return _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried,
-                     aimed)
+                     aimed, pan_after)
 
 
 def _split_still(starts, still, fps):
@@ -857,11 +867,14 @@ def _fit_profiles(values, tau, seg_id, w, s):
     return best, np.stack(fits, -1)[np.arange(len(tau)), best[seg_id]]
 
 
-def _shake(values, tau, rate, seg_id, w, s):
+def _shake(values, tau, rate, seg_id, w, s, order=None):
     """What is left of per-pair rates ``values`` (P, C) after fitting, per segment, the
-    segment's easing rate and a cubic in time (slow drift the plan may hold: a ride's
-    smoothed heading, a subject's turns): the shake above ~1 / segment length."""
-    basis = np.stack([rate, np.ones_like(tau), tau, tau * tau, tau ** 3], -1)  # (P, 5)
+    segment's easing rate and a polynomial in time of ``order`` (P,) (default 3: slow drift
+    the plan may hold, a ride's smoothed heading, a subject's turns): the shake above
+    ~1 / segment length."""
+    order = np.full(len(tau), 3) if order is None else order
+    basis = np.stack([rate, np.ones_like(tau), tau * (order >= 1), tau * tau * (order >= 2),
+                      tau ** 3 * (order >= 3)], -1)  # (P, 5)
     q = basis.shape[1]
     gram = np.stack([np.bincount(seg_id, w * basis[:, i] * basis[:, j], minlength=s)
                      for i in range(q) for j in range(q)], -1).reshape(s, q, q)
@@ -875,7 +888,9 @@ def _shake(values, tau, rate, seg_id, w, s):
 
 
 def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried=None,
-              aimed=None):
+              aimed=None, aimed_pan=None):
+    """The readings of every shot: ``aimed_pan`` (B, N) is the operator's pan after a
+    moving subject (rad/s about +Y), zero where the subject stands still."""
     shot, first, end, k = table
     s = len(shot)
     b, n = keep.shape
@@ -891,22 +906,41 @@ def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind
     # style: the rotation velocity the planned motion does not explain, over the vertical
     # FOV, in the frame each segment is read in (a carried move turns with its subject)
     turn_rates = world.coef.reshape(-1, 7)[:, 3:6]
-    if carried is not None:
-        frame_of = result["frame_of"][pair_seg]
-        turn_rates = np.where(np.isin(frame_of, (1, 2))[:, None], carried.coef.reshape(-1, 7)[:, 3:6], turn_rates)
-        turn_rates = np.where((frame_of == 3)[:, None], aimed.coef.reshape(-1, 7)[:, 3:6], turn_rates)
-    resid = _shake(turn_rates, tau, rate, pair_seg, w, s)
     edge = np.minimum(idx - first[pair_seg], end[pair_seg] - 1 - idx) >= 2
     vfov = 2 * np.arctan(sensor[1] / (2 * focal[:, :-1].ravel()))
-    r2 = (np.linalg.norm(resid, axis=-1) / vfov) ** 2
+    # a still subject's shot holds no drift but the plan's: a line at most (a cubic would
+    # absorb much of steadicam's 0.3-1 Hz float on short segments)
+    moving = np.zeros(b, bool) if aimed_pan is None else np.abs(aimed_pan).max(-1) > 0
+    order = np.where(np.repeat(moving, n), 3, SHAKE_ORDER_STILL)
+    r2 = (np.linalg.norm(_shake(turn_rates, tau, rate, pair_seg, w, s, order), axis=-1) / vfov) ** 2
+    if carried is not None:
+        # around a moving subject: the frame each segment is read in, or, where it leaves
+        # less, the one with the operator's pan after the subject taken off (a fixed
+        # camera's tilt does not follow the subject)
+        frame_of = result["frame_of"][pair_seg]
+        read_in = np.where(np.isin(frame_of, (1, 2))[:, None], carried.coef.reshape(-1, 7)[:, 3:6], turn_rates)
+        read_in = np.where((frame_of == 3)[:, None], aimed.coef.reshape(-1, 7)[:, 3:6], read_in)
+        panned = turn_rates.copy()
+        panned[:, 0] -= aimed_pan.ravel()
+        wide = np.where(edge, w, 0.0)
+        r2 = None
+        for cand in (read_in, panned):  # per segment, the candidate that leaves less
+            c_r2 = (np.linalg.norm(_shake(cand, tau, rate, pair_seg, w, s), axis=-1) / vfov) ** 2
+            c_mean = np.bincount(pair_seg, wide * c_r2, minlength=s)
+            if r2 is None:
+                r2, mean = c_r2, c_mean
+            else:
+                r2 = np.where((c_mean < mean)[pair_seg], c_r2, r2)
+                mean = np.minimum(mean, c_mean)
     use = (w > 0) & edge
-    # robust: the median of the squared residual (0.789 of its mean for 3-D Gaussian shake), so a
-    # few frames of misfit at a boundary do not count as shake
+    # robust: a low quantile of the squared residual (STYLE_QUANTILE, scaled to the mean for
+    # 3-D Gaussian shake), so frames of misfit at a boundary or a subject's turn do not count
+    # as shake
     jitter = np.zeros(b)
     r2s = np.where(use, r2, np.nan).reshape(b, n)
     have = use.reshape(b, n).any(-1)
     if have.any():
-        jitter[have] = np.sqrt(np.nanmedian(r2s[have], -1) / 0.789)
+        jitter[have] = np.sqrt(np.nanquantile(r2s[have], STYLE_QUANTILE, -1) / _CHI2_Q)
     style = np.searchsorted(STYLE_EDGES, jitter)
 
     # amounts: turns in degrees, travel in metres and over the start distance, focal ratio
