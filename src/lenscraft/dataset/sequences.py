@@ -49,8 +49,9 @@ _DYNAMIC = [i for i, c in enumerate(SUBJECT_CLASSES.values()) if getattr(c, "dyn
 
 
 def _draw_names(rng, moving: bool, previous: tuple) -> tuple[str, ...]:
-    """One segment's movement names, different from ``previous`` (the draws of
-    ``_draw_set``, in its order)."""
+    """One segment's movement names, different from ``previous`` (redrawn until they are): a
+    hold at ``HOLD_RATE`` (never two in a row), follow or track at 10 % around a moving
+    subject, else 1-3 names on distinct axes (``SET_SIZE_P``), each way at even odds."""
     random = rng.random
     while True:
         if random() < HOLD_RATE and previous != ("static",):
