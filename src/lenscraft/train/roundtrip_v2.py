@@ -2,7 +2,8 @@
 v2 mix draws them) filmed by the sequence simulator and by the model engine with v2
 weights, both read back by the inspector alone and compared segment by segment with the
 same truth (``inspect/roundtrip_v2.py``: segment count, movement set per segment, pace,
-style).
+style), and each segment's frames read alone (``sets_on_spans``: movement sets even where
+the segment count is misread).
 
     python -m lenscraft.train.roundtrip_v2 --weights runs/v2/model.safetensors [--shots 500] [--seed 9]
 
@@ -103,6 +104,33 @@ def film_model(weights, out, seq, subjects, fps: float, seed: int = 0):
     return dataclasses.replace(out, position=pos, rotation=rot, focal_length_mm=foc, valid=valid)
 
 
+def sets_on_spans(filmed, seq, subjects, fps: float = 30.0) -> dict:
+    """Movement sets read on the true segment spans: each segment's frames (the simulator's
+    ``first`` .. ``last``, 3 frames or more) read alone by the inspector, its longest read
+    segment's axis set against the truth. Unlike ``compare``'s sets, a shot whose segment
+    count is misread still counts. {"segments": n, "sets": rate, "sets_or_trade": rate}."""
+    from lenscraft.inspect.frames import SubjectArrays, measure_frames
+    from lenscraft.inspect.roundtrip_v2 import axis_set, trade
+    from lenscraft.inspect.segments import read_segments
+
+    ok = traded = n = 0
+    for r in range(len(seq.shot)):
+        b, a, z = int(seq.shot[r]), int(filmed.first[r]), int(filmed.last[r]) + 1
+        if not filmed.valid[b] or z - a < 3:
+            continue
+        subj = SubjectArrays(subjects.center[b:b + 1, a:z], np.broadcast_to(subjects.size[b:b + 1, None], (1, z - a, 3)),
+                             subjects.yaw[b:b + 1, a:z], subjects.abox_offset[b:b + 1], subjects.abox_size[b:b + 1])
+        pos, rot, foc = filmed.position[b:b + 1, a:z], filmed.rotation[b:b + 1, a:z], filmed.focal_length_mm[b:b + 1, a:z]
+        roi = measure_frames(pos, rot, foc, np.array([36.0, 20.25]), subj)["roi_offset"]
+        segs = read_segments(pos, rot, foc, (36.0, 20.25), fps, subj, roi)[0]["segments"]
+        got = axis_set(max(segs, key=lambda g: g["last"] - g["first"])["names"])
+        want = axis_set(seq.filmed_names[r])
+        n += 1
+        ok += got == want
+        traded += got != want and trade(want, got)
+    return {"segments": n, "sets": ok / max(n, 1), "sets_or_trade": (ok + traded) / max(n, 1)}
+
+
 def roundtrip(weights, shots: int = 500, seed: int = 9) -> dict:
     """{"simulator": rates, "model": rates} on the same sampled v2 shots (``shots`` drawn;
     rates as ``inspect.roundtrip_v2.compare``, misses as their 10 commonest causes)."""
@@ -118,6 +146,7 @@ def roundtrip(weights, shots: int = 500, seed: int = 9) -> dict:
     for name, filmed in (("simulator", out), ("model", model)):
         r = compare(filmed, seq, pace, read_filmed(filmed, subjects, fps))
         r["misses"] = r["misses"].most_common(10)
+        r["on_spans"] = sets_on_spans(filmed, seq, subjects, fps)
         res[name] = r
     return res
 
@@ -136,7 +165,8 @@ def main() -> None:
     for name, r in res.items():
         print(f"{name:9s} {r['shots']} shots: segment count {r['count']:.1%}, movement set "
               f"{r['sets']:.1%} ({r['sets_or_trade']:.1%} with trades), pace {r['pace']:.1%}, "
-              f"style {r['style']:.1%}")
+              f"style {r['style']:.1%}; movement set on the true spans {r['on_spans']['sets']:.1%} "
+              f"({r['on_spans']['sets_or_trade']:.1%} with trades, {r['on_spans']['segments']} segments)")
     print("model misses:")
     for cause, k in res["model"]["misses"]:
         print(f"{k:5d}  {cause}")
