@@ -867,6 +867,18 @@ def _fit_profiles(values, tau, seg_id, w, s):
     return best, np.stack(fits, -1)[np.arange(len(tau)), best[seg_id]]
 
 
+def _row_quantile(x, q):
+    """The q-quantile of each row of x (R, N) over its non-NaN entries (each row has one),
+    linear between order statistics as ``np.nanquantile`` (which loops over rows)."""
+    k = np.sum(~np.isnan(x), -1)
+    srt = np.sort(np.where(np.isnan(x), np.inf, x), -1)
+    pos = q * (k - 1)
+    lo = np.floor(pos).astype(int)
+    hi = np.minimum(lo + 1, k - 1)
+    r = np.arange(len(x))
+    return srt[r, lo] + (pos - lo) * (srt[r, hi] - srt[r, lo])
+
+
 def _shake(values, tau, rate, seg_id, w, s, order=None):
     """What is left of per-pair rates ``values`` (P, C) after fitting, per segment, the
     segment's easing rate and a polynomial in time of ``order`` (P,) (default 3: slow drift
@@ -940,7 +952,7 @@ def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind
     r2s = np.where(use, r2, np.nan).reshape(b, n)
     have = use.reshape(b, n).any(-1)
     if have.any():
-        jitter[have] = np.sqrt(np.nanquantile(r2s[have], STYLE_QUANTILE, -1) / _CHI2_Q)
+        jitter[have] = np.sqrt(_row_quantile(r2s[have], STYLE_QUANTILE) / _CHI2_Q)
     style = np.searchsorted(STYLE_EDGES, jitter)
 
     # amounts: turns in degrees, travel in metres and over the start distance, focal ratio
