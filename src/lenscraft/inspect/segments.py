@@ -51,6 +51,7 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
 
 from __future__ import annotations
 
+import copy
 from itertools import combinations
 from math import comb
 
@@ -584,6 +585,14 @@ class _Frame:
         # the shake's amplitude (normal paces x s): the integrated path less its smoothing
         self.amp = noise_rms(self.norm, fps, SMOOTH_S)
 
+    def take(self, rows) -> "_Frame":
+        """This frame for shots ``rows`` only."""
+        out = copy.copy(self)
+        for key in ("coef", "d", "scale", "norm", "arc", "crane", "amp", "size_len"):
+            setattr(out, key, getattr(self, key)[rows])
+        out.parts = {k: v[rows] for k, v in self.parts.items()}
+        return out
+
     def expand(self, rows, b: int) -> "_Frame":
         """This frame, computed for shots ``rows``, as a frame of all ``b`` shots (zeros
         elsewhere: those shots never read in it)."""
@@ -637,6 +646,23 @@ class _Frame:
         noise = np.sqrt(2.0) * self.amp[shot] / seconds[:, None]
         mask, coef, res = explain(mean_v, arc, crane, noise)
         return dict(mean_v=mean_v, arc=arc, crane=crane, mask=mask, coef=coef, res=res)
+
+
+def _replace_shots(table, result, rows, sub, got):
+    """The segment table and readings with shots ``rows`` replaced by ``sub`` / ``got`` (a
+    table and readings of those shots alone, numbered 0..len(rows)-1), in shot order."""
+    old = ~np.isin(table[0], rows)
+    shot = np.concatenate([table[0][old], rows[sub[0]]])
+    order = np.lexsort((np.concatenate([table[3][old], sub[3]]), shot))
+    new_table = tuple(np.concatenate([a[old], b_])[order] for a, b_ in zip(table, (rows[sub[0]],) + sub[1:]))
+    out = {}
+    for key, val in result.items():
+        if key == "names":
+            both = [v for v, o in zip(val, old) if o] + list(got[key])
+            out[key] = [both[i] for i in order]
+        else:
+            out[key] = np.concatenate([val[old], got[key]])[order]
+    return new_table, out
 
 
 def _pair_segments(table, b, n):
@@ -734,16 +760,23 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
                                axis=-1) < STILL_SPEED
         starts = _split_still(starts, still, fps)
 
-    # read, merge neighbours that read the same, read again: each pass only removes
-    # boundaries, so this ends
+    # read, merge neighbours that read the same, read those shots again: each pass only
+    # removes boundaries, so this ends
+    table = _segment_table(starts, n)
+    result = _read_table(table, starts, world, carried, moving_subject, subject, position,
+                         pivot, keep, fps, n, aimed)
     while True:
-        table = _segment_table(starts, n)
-        result = _read_table(table, starts, world, carried, moving_subject, subject, position,
-                             pivot, keep, fps, n, aimed)
         merged = _merge_same(starts, table, result["names"], cut)
-        if merged == starts:
-            break
+        rows = np.array([i for i in range(b) if merged[i] != starts[i]], int)
         starts = merged
+        if not len(rows):
+            break
+        sub = _segment_table([merged[i] for i in rows], n)
+        got = _read_table(sub, None, world.take(rows), None if carried is None else carried.take(rows),
+                          moving_subject[rows], None if subject is None else subject.subset(rows),
+                          position[rows], pivot[rows], keep[rows], fps, n,
+                          None if aimed is None else aimed.take(rows))
+        table, result = _replace_shots(table, result, rows, sub, got)
     return _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried,
                      aimed, pan_after)
 
