@@ -60,6 +60,7 @@ from scipy.ndimage import gaussian_filter1d
 from scipy.stats import chi2
 
 from lenscraft.geometry.rotations import quat_to_matrix
+from lenscraft.inspect.frames import SubjectArrays
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
 
@@ -75,6 +76,9 @@ PAIR_NAME = {frozenset(spec): name for name, spec in V.MOVEMENT_AXIS.items() if 
 TURNS = {"yaw", "pitch", "roll", "focal"}
 
 FALLBACK_DISTANCE_M = 3.0
+#: the heading a moving subject carries the camera with: its yaw smoothed by a Gaussian of
+#: this sigma (s; a 0.3 s box's spread, the grip's lag)
+CARRY_SMOOTH_S = 0.3 / np.sqrt(12.0)
 CUT_RATIO = 8.0
 CUT_MIN = 0.05
 SMOOTH_S = 0.15
@@ -722,6 +726,11 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             # only the shots whose subject moves have frames of their own
             m = np.flatnonzero(moving_subject)
             sub = subject.subset(m)
+            # carried with the subject's heading smoothed over CARRY_SMOOTH_S: a camera
+            # carried with a weaving subject does not mirror every swing of its yaw
+            sub = SubjectArrays(sub.center, sub.size, gaussian_filter1d(
+                np.unwrap(sub.yaw, axis=1), CARRY_SMOOTH_S * fps, axis=1, mode="nearest"),
+                sub.abox_offset, sub.abox_size)
             cpos, crot = _carried(position[m], world_from_cam[m], sub)
             rs = sub.world_from_subject()
             to0 = np.einsum("bij,btkj->btik", rs[:, 0], rs)
