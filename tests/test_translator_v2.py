@@ -439,7 +439,7 @@ def test_cli_shoot_prints_the_reading_and_warns(tmp_path):
     assert doc["translation"]["unsupported"] == ["over the shoulder"]
 
 
-@pytest.mark.xfail(reason="inspector v2 reads 85% of the translated segments' movement sets "
+@pytest.mark.xfail(reason="inspector v2 reads 84-85% of the translated segments' movement sets "
                           "back (target 90%; docs/results.md, Translator v2)", strict=False)
 def test_end_to_end_translate_shoot_inspect_agree():
     import lenscraft
