@@ -78,3 +78,21 @@ def test_easings_start_at_0_end_at_1(name):
 def test_plain_easings_are_monotonic(name):
     p = ease(name, np.linspace(0, 1, 201))
     assert np.all(np.diff(p) >= -1e-12)
+
+
+def test_push_out_radial_leaves_the_box_and_never_goes_down():
+    """Points inside a box come out on its surface (or beyond), never lower than they were
+    below the centre (the ground is there), and points outside stay put."""
+    from lenscraft.geometry.transforms import inside_box, push_out_radial
+
+    rng = np.random.default_rng(5)
+    centre = np.array([0.3, 0.9, -0.2])
+    half = np.array([0.28, 0.94, 0.17])
+    cs = (np.array(np.cos(0.4)), np.array(np.sin(0.4)))
+    pts = centre + rng.uniform(-1.2, 1.2, size=(5000, 3)) * half
+    out = push_out_radial(pts, centre, half * 1.0001, cs)  # the simulator's margin over float error
+    was_in = inside_box(pts, centre, half * 1.0001, cs)
+    assert not inside_box(out, centre, half, cs).any()
+    assert np.allclose(out[~was_in], pts[~was_in])
+    below = was_in & (pts[:, 1] < centre[1])
+    assert np.all(out[below, 1] >= pts[below, 1] - 1e-12)

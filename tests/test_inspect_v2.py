@@ -329,7 +329,7 @@ def test_roundtrip_v2_against_the_sequence_simulator(roundtrip):
     """Issue 13's round trip: 2,000 sampled v2 shots (1-4 segments, compound sets of up to
     3 names, every pace, amount and style, static and moving subjects of every class).
     Regression floors under the measured figures (docs/inspector.md, "Inspector v2": count
-    84.5%, set 73.4% / 91.6% with trades, pace 95.9%, style 92.0%); the issue's targets
+    84.5%, set 73.3% / 91.6% with trades, pace 95.9%, style 93.8%); the issue's targets
     (segment count 95%, movement set 90%, pace 85%, style 90%) are met for pace and style,
     for the set only counting trades of equivalent axes, not for count."""
     res, _, _ = roundtrip
@@ -352,3 +352,43 @@ def test_roundtrip_readings_are_valid_sequences(roundtrip):
             assert b["first"] == a["last"] + 1
             assert b["cut"] or a["names"] != b["names"]
         assert r["style"] in V.STYLES
+
+
+def test_change_points_keep_every_cut_on_short_paths_and_close_cuts():
+    """Every cut starts a segment, however short the path or close the cuts (sampled paths
+    of 2-40 pairs at 24-60 fps with 1-4 cuts anywhere)."""
+    from lenscraft.inspect.segments import change_points
+
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        fps = float(rng.choice([24.0, 25.0, 30.0, 60.0]))
+        n = int(rng.integers(2, 41))
+        cut = np.zeros((1, n), bool)
+        cut[0, rng.choice(n, size=min(n, int(rng.integers(1, 5))), replace=False)] = True
+        starts = change_points([(rng.normal(size=(1, n, 7)), np.array([True]))], cut, fps)[0]
+        want = {int(i) + 1 for i in np.flatnonzero(cut[0]) if int(i) + 1 < n}
+        assert want <= set(starts), (fps, n, np.flatnonzero(cut[0]), starts)
+
+
+def test_a_still_subjects_style_does_not_depend_on_the_batch():
+    """A shot reads the same jitter alone as beside shots whose subject moves."""
+    from lenscraft.inspect import roundtrip_v2 as RT
+    from lenscraft.inspect.frames import SubjectArrays, measure_frames
+
+    out, seq, subjects, _ = RT.film_sample(40, seed=4)
+    t = int(out.n_frames.min())
+    moving = np.ptp(subjects.center[:, :t], axis=1).max(-1) > 1e-6
+    assert moving.any() and (~moving).any()
+
+    def read(idx):
+        subj = SubjectArrays(subjects.center[idx, :t], np.broadcast_to(subjects.size[idx, None], (len(idx), t, 3)),
+                             subjects.yaw[idx, :t], subjects.abox_offset[idx], subjects.abox_size[idx])
+        pos, rot, foc = out.position[idx, :t], out.rotation[idx, :t], out.focal_length_mm[idx, :t]
+        roi = measure_frames(pos, rot, foc, np.array([36.0, 20.25]), subj)["roi_offset"]
+        return read_segments(pos, rot, foc, (36.0, 20.25), 30.0, subj, roi)
+
+    batch = read(np.arange(40))
+    for i in np.flatnonzero(~moving)[:5]:
+        alone = read(np.array([i]))[0]
+        assert alone["jitter"] == pytest.approx(batch[i]["jitter"], rel=1e-9, abs=1e-12)
+        assert [s["names"] for s in alone["segments"]] == [s["names"] for s in batch[i]["segments"]]

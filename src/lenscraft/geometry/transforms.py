@@ -172,7 +172,8 @@ def push_out(points, box_center, box_half, box_rot):
 
 def push_out_radial(points, box_center, box_half, box_rot):
     """Points (..., 3) inside the box moved out along the line from its centre, to the face
-    that line crosses (not the bottom: the ground); points outside are returned unchanged.
+    that line crosses (not the bottom: the ground; below the centre, horizontally through a
+    side at the same height); points outside are returned unchanged.
 
     Unlike ``push_out`` (the nearest face), this is continuous along a path that crosses
     the box off its centre: a dolly into a long subject stops at the face it came through
@@ -189,6 +190,9 @@ def push_out_radial(points, box_center, box_half, box_rot):
     # straight below the centre (or at it) the line leaves through no side: the nearest face
     fallback = inside & ~np.isfinite(t)
     moved = np.where(inside[..., None], local * np.where(np.isfinite(t), t, 1.0)[..., None], local)
+    # below the centre only the horizontal part goes out (through a side), the height stays:
+    # scaled, it would go down with it (continuous: at the centre's height both agree)
+    moved[..., 1] = np.where(local[..., 1] < 0, local[..., 1], moved[..., 1])
     world = box_center + yaw_apply(*cs, moved)
     out = np.where(inside[..., None], world, points)
     if np.any(fallback):

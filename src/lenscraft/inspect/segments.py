@@ -337,7 +337,7 @@ def segment_costs(x, grid, beta_move, beta_hold, rho):
                     for j in range(4)])  # (4, B, T+1, C)
     q = np.concatenate([np.zeros((bsz, 1)), np.cumsum(np.sum(x * x, -1), 1)], 1)  # (B, T+1)
     a = grid[:, ia].astype(float)  # (B, P)
-    n = (grid[:, ib] - grid[:, ia]).astype(float)
+    n = np.maximum(grid[:, ib] - grid[:, ia], 1).astype(float)  # the padding's 0s are refused later
     mg = np.take_along_axis(mom, grid[None, :, :, None], 2)  # (4, B, G, C)
     diff = mg[:, :, ib] - mg[:, :, ia]  # (4, B, P, C): sums over [a, b)
     # xs[k] = sum x tau^k, tau = (t - a) / n
@@ -412,16 +412,14 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
         base[-1] = n
     else:
         base.append(n)
-    grid = np.tile(np.array(base), (bsz, 1))
     cut_at = [(int(k), int(i) + 1) for k, i in zip(*np.nonzero(cut)) if 0 < int(i) + 1 < n]
-    taken = np.zeros(grid.shape, bool)
-    taken[:, [0, -1]] = True
-    for k, s in cut_at:  # a cut's start replaces the free grid point nearest it
-        gap = np.where(taken[k], np.inf, np.abs(grid[k] - s))
-        if np.isfinite(gap).any():
-            gi = int(np.argmin(gap))
-            grid[k, gi], taken[k, gi] = s, True
-    grid = np.sort(grid, 1)
+    # each shot's grid: the base points and its cuts' starts, padded with the end (pieces of
+    # no length are refused below)
+    points = [set(base) for _ in range(bsz)]
+    for k, s in cut_at:
+        points[k].add(s)
+    width = max(len(p) for p in points)
+    grid = np.array([sorted(p) + [n] * (width - len(p)) for p in points])
     min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
     if n < 2 * min_len:
         min_len = 1
@@ -440,12 +438,12 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
             cost[r] = np.minimum(cost[r], segment_costs(x[c0:c0 + 64], grid[r], BETA_MOVE * raise_by[c0:c0 + 64],
                                                         BETA_HOLD * raise_by[c0:c0 + 64], rho[r]))
     length = grid[:, None, :] - grid[:, :, None]
-    forced = np.zeros(grid.shape, bool)
-    forced[:, [0, -1]] = True
+    forced = grid == n
+    forced[:, 0] = True
     for k, s in cut_at:
-        for gi in np.flatnonzero(grid[k] == s)[:1]:
-            cost[k, :gi, gi + 1:] = np.inf  # no segment spans a cut
-            forced[k, gi] = True
+        gi = int(np.flatnonzero(grid[k] == s)[0])
+        cost[k, :gi, gi + 1:] = np.inf  # no segment spans a cut
+        forced[k, gi] = True
     # short pieces only between two forced boundaries (cuts, the ends)
     ok = (length >= min_len) | (forced[:, :, None] & forced[:, None, :] & (length > 0))
     cost = np.where(ok, cost, np.inf)
@@ -979,7 +977,7 @@ def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind
         wide = np.where(edge, w, 0.0)
         r2 = None
         for cand in (read_in, panned):  # per segment, the candidate that leaves less
-            c_r2 = (np.linalg.norm(_shake(cand, tau, rate, pair_seg, w, s), axis=-1) / vfov) ** 2
+            c_r2 = (np.linalg.norm(_shake(cand, tau, rate, pair_seg, w, s, order), axis=-1) / vfov) ** 2
             c_mean = np.bincount(pair_seg, wide * c_r2, minlength=s)
             if r2 is None:
                 r2, mean = c_r2, c_mean
