@@ -21,6 +21,7 @@ import numpy as np
 
 from lenscraft.geometry.rotations import look_at_quat
 from lenscraft.inspect import inspect_batch
+from lenscraft.train.precision import cpu_name
 
 
 def shots(n: int, t: int, seed: int = 0):
@@ -38,13 +39,6 @@ def shots(n: int, t: int, seed: int = 0):
     subject = {"center": centre, "size": size, "yaw": yaw,
                "abox_offset": np.zeros((n, 3)), "abox_size": size * 0.5}
     return pos, rot, np.full((n, t), 37.52), subject
-
-
-def cpu_name() -> str:
-    for line in open("/proc/cpuinfo"):
-        if line.startswith("model name"):
-            return line.split(":", 1)[1].strip()
-    return "unknown CPU"
 
 
 def bench_v2(args) -> None:

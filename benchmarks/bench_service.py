@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import time
 import warnings
 from concurrent.futures import ThreadPoolExecutor
@@ -27,6 +26,7 @@ import httpx
 import numpy as np
 
 from lenscraft.service.process import served
+from lenscraft.train.precision import cpu_name
 
 SPECS = [{"frames": 30, "initial": {"shot_size": s}, "movement": {"type": m}}
          for s, m in (("closeUp", "dollyOut"), ("longShot", "dollyIn"), ("mediumShot", "arcLeft"),
@@ -34,16 +34,6 @@ SPECS = [{"frames": 30, "initial": {"shot_size": s}, "movement": {"type": m}}
 PROMPTS = ["a slow dolly in to a close-up", "start wide and crane up over her",
            "pan left across the street from a low angle", "orbit around him to the right",
            "a medium shot that pushes in fast", "track alongside the runner from the side"]
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def tree_cpu_s(pid: int) -> float:
@@ -116,7 +106,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2, help="server processes of the last rows")
     ap.add_argument("--json", action="store_true", help="print the rows as JSON")
     args = ap.parse_args()
-    print(f"CPU: {cpu_model()} ({os.cpu_count()} cores); load average before: "
+    print(f"CPU: {cpu_name()} ({os.cpu_count()} cores); load average before: "
           f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     import lenscraft
     from lenscraft.language.schema import parse_spec

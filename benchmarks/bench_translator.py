@@ -18,23 +18,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import statistics
 import subprocess
 import time
 import warnings
 
+from lenscraft.train.precision import cpu_name
+
 PROMPT = "push in on the dog while panning left, for four seconds, then crane up slowly"
-
-
-def _cpu() -> str:
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def _warm(call, prompts, k):
@@ -117,7 +108,7 @@ def main() -> None:
         return lambda p, k: _translate(model, p, k)
 
     out = {
-        "cpu": _cpu(), "prompt": PROMPT, "top_k": args.top_k,
+        "cpu": cpu_name(), "prompt": PROMPT, "top_k": args.top_k,
         "cold_cli_s_median": round(statistics.median(cold), 2), "cold_cli_s_max": round(max(cold), 2),
         "cold_runs": args.cold_runs, "load_s": round(t_load, 2),
         "warm_v1": _warm(run(fast), v1, args.top_k), "warm_v2": _warm(run(fast), v2, args.top_k),
