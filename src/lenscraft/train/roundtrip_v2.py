@@ -20,62 +20,25 @@ import json
 import numpy as np
 
 
-def asked_shot(seq, b: int, rows) -> dict:
+def asked_shot(seq, b: int, rows, asked_segments=None) -> dict:
     """The description of sampled shot ``b`` (segment ``rows`` in order), JSON-ready: its
-    start setup, each segment's movement names, profile, pace, amount (the word when every
-    driven axis holds that word's value, else the numbers drawn) or duration, cut and new
-    setup, and the style: what the v2 mix's ``shot`` column says, with no field left open."""
-    from lenscraft.language import meaning as M
+    start setup, each segment's part as the v2 mix's ``shot`` column says it
+    (``dataset.generate_v2._asked_segments``: movement names, profile, pace, amount word or
+    numbers, or duration, cut and new setup) and the style, with no field left open.
+    ``asked_segments``: that list for all of ``seq``'s rows, when already made."""
+    from lenscraft.dataset.generate_v2 import _asked_segments
     from lenscraft.language import vocabulary as V
-    from lenscraft.simulate import moves
     from lenscraft.simulate import sequence as Q
 
-    setup = lambda codes: {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(Q.SETUP, codes) if c >= 0}  # noqa: E731
-    segs = []
-    for r in rows:
-        names = seq.names[r]
-        mv: dict = {"type": list(names) if len(names) > 1 else names[0]}
-        if names != ("static",):
-            mv["speed"] = Q.SPEED_OF_EASING[int(seq.easing[r])]
-            mv["pace"] = M.PACE_OF_FACTOR[float(seq.pace[r])]
-        driven = [a for a in moves.AXES if seq.sign[r, moves.AX[a]] != 0 and a != "ride"]
-        if driven and all(seq.kind[r, moves.AX[a]] != Q.KIND_NONE for a in driven):
-            mv["amount"] = _amount(seq, r, driven)
-        seg: dict = {"movement": mv}
-        if np.isfinite(seq.duration[r]):
-            seg["duration_s"] = round(float(seq.duration[r]), 3)
-        if seq.cut[r]:
-            seg["cut"] = True
-            seg["initial"] = setup(seq.cut_setup[r])
-        segs.append(seg)
-    return {"initial": setup(seq.initial[b]), "segments": segs, "style": V.STYLES[int(seq.style[b])]}
-
-
-def _amount(seq, r, driven):
-    from lenscraft.language import vocabulary as V
-    from lenscraft.simulate import moves
-    from lenscraft.simulate import sequence as Q
-
-    for word in ("slight", "small", "medium", "large"):
-        if all(np.isclose(seq.value[r, moves.AX[a]], Q._word_amount(a, word, "")[1], rtol=1e-9, atol=0)
-               for a in driven):
-            return word
-    amt: dict = {}
-    for a in driven:
-        v = float(seq.value[r, moves.AX[a]])
-        unit = V.AXIS_UNIT[a]
-        if unit == "angle":
-            amt["angle_deg"] = round(float(np.degrees(v)), 3)
-        elif unit == "distance":
-            amt["distance_ratio"] = round(v, 4)
-        else:
-            amt["zoom_ratio"] = round(float(np.exp(v)), 4)
-    return amt
+    segs = _asked_segments(seq) if asked_segments is None else asked_segments
+    initial = {f: V.SETUP_FIELDS[f][int(c)] for f, c in zip(Q.SETUP, seq.initial[b]) if c >= 0}
+    return {"initial": initial, "segments": [segs[r] for r in rows], "style": V.STYLES[int(seq.style[b])]}
 
 
 def film_model(weights, out, seq, subjects, fps: float, seed: int = 0):
     """The model engine's cameras for the shots of ``out`` (a ``Filmed`` of ``seq``), as a
     copy of ``out``; a shot the engine refuses is marked not valid."""
+    from lenscraft.dataset.generate_v2 import _asked_segments
     from lenscraft.errors import InputError
     from lenscraft.language.schema import parse_shot
     from lenscraft.model.pipeline import generate
@@ -85,13 +48,14 @@ def film_model(weights, out, seq, subjects, fps: float, seed: int = 0):
     names = list(SUBJECT_CLASSES)
     pos, rot, foc = out.position.copy(), out.rotation.copy(), out.focal_length_mm.copy()
     valid = out.valid.copy()
+    asked_segments = _asked_segments(seq)
     for b in range(len(out.n_frames)):
         if not valid[b]:
             continue
         n = int(out.n_frames[b])
         rows = np.flatnonzero(seq.shot == b)
         rows = rows[np.argsort(seq.k[rows])]
-        shot = parse_shot(asked_shot(seq, b, rows))
+        shot = parse_shot(asked_shot(seq, b, rows, asked_segments))
         track = SubjectTrack(center=subjects.center[b, :n], size=subjects.size[b], yaw=subjects.yaw[b, :n],
                              class_name=names[int(subjects.class_index[b])],
                              attention_center=subjects.abox_offset[b], attention_size=subjects.abox_size[b])
