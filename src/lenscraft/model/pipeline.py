@@ -152,6 +152,20 @@ def _asked(shot, model) -> np.ndarray:
     return asked
 
 
+def _pinned(camera: dict, visible, kfs, n_frames: int):
+    """A copy of the camera arrays (1, T, ...) with the keyframes' values written at their
+    frames, and the visibility mask (1, T) with those frames shown (``visible`` None: none
+    shown before)."""
+    cam = {k: v.copy() for k, v in camera.items()}
+    visible = np.zeros((1, n_frames), bool) if visible is None else visible.copy()
+    for k in kfs:
+        visible[0, k["frame"]] = True
+        for key in ("position", "rotation", "focal_length_mm"):
+            if key in k:
+                cam[key][0, k["frame"]] = k[key]
+    return cam, visible
+
+
 def generate(shot, subject, n_frames: int, fps: float, *, keyframes: list[dict] | None = None,
              source=None, seed: int = 0, weights: str | Path | None = None):
     """Engine "model": a camera Trajectory in world metres (engine contract (E)).
@@ -200,13 +214,7 @@ def generate(shot, subject, n_frames: int, fps: float, *, keyframes: list[dict] 
     if kfs:
         # Frames the keyframes leave partly open take the values of a first generation.
         base = out if camera is None else sample(model, asked, subj)
-        cam = {k: v.copy() for k, v in (camera or base).items()}
-        visible = np.zeros((1, n_frames), bool) if visible is None else visible.copy()
-        for k in kfs:
-            visible[0, k["frame"]] = True
-            for key in ("position", "rotation", "focal_length_mm"):
-                if key in k:
-                    cam[key][0, k["frame"]] = k[key]
+        cam, visible = _pinned(camera or base, visible, kfs, n_frames)
         out = sample(model, asked, subj, cam, visible)
         pos, rot, focal = project(out["position"][0], out["rotation"][0], out["focal_length_mm"][0], kfs)
     else:
@@ -325,13 +333,7 @@ def _generate_v2(model: ckpt_io.Checkpoint, shot, subject, n_frames: int, fps: f
     seg = {"segments": cond.segments[None], "seg_valid": np.ones((1, len(cond.segments)), bool)}
     out = sample(model, cond.asked[None], sub_native, camera, visible, **seg)
     if kfs and native == n_frames:  # the network sees the keyframes at its own frames
-        cam = {k: v.copy() for k, v in (camera or out).items()}
-        visible = np.zeros((1, n_frames), bool) if visible is None else visible.copy()
-        for k in kfs:
-            visible[0, k["frame"]] = True
-            for key in ("position", "rotation", "focal_length_mm"):
-                if key in k:
-                    cam[key][0, k["frame"]] = k[key]
+        cam, visible = _pinned(camera or out, visible, kfs, n_frames)
         out = sample(model, cond.asked[None], sub_native, cam, visible, **seg)
     pos, rot, focal = out["position"][0], out["rotation"][0], out["focal_length_mm"][0]
     if native < n_frames:
