@@ -392,3 +392,15 @@ def test_a_still_subjects_style_does_not_depend_on_the_batch():
         alone = read(np.array([i]))[0]
         assert alone["jitter"] == pytest.approx(batch[i]["jitter"], rel=1e-9, abs=1e-12)
         assert [s["names"] for s in alone["segments"]] == [s["names"] for s in batch[i]["segments"]]
+
+
+@pytest.mark.parametrize("argv", [
+    ["-m", "lenscraft.inspect.roundtrip_v2", "--shots", "0"],
+    ["-m", "lenscraft.train.roundtrip_v2", "--weights", "/nonexistent/w.safetensors", "--shots", "5"],
+])
+def test_round_trip_commands_refuse_bad_input_with_exit_2(argv):
+    import sys
+
+    r = subprocess.run([sys.executable, *argv], capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert ("--shots" in r.stderr) or ("--weights" in r.stderr)

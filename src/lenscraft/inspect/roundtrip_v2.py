@@ -159,6 +159,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--misses", type=int, default=40)
     args = ap.parse_args()
+    if args.shots < 1:
+        ap.error(f"--shots: expected at least 1, got {args.shots}")
     out, seq, subjects, pace = film_sample(args.shots, args.seed)
     res = compare(out, seq, pace, read_filmed(out, subjects))
     print(f"{res['shots']} valid shots: segment count {res['count']:.1%}, movement set "

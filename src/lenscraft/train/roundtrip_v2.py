@@ -122,6 +122,16 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=9)
     ap.add_argument("--json", action="store_true", help="print the full result as JSON")
     args = ap.parse_args()
+    if args.shots < 1:
+        ap.error(f"--shots: expected at least 1, got {args.shots}")
+    from pathlib import Path
+
+    from lenscraft.model.pipeline import takes_v2, v1_only_message
+
+    if not Path(args.weights).is_file():
+        ap.error(f"--weights: no such file: {args.weights}")
+    if not takes_v2(args.weights):
+        ap.error(f"--weights: {v1_only_message(args.weights)}")
     res = roundtrip(args.weights, args.shots, args.seed)
     if args.json:
         print(json.dumps(res, indent=2, default=str))
