@@ -50,7 +50,7 @@ def _sets(shot: dict) -> list[frozenset]:
     return out
 
 
-def _e2e(n: int) -> dict:
+def _e2e(n: int, list_misses: bool = False) -> dict:
     import lenscraft
     from lenscraft.inspect import inspect_trajectory
     from lenscraft.inspect.roundtrip_v2 import axis_set, trade
@@ -69,6 +69,8 @@ def _e2e(n: int) -> dict:
         got = _sets(inspect_trajectory(traj).shot)
         total += len(want)
         agree += sum(k < len(got) and got[k] == w for k, w in enumerate(want))
+        if list_misses and got != want:
+            print(f"{text!r}\n    translated {[sorted(w) for w in want]}\n    read       {[sorted(g) for g in got]}")
         # a truck with a pan read as the arc it makes (and the like): the same path
         traded += sum(k < len(got) and got[k] != w and trade(axis_set(w), axis_set(got[k]))
                       for k, w in enumerate(want))
@@ -84,6 +86,7 @@ def main() -> None:
     ap.add_argument("--top-k", type=int, default=5)
     ap.add_argument("--torch", action="store_true", help="also time the torch runtime")
     ap.add_argument("--e2e", type=int, default=0, help="also run N prompts end to end")
+    ap.add_argument("--list-misses", action="store_true", help="with --e2e: print each prompt that differs")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
@@ -121,7 +124,7 @@ def main() -> None:
         out["torch_warm_v1"] = _warm(run(slow), v1, args.top_k)
         out["torch_warm_v2"] = _warm(run(slow), v2, args.top_k)
     if args.e2e:
-        out["e2e"] = _e2e(args.e2e)
+        out["e2e"] = _e2e(args.e2e, args.list_misses)
     if args.json:
         print(json.dumps(out))
     else:
