@@ -150,7 +150,8 @@ EXPECTED = {
     "motionctrl/basic/test_camera_D.json": {"pedestalDown", "craneDown"},
     "motionctrl/basic/test_camera_SPIN-CW-60.json": {"dutchRight"},
     "motionctrl/basic/test_camera_SPIN-ACW-60.json": {"dutchLeft"},
-    "datadop/text_rgbd_case1_transforms_cleaning.json": {"truckRight", "panLeft"},  # "moves right while yawing left"
+    # "moves right while yawing left": a truck right with a pan left, or the arc right they make
+    "datadop/text_rgbd_case1_transforms_cleaning.json": {"truckRight", "panLeft", "arcRight"},
     "datadop/text_rgbd_case2_transforms_cleaning.json": {"dollyIn", "truckLeft"},  # "moves left and forward"
     "datadop/text_rgbd_case3_transforms_cleaning.json": {"dollyIn"},  # "steadily moves forward"
     # E.T.: when the character moves, the camera's motion relative to it may read as an arc.

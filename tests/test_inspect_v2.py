@@ -293,10 +293,11 @@ DATADOP = THIRD / "datadop"
 
 def test_datadop_case1_yaw_left_then_static():
     """'Moves right while yawing left, then shifts right and forward, and finally remains
-    static': the yaw left and the final hold read; the translations (scene units, no
-    subject to scale them) fall under the reference person's pace (docs/inspector.md)."""
+    static': the move right with the yaw left (a truck right with a pan left, or the arc
+    right they make about the point the views converge on), and the final hold."""
     segs = _real(DATADOP / "text_rgbd_case1_transforms_cleaning.json")
-    assert "panLeft" in _names(segs[0])
+    first = _names(segs[0])
+    assert "arcRight" in first or {"truckRight", "panLeft"} <= first
     assert segs[-1]["names"] == ("static",) and len(segs) >= 2
 
 

@@ -79,6 +79,8 @@ FALLBACK_DISTANCE_M = 3.0
 #: the heading a moving subject carries the camera with: its yaw smoothed by a Gaussian of
 #: this sigma (s; a 0.3 s box's spread, the grip's lag)
 CARRY_SMOOTH_S = 0.3 / np.sqrt(12.0)
+#: a sight line this close to the vertical (rad) has no usable azimuth (``sight_turn``)
+SIGHT_STEEP = np.radians(8.0)
 CUT_RATIO = 8.0
 CUT_MIN = 0.05
 SMOOTH_S = 0.15
@@ -227,13 +229,27 @@ def _solve_small(g, rhs):
 
 
 def sight_turn(position, pivot, fps) -> np.ndarray:
-    """World angular velocity (B, N, 3) of the sight line from the camera to the pivot: the
-    turn a camera makes that only keeps a moving subject where it was in the frame."""
+    """World angular velocity (B, N, 3) of the turn a level pan-and-tilt head makes to keep
+    the pivot where it was in the frame: the sight line's azimuth rate about world +Y plus
+    its elevation rate about the horizontal axis across it. (The sight line's smallest
+    turn would do as well for the aim, but for a camera looking down on a subject passing
+    by its axis leans off the vertical, and taking it off leaves a roll the camera never
+    made.) Within ``SIGHT_STEEP`` of straight up or down, where the azimuth spins, the
+    smallest turn."""
     u = _unit(pivot - position)
-    axis = _cross(u[:, :-1], u[:, 1:])
+    u0, u1 = u[:, :-1], u[:, 1:]
+    axis = _cross(u0, u1)
     s = np.linalg.norm(axis, axis=-1, keepdims=True)
-    c = np.sum(u[:, :-1] * u[:, 1:], -1)[..., None]
-    return axis / np.maximum(s, 1e-12) * np.arctan2(s, c) * fps
+    c = np.sum(u0 * u1, -1)[..., None]
+    smallest = axis / np.maximum(s, 1e-12) * np.arctan2(s, c) * fps
+    az = np.unwrap(np.arctan2(-u[..., 0], -u[..., 2]), axis=1)
+    el = np.arcsin(np.clip(u[..., 1], -1.0, 1.0))
+    up = np.array([0.0, 1.0, 0.0])
+    mid = _unit(u0 + u1)
+    across = _unit(_cross(mid, np.broadcast_to(up, mid.shape)))
+    head = (np.diff(az, axis=1)[..., None] * up + np.diff(el, axis=1)[..., None] * across) * fps
+    steep = np.abs(mid[..., 1:2]) > np.cos(SIGHT_STEEP)
+    return np.where(steep, smallest, head)
 
 
 def axis_velocities(position, world_from_cam, logf, pivot, fps, cut, follow=None):
@@ -462,10 +478,18 @@ def _subsets(n_axes: int, most: int = 3):
 SUBSETS = _subsets(len(AXES))
 
 
-def explain(mean_v, arc, crane, noise=None):
+def explain(mean_v, arc, crane, noise=None, radial=None):
     """Fewest axes explaining mean normalized velocities ``mean_v`` (S, 7) with the arc and
     crane directions (S, 7) -> (mask (S, 9) of axes used, coefficients (S, 9), residual (S,)).
-    ``noise`` (S, 7): the shake's expected share of each mean (raises the tolerances)."""
+    ``noise`` (S, 7): the shake's expected share of each mean (raises the tolerances).
+
+    ``radial``: (start offset from the pivot (S, 3), end offset (S, 3), translation basis
+    (S, 3, 3), metres per normal pace over the segment (S,)). With it a set must also
+    explain the distance to the pivot at the end: the arc and the crane turn about the
+    pivot and keep it, a dolly, truck or pedestal changes it by |r0 + shift|. The mean
+    velocities cannot tell a truck with a pan from an arc (both move the camera across and
+    turn it); the distance can, at second order (a truck of l from distance d ends
+    sqrt(d^2 + l^2) away)."""
     s = len(mean_v)
     noise = np.zeros_like(mean_v) if noise is None else noise
     cols = np.concatenate([np.broadcast_to(np.eye(7), (s, 7, 7)), arc[..., None], crane[..., None]], -1)
@@ -492,15 +516,16 @@ def explain(mean_v, arc, crane, noise=None):
         rhs = np.einsum("sqji,sj->sqi", g, mv)
         coef, hadamard = _solve_small(gtg, rhs)  # (S', Q, k)
         res = np.linalg.norm(mv[:, None] - np.einsum("sqjk,sqk->sqj", g, coef), axis=-1)
+        if radial is not None:
+            res = np.hypot(res, _radial_miss(radial, open_rows, subs, coef))
         weak = (np.abs(coef) < floor[open_rows][:, subs]).any(-1)
         # sets whose axes can cancel one another (a truck, a pan and the arc they make)
         # explain noise with large opposite amounts: not a reading
         weak |= hadamard < HADAMARD_MIN
         res = np.where(weak, np.inf, res)
-        # between sets of one size that both fit, the one without turns about the pivot:
-        # a truck with a pan is that, unless an arc alone explains it (a smaller set)
-        pivot_turns = np.isin(subs, [_AX["azimuth"], _AX["elevation"]]).sum(-1)
-        q = np.argmin(res + 0.5 * tol[open_rows, None] * pivot_turns[None], -1)
+        # between sets of one size that both fit, the closer (the distance to the pivot
+        # tells a truck with a pan from an arc)
+        q = np.argmin(res, -1)
         r = res[np.arange(len(open_rows)), q]
         take = r <= tol[open_rows]
         local = np.flatnonzero(take)
@@ -510,6 +535,9 @@ def explain(mean_v, arc, crane, noise=None):
             best_coef[idx, subs[q[local], j]] = coef[local, q[local], j]
         best_res[idx] = r[local]
         done[idx] = True
+    # nothing moves more than the shake could and the mean is within tolerance of none:
+    # a hold
+    done |= norm <= tol
     # nothing fits within tolerance: the best three
     rest = np.flatnonzero(~done)
     if len(rest):
@@ -524,6 +552,22 @@ def explain(mean_v, arc, crane, noise=None):
             best_coef[rest, subs[q, j]] = coef[np.arange(len(rest)), q, j]
         best_res[rest] = res[np.arange(len(rest)), q]
     return best_mask, best_coef, best_res
+
+
+def _radial_miss(radial, rows, subs, coef):
+    """(S', Q) how far (normal paces) each candidate set's translations miss the observed
+    end distance to the pivot (``explain``'s ``radial``)."""
+    r0, r1, basis, metres = (a[rows] for a in radial)
+    read = np.isfinite(metres)
+    metres = np.where(read, metres, 1.0)
+    shift = np.zeros(coef.shape[:2] + (3,))  # (S', Q, 3) normal paces along the basis
+    for j in range(subs.shape[1]):
+        for axis in range(3):
+            shift[..., axis] += np.where(subs[None, :, j] == axis, coef[..., j], 0.0)
+    end = r0[:, None] + np.einsum("sij,sqj->sqi", basis, shift) * metres[:, None, None]
+    d_obs = np.linalg.norm(r1, axis=-1)[:, None]
+    miss = np.abs(np.linalg.norm(end, axis=-1) - d_obs) / np.maximum(metres, 1e-12)[:, None]
+    return np.where(read[:, None], miss, 0.0)
 
 
 # --- the driver ----------------------------------------------------------------------------
@@ -575,7 +619,11 @@ def _seg_mean(x, seg_id, weight, s):
 class _Frame:
     """Normalized axis velocities of one frame of reference (world, or the subject's)."""
 
-    def __init__(self, position, world_from_cam, logf, pivot, fps, cut, size_len, follow=None):
+    def __init__(self, position, world_from_cam, logf, pivot, fps, cut, size_len, follow=None,
+                 still_pivot=None):
+        b = position.shape[0]
+        #: (B,) shots whose pivot stands still in this frame (their distance to it is read)
+        self.still_pivot = np.ones(b, bool) if still_pivot is None else np.asarray(still_pivot, bool)
         self.coef, arc, crane, self.d, self.parts = axis_velocities(
             position, world_from_cam, logf, pivot, fps, cut, follow)
         self.size_len = np.asarray(size_len, float)
@@ -590,7 +638,7 @@ class _Frame:
     def take(self, rows) -> "_Frame":
         """This frame for shots ``rows`` only."""
         out = copy.copy(self)
-        for key in ("coef", "d", "scale", "norm", "arc", "crane", "amp", "size_len"):
+        for key in ("coef", "d", "scale", "norm", "arc", "crane", "amp", "size_len", "still_pivot"):
             setattr(out, key, getattr(self, key)[rows])
         out.parts = {k: v[rows] for k, v in self.parts.items()}
         return out
@@ -604,7 +652,7 @@ class _Frame:
             return out
 
         for key in ("coef", "d", "scale", "norm", "arc", "crane", "amp",
-                    "size_len"):
+                    "size_len", "still_pivot"):
             setattr(self, key, grow(getattr(self, key)))
         self.d[self.d == 0] = 1.0
         self.scale[self.scale == 0] = 1.0
@@ -646,7 +694,14 @@ class _Frame:
         # (start and end) over its duration
         seconds = np.maximum(end - first, 1) / self.fps
         noise = np.sqrt(2.0) * self.amp[shot] / seconds[:, None]
-        mask, coef, res = explain(mean_v, arc, crane, noise)
+        last = shot * n + end - 1
+        rel = self.parts["rel"].reshape(-1, 3)
+        r1 = rel[last] + self.parts["step"].reshape(-1, 3)[last] / self.fps
+        # where the pivot stands still in this frame (a moving subject's pivot walks on in
+        # the world and in the frames of turns after it)
+        metres = np.where(self.still_pivot[shot], speed * seconds, np.inf)
+        radial = (rel[start], r1, self.parts["trans"].reshape(-1, 3, 3)[start], metres)
+        mask, coef, res = explain(mean_v, arc, crane, noise, radial)
         return dict(mean_v=mean_v, arc=arc, crane=crane, mask=mask, coef=coef, res=res)
 
 
@@ -713,13 +768,15 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         pivot = subject.to_world(off)
     keep = ~cut
 
-    world = _Frame(position, world_from_cam, logf, pivot, fps, cut, size_len)
+    world = _Frame(position, world_from_cam, logf, pivot, fps, cut, size_len,
+                   still_pivot=pivot_kind != "ahead")  # the point ahead goes with the camera
     frames = [world]
     moving_subject = np.zeros(b, bool)
     carried = aimed = pan_after = None
     if subject is not None:
         moving_subject = (np.linalg.norm(subject.center - subject.center[:, :1], axis=-1).max(-1)
                           / np.maximum(d0[:, 0], 1e-9)) > 0.05
+        world.still_pivot &= ~moving_subject
         if moving_subject.any():
             # only the shots whose subject moves have frames of their own
             m = np.flatnonzero(moving_subject)
@@ -734,8 +791,11 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             to0 = np.einsum("bij,btkj->btik", rs[:, 0], rs)
             cpivot = sub.center[:, :1] + np.einsum("btij,btj->bti", to0, pivot[m] - sub.center)
             carried = _Frame(cpos, crot, logf[m], cpivot, fps, cut[m], size_len[m]).expand(m, b)
-            aimed = _Frame(position[m], world_from_cam[m], logf[m], pivot[m], fps, cut[m], size_len[m],
-                           follow=sight_turn(position[m], pivot[m], fps)).expand(m, b)
+            follow = sight_turn(position[m], pivot[m], fps)
+            # turns relative to the sight line's (pan and tilt after the subject), and to its
+            # pan alone (a fixed camera that only pans after it, as an operator on a head)
+            aimed = tuple(_Frame(position[m], world_from_cam[m], logf[m], pivot[m], fps, cut[m], size_len[m],
+                                 follow=f, still_pivot=np.zeros(len(m), bool)).expand(m, b) for f in (follow, follow * np.array([0.0, 1.0, 0.0])))
             frames.append(carried)
     # change points: in the world, or for a moving subject in its carried frame (where a
     # move made with it does not curve with its path)
@@ -752,12 +812,10 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         m = np.flatnonzero(moving_subject)
         # the operator's pan only: the sight line's turn about world +Y, which is the turn
         # basis's first column, so it comes off the yaw channel alone
-        aimed_pan = world.norm.copy()
         pan_after = np.zeros((b, n))
-        pan_after[m] = sight_turn(position[m], pivot[m], fps)[..., 1] * ~cut[m]
-        aimed_pan[:, :, 3] -= pan_after / world.scale[:, :, 3]
+        pan_after[m] = follow[..., 1] * ~cut[m]
         signals += [(carried.norm, moving_subject), (fixed_axes(carried), moving_subject),
-                    (aimed.norm, moving_subject), (aimed_pan, moving_subject)]
+                    (aimed[0].norm, moving_subject), (aimed[1].norm, moving_subject)]
     starts = change_points(signals, cut, fps, np.where(pivot_kind == "subject", RHO, RHO_FREE))
     # on a path without a subject (tracked footage: no planned easing) the camera standing
     # nearly still for MIN_HOLD_S is a hold of its own, however cheaply a slow move's tail
@@ -782,7 +840,7 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         got = _read_table(sub, None, world.take(rows), None if carried is None else carried.take(rows),
                           moving_subject[rows], None if subject is None else subject.subset(rows),
                           position[rows], pivot[rows], keep[rows], fps, n,
-                          None if aimed is None else aimed.take(rows))
+                          None if aimed is None else tuple(a.take(rows) for a in aimed))
         table, result = _replace_shots(table, result, rows, sub, got)
     return _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried,
                      aimed, pan_after)
@@ -813,11 +871,11 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
     shot, first, end, _ = table
     s = len(shot)
     rw = world.read(table, keep)
-    frame_of = np.zeros(s, int)  # 0 world, 1 subject frame, 2 ride, 3 turns with the sight line
+    frame_of = np.zeros(s, int)  # 0 world, 1 subject frame, 2 ride, 3 turns with the sight line (4: its pan)
     mask, coef, mean_v = rw["mask"].copy(), rw["coef"].copy(), rw["mean_v"].copy()
     if carried is not None:
         rc = carried.read(table, keep)
-        ra = aimed.read(table, keep)
+        ra = aimed[0].read(table, keep)
         moves_axes = [_AX[a] for a in AXES if a not in TURNS]
 
         def fixed_point(r):  # a set of turns only explaining the segment, or a hold
@@ -825,17 +883,25 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
                 (r["res"] <= FIT_ABS + FIT_REL * np.linalg.norm(r["mean_v"], axis=-1))
                 | ~r["mask"].any(-1))
 
-        world_ok, aimed_ok = fixed_point(rw), fixed_point(ra)
-        # a turn that keeps a moving subject framed is no move of its own: of the two fixed
-        # point readings, the one with fewer axes (the world's on a tie)
-        use_a = moving_subject[shot] & aimed_ok & (
-            ~world_ok | (ra["mask"].sum(-1) < rw["mask"].sum(-1)))
-        for key, arr in (("mask", mask), ("coef", coef), ("mean_v", mean_v)):
-            arr[use_a] = ra[key][use_a]
-        world_ok = world_ok | use_a
+        # a turn that keeps a moving subject framed is no move of its own: of the fixed
+        # point readings — in the world, with the operator's pan after the subject taken
+        # off, or with the pan and tilt after it — the one with the fewest axes (in that
+        # order on a tie)
+        cands = [rw] + ([aimed[1].read(table, keep)] if aimed[1] is not None else []) + [ra]
+        n_axes = np.stack([np.where(fixed_point(r), r["mask"].sum(-1), np.inf) for r in cands])
+        n_axes[1:, ~moving_subject[shot]] = np.inf
+        pick = np.argmin(n_axes, 0)  # the first of the fewest
+        world_ok = np.isfinite(n_axes.min(0))
+        use_a = world_ok & (pick > 0)
+        for c in range(1, len(cands)):
+            sel = world_ok & (pick == c)
+            for key, arr in (("mask", mask), ("coef", coef), ("mean_v", mean_v)):
+                arr[sel] = cands[c][key][sel]
         use_c = moving_subject[shot] & ~world_ok
         ride = use_c & ~rc["mask"].any(-1)
         frame_of = np.where(ride, 2, np.where(use_c, 1, np.where(use_a, 3, 0)))
+        if aimed[1] is not None:  # 4: turns relative to the operator's pan after the subject
+            frame_of = np.where(use_a & (pick == 1), 4, frame_of)
         for key, arr in (("mask", mask), ("coef", coef), ("mean_v", mean_v)):
             arr[use_c] = rc[key][use_c]
     # follow (behind the subject's travel) or track
@@ -971,7 +1037,8 @@ def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind
         # camera's tilt does not follow the subject)
         frame_of = result["frame_of"][pair_seg]
         read_in = np.where(np.isin(frame_of, (1, 2))[:, None], carried.coef.reshape(-1, 7)[:, 3:6], turn_rates)
-        read_in = np.where((frame_of == 3)[:, None], aimed.coef.reshape(-1, 7)[:, 3:6], read_in)
+        read_in = np.where((frame_of == 3)[:, None], aimed[0].coef.reshape(-1, 7)[:, 3:6], read_in)
+        read_in = np.where((frame_of == 4)[:, None], aimed[1].coef.reshape(-1, 7)[:, 3:6], read_in)
         panned = turn_rates.copy()
         panned[:, 0] -= aimed_pan.ravel()
         wide = np.where(edge, w, 0.0)
