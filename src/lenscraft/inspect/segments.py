@@ -56,6 +56,7 @@ from itertools import combinations
 from math import comb
 
 import numpy as np
+from scipy import sparse
 from scipy.ndimage import gaussian_filter1d
 from scipy.stats import chi2
 
@@ -252,7 +253,7 @@ def sight_turn(position, pivot, fps) -> np.ndarray:
     return np.where(steep, smallest, head)
 
 
-def axis_velocities(position, world_from_cam, logf, pivot, fps, cut, follow=None):
+def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     """Per-pair coefficients in ``BASIS`` (B, N, 7) (fraction of the pivot distance per
     second, rad/s, log ratio/s), the arc and crane directions in the same basis
     (B, N, 7, each per rad/s), and the pivot distance (B, N)."""
@@ -271,8 +272,6 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut, follow=None
     turns = np.stack([up, x_cam, z_cam], -1)
     step = np.diff(position, axis=1) * fps
     omega = rotation_steps(world_from_cam) * fps
-    if follow is not None:  # turns relative to the sight line's own
-        omega = omega - follow
     zoom = np.diff(logf, axis=1) * fps
     keep = ~cut[..., None]
     step, omega, zoom = step * keep, omega * keep, zoom * keep[..., 0]
@@ -310,7 +309,9 @@ def pace_scale(size_len, d) -> np.ndarray:
 #: tau (coefficients of 1, tau, tau^2, tau^3); easeInOutSine as smoothstep (within 0.011)
 PROGRESS_POLY = np.array([[0, 1, 0, 0], [0, 0, 1, 0], [0, 2, -1, 0], [0, 0, 3, -2]], float)
 #: segment boundaries are placed on a grid this fine (s), and at every cut
-GRID_S = 0.2
+GRID_S = 0.3
+#: ... then each moved to the best frame within this share of a grid step of it
+REACH_FRAC = 0.5
 #: a channel's tolerance: its measured shake and this floor (normal paces x s), in quadrature
 FLOOR = 0.1
 #: the cost of one more segment (a move; a hold), in units of the weighted residual
@@ -339,37 +340,38 @@ def _power_sums(n_max, k_max=6):
     return np.stack([np.concatenate([[0.0], np.cumsum(j[:-1] ** k)]) for k in range(k_max + 1)])
 
 
-def segment_costs(x, grid, beta_move, beta_hold, rho):
-    """Cost (B, G, G) of one segment over samples [grid[a], grid[b]) of weighted paths x
-    (B, T, C), grid (B, G) sample indices: the best of a hold (x constant) and a move (x =
-    c + a P(tau) for one easing's progress P), plus its penalty (B,); inf where b <= a. All
-    pairs a < b at once from prefix sums of x t^j (j <= 3): sum x tau^k is a binomial sum
-    of them. ``rho`` (B,): see ``RHO``."""
+def path_moments(x):
+    """Prefix sums of weighted paths x (B, T, C): (4, B, T+1, C) of x t^j (j <= 3) and
+    (B, T+1) of |x|^2 — all ``piece_costs`` needs."""
     bsz, t, c = x.shape
-    g_n = grid.shape[1]
-    ia, ib = np.triu_indices(g_n, 1)  # the pairs a < b: P of them
     tt = np.arange(t, dtype=float)
     mom = np.stack([np.concatenate([np.zeros((bsz, 1, c)), np.cumsum(x * tt[None, :, None] ** j, 1)], 1)
-                    for j in range(4)])  # (4, B, T+1, C)
-    q = np.concatenate([np.zeros((bsz, 1)), np.cumsum(np.sum(x * x, -1), 1)], 1)  # (B, T+1)
-    a = grid[:, ia].astype(float)  # (B, P)
-    n = np.maximum(grid[:, ib] - grid[:, ia], 1).astype(float)  # the padding's 0s are refused later
-    mg = np.take_along_axis(mom, grid[None, :, :, None], 2)  # (4, B, G, C)
-    diff = mg[:, :, ib] - mg[:, :, ia]  # (4, B, P, C): sums over [a, b)
+                    for j in range(4)])
+    q = np.concatenate([np.zeros((bsz, 1)), np.cumsum(np.sum(x * x, -1), 1)], 1)
+    return mom, q
+
+
+def piece_costs(mom, q, shot, start, stop, beta_move, beta_hold, rho):
+    """Cost of pieces [start, stop) of shots ``shot`` (integer arrays of one shape; the
+    penalties and ``rho`` per piece) of the paths behind ``path_moments``: the best of a
+    hold (x constant) and a move (x = c + a P(tau) for one easing's progress P), plus its
+    penalty. Sums of x tau^k are binomial sums of the prefix moments."""
+    a = start.astype(float)
+    n = np.maximum(stop - start, 1).astype(float)  # the padding's 0s are refused later
+    diff = mom[:, shot, stop] - mom[:, shot, start]  # (4, ..., C): sums over [a, b)
     # xs[k] = sum x tau^k, tau = (t - a) / n
     xs = [sum(comb(k, j) * ((-a) ** (k - j))[..., None] * diff[j] for j in range(k + 1)) / (n ** k)[..., None]
           for k in range(4)]
     ps = _power_sums(int(n.max()))
     st = [ps[k][n.astype(int)] / n ** k for k in range(7)]  # sum tau^k
-    qg = np.take_along_axis(q, grid, 1)
-    qq = qg[:, ib] - qg[:, ia]
+    qq = q[shot, stop] - q[shot, start]
     # every fit below needs only the channels' inner products of the xs: gram[k][l]
     gram = [[None] * 4 for _ in range(4)]
     for k in range(4):
         for m in range(k, 4):
-            gram[k][m] = gram[m][k] = np.einsum("bpc,bpc->bp", xs[k], xs[m])
-    best = qq - gram[0][0] / n + beta_hold[:, None]
-    rho2 = (rho ** 2)[:, None]
+            gram[k][m] = gram[m][k] = np.einsum("...c,...c->...", xs[k], xs[m])
+    best = qq - gram[0][0] / n + beta_hold
+    rho2 = rho ** 2
     for poly in PROGRESS_POLY:
         s_p = sum(poly[k] * st[k] for k in range(4))
         s_pp = sum(poly[k] * poly[m] * st[k + m] for k in range(4) for m in range(4))
@@ -382,7 +384,21 @@ def segment_costs(x, grid, beta_move, beta_hold, rho):
         explained = (s_pp * gram[0][0] - 2 * s_p * x_xp + n * xp_xp) / det
         amount2 = (n * n * xp_xp - 2 * n * s_p * x_xp + s_p * s_p * gram[0][0]) / (det * det)
         res = (qq - explained) / (1.0 + rho2 * amount2)
-        best = np.minimum(best, res + beta_move[:, None])
+        best = np.minimum(best, res + beta_move)
+    return best
+
+
+def segment_costs(x, grid, beta_move, beta_hold, rho):
+    """Cost (B, G, G) of one segment over samples [grid[a], grid[b]) of weighted paths x
+    (B, T, C), grid (B, G) sample indices (``piece_costs``), penalties (B,); inf where
+    b <= a. All pairs a < b at once. ``rho`` (B,): see ``RHO``."""
+    bsz = x.shape[0]
+    g_n = grid.shape[1]
+    ia, ib = np.triu_indices(g_n, 1)  # the pairs a < b: P of them
+    mom, q = path_moments(x)
+    shot = np.broadcast_to(np.arange(bsz)[:, None], (bsz, len(ia)))
+    best = piece_costs(mom, q, shot, grid[:, ia], grid[:, ib], beta_move[:, None], beta_hold[:, None],
+                       rho[:, None])
     out = np.full((bsz, g_n, g_n), np.inf)
     out[:, ia, ib] = best
     return out
@@ -434,12 +450,10 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
     points = [set(base) for _ in range(bsz)]
     for k, s in cut_at:
         points[k].add(s)
-    width = max(len(p) for p in points)
-    grid = np.array([sorted(p) + [n] * (width - len(p)) for p in points])
     min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
     if n < 2 * min_len:
         min_len = 1
-    cost = np.full((bsz, grid.shape[1], grid.shape[1]), np.inf)
+    weighted = []  # per signal: rows, weighted path, penalties
     for vel, use in signals:
         rows = np.flatnonzero(use)
         if not len(rows):
@@ -449,21 +463,126 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
         sig = np.sqrt(shake ** 2 + FLOOR ** 2)  # (B', C)
         raise_by = 1.0 + KAPPA * np.sum(shake ** 2 / sig ** 2, -1)
         x = np.concatenate([np.zeros((len(rows), 1, v.shape[-1])), np.cumsum(v, 1)[:, :-1] / fps], 1) / sig[:, None]
-        for c0 in range(0, len(rows), 64):  # in chunks: (B, G, G, C) arrays
-            r = rows[c0:c0 + 64]
-            cost[r] = np.minimum(cost[r], segment_costs(x[c0:c0 + 64], grid[r], BETA_MOVE * raise_by[c0:c0 + 64],
-                                                        BETA_HOLD * raise_by[c0:c0 + 64], rho[r]))
-    length = grid[:, None, :] - grid[:, :, None]
-    forced = grid == n
-    forced[:, 0] = True
-    for k, s in cut_at:
-        gi = int(np.flatnonzero(grid[k] == s)[0])
-        cost[k, :gi, gi + 1:] = np.inf  # no segment spans a cut
-        forced[k, gi] = True
-    # short pieces only between two forced boundaries (cuts, the ends)
-    ok = (length >= min_len) | (forced[:, :, None] & forced[:, None, :] & (length > 0))
-    cost = np.where(ok, cost, np.inf)
-    return [sorted({int(grid[k, i]) for i in idx}) for k, idx in enumerate(_partition(cost))]
+        weighted.append((rows, x, BETA_MOVE * raise_by, BETA_HOLD * raise_by))
+    starts, winner = _grid_partition(points, weighted, cut_at, n, min_len, rho)
+    return _refine(starts, winner, weighted, {(k, x) for k, x in cut_at}, n, min_len, rho,
+                   int(REACH_FRAC * step))
+
+
+def _refine(starts, winner, weighted, cuts, n, min_len, rho, reach) -> list[list[int]]:
+    """The boundaries found on the grid (not the cuts) moved to the best frames within
+    ``reach`` of each, jointly (a chain of windows, by dynamic programming): a segment read
+    a grid step into its neighbour takes a share of that neighbour's move into its mean.
+    Each segment is costed in the signal that explained it best on the grid (``winner``)."""
+    where = []
+    for rows, *_rest in weighted:
+        loc = np.full(len(starts), -1)
+        loc[rows] = np.arange(len(rows))
+        where.append(loc)
+    # every candidate piece: shot, segment, its start and end frame, whether both ends are
+    # fixed (the ends, cuts: a piece between them may be short)
+    shot, seg, y0, y1, fixed = [], [], [], [], []
+    windows = []
+    for k, st in enumerate(starts):
+        wins = [np.array([0])]
+        pinned = [True]
+        for x0 in st[1:]:
+            pinned.append((k, x0) in cuts)
+            wins.append(np.array([x0]) if pinned[-1] else
+                        np.arange(max(1, x0 - reach), min(n - 1, x0 + reach) + 1))
+        wins.append(np.array([n]))
+        pinned.append(True)
+        windows.append(wins)
+        for j in range(len(st)):
+            na, nb = len(wins[j]), len(wins[j + 1])
+            shot.append(np.full(na * nb, k))
+            seg.append(np.full(na * nb, j))
+            y0.append(np.repeat(wins[j], nb))
+            y1.append(np.tile(wins[j + 1], na))
+            fixed.append(np.full(na * nb, pinned[j] and pinned[j + 1]))
+    shot, seg, y0, y1, fixed = (np.concatenate(v) for v in (shot, seg, y0, y1, fixed))
+    sig = np.concatenate([np.asarray(w, int) for w in winner])[
+        np.concatenate([[0], np.cumsum([len(w) for w in winner])[:-1]])[shot] + seg]
+    cost = np.full(len(shot), np.inf)
+    for i, (_rows, x, beta_move, beta_hold) in enumerate(weighted):
+        use = np.flatnonzero(sig == i)
+        if not len(use):
+            continue
+        need, at = np.unique(where[i][shot[use]], return_inverse=True)
+        mom, q = path_moments(x[need])
+        cost[use] = piece_costs(mom, q, at, y0[use], y1[use], beta_move[need][at], beta_hold[need][at],
+                                rho[shot[use]])
+    cost = np.where((y1 - y0 >= min_len) | (fixed & (y1 > y0)), cost, np.inf)
+    # the chain's cheapest path, shot by shot
+    out, i = [], 0
+    for k, st in enumerate(starts):
+        wins = windows[k]
+        f = np.zeros(1)  # cost so far, per frame of the current window
+        back = []
+        for j in range(len(st)):
+            na, nb = len(wins[j]), len(wins[j + 1])
+            c = cost[i:i + na * nb].reshape(na, nb) + f[:, None]
+            i += na * nb
+            back.append(np.argmin(c, 0))
+            f = c.min(0)
+        if not np.isfinite(f[0]):  # no path keeps every piece long enough: the grid's
+            out.append(st)
+            continue
+        pick = [0]  # the end's one frame, then back window by window to the start's
+        for j in range(len(st) - 1, -1, -1):
+            pick.append(int(back[j][pick[-1]]))
+        pick = pick[::-1]
+        out.append([wins[j][pick[j]] for j in range(len(st))])
+    return out
+
+
+def _grid_partition(points, weighted, cut_at, n, min_len, rho, chunk: int = 64):
+    """``change_points`` on the candidate boundaries ``points`` (one set a shot, each with 0
+    and n): every piece costed in each weighted signal that covers its shot, the cheapest
+    partition -> (segment starts, the index into ``weighted`` of the signal each segment
+    is cheapest in), per shot. Shots go in chunks of similar grid sizes ((B, G, G) arrays,
+    padded to each chunk's widest)."""
+    bsz = len(points)
+    order = np.argsort([len(p) for p in points], kind="stable")
+    where = [None] * len(weighted)  # per signal: each shot's row in its arrays (-1: none)
+    for i, (rows, *_rest) in enumerate(weighted):
+        where[i] = np.full(bsz, -1)
+        where[i][rows] = np.arange(len(rows))
+    cuts_of: dict = {}
+    for k, x in cut_at:
+        cuts_of.setdefault(k, []).append(x)
+    out: list = [None] * bsz
+    winner: list = [None] * bsz
+    for c0 in range(0, bsz, chunk):
+        ks = order[c0:c0 + chunk]
+        width = max(len(points[k]) for k in ks)
+        grid = np.array([sorted(points[k]) + [n] * (width - len(points[k])) for k in ks])
+        cost = np.full((len(ks), width, width), np.inf)
+        which = np.zeros((len(ks), width, width), int)  # the signal each piece is cheapest in
+        for i_sig, ((_rows, x, beta_move, beta_hold), loc) in enumerate(zip(weighted, where)):
+            have = np.flatnonzero(loc[ks] >= 0)
+            if not len(have):
+                continue
+            r = loc[ks[have]]
+            c = segment_costs(x[r], grid[have], beta_move[r], beta_hold[r], rho[ks[have]])
+            which[have] = np.where(c < cost[have], i_sig, which[have])
+            cost[have] = np.minimum(cost[have], c)
+        length = grid[:, None, :] - grid[:, :, None]
+        forced = grid == n
+        forced[:, 0] = True
+        for i, k in enumerate(ks):
+            for x in cuts_of.get(int(k), ()):
+                gi = int(np.flatnonzero(grid[i] == x)[0])
+                cost[i, :gi, gi + 1:] = np.inf  # no segment spans a cut
+                forced[i, gi] = True
+        # short pieces only between two forced boundaries (cuts, the ends)
+        ok = (length >= min_len) | (forced[:, :, None] & forced[:, None, :] & (length > 0))
+        cost = np.where(ok, cost, np.inf)
+        for i, idx in enumerate(_partition(cost)):
+            out[ks[i]] = sorted({int(grid[i, j]) for j in idx})
+            ends = list(idx[1:]) + [width - 1]
+            winner[ks[i]] = [int(which[i, a, b]) for a, b in zip(idx, ends)]
+    return out, winner
 
 
 # --- reading one set of segments ------------------------------------------------------------
@@ -560,10 +679,8 @@ def _radial_miss(radial, rows, subs, coef):
     r0, r1, basis, metres = (a[rows] for a in radial)
     read = np.isfinite(metres)
     metres = np.where(read, metres, 1.0)
-    shift = np.zeros(coef.shape[:2] + (3,))  # (S', Q, 3) normal paces along the basis
-    for j in range(subs.shape[1]):
-        for axis in range(3):
-            shift[..., axis] += np.where(subs[None, :, j] == axis, coef[..., j], 0.0)
+    pick = (subs[..., None] == np.arange(3)).astype(float)  # (Q, k, 3): the set's translations
+    shift = np.einsum("qkc,sqk->sqc", pick, coef)  # (S', Q, 3) normal paces along the basis
     end = r0[:, None] + np.einsum("sij,sqj->sqi", basis, shift) * metres[:, None, None]
     d_obs = np.linalg.norm(r1, axis=-1)[:, None]
     miss = np.abs(np.linalg.norm(end, axis=-1) - d_obs) / np.maximum(metres, 1e-12)[:, None]
@@ -609,23 +726,28 @@ def _segment_table(starts, n_pairs):
     return (np.array(shot, int), np.array(first, int), np.array(end, int), np.array(k, int))
 
 
+def _seg_sums(seg_id, weight, s, x):
+    """Per-segment weighted sums (S, C) of x (P, C) with segment ids (P,): one sparse
+    product (a bincount per channel costs a pass over the pairs each)."""
+    m = sparse.csr_matrix((weight, (seg_id, np.arange(len(seg_id)))), shape=(s, len(seg_id)))
+    return np.asarray(m @ x)
+
+
 def _seg_mean(x, seg_id, weight, s):
     """Per-segment weighted means of x (P, C) with segment ids (P,)."""
     w = np.bincount(seg_id, weight, minlength=s)
-    out = np.stack([np.bincount(seg_id, weight * x[:, c], minlength=s) for c in range(x.shape[1])], -1)
-    return out / np.maximum(w, 1e-12)[:, None], w
+    return _seg_sums(seg_id, weight, s, x) / np.maximum(w, 1e-12)[:, None], w
 
 
 class _Frame:
     """Normalized axis velocities of one frame of reference (world, or the subject's)."""
 
-    def __init__(self, position, world_from_cam, logf, pivot, fps, cut, size_len, follow=None,
-                 still_pivot=None):
+    def __init__(self, position, world_from_cam, logf, pivot, fps, cut, size_len, still_pivot=None):
         b = position.shape[0]
         #: (B,) shots whose pivot stands still in this frame (their distance to it is read)
         self.still_pivot = np.ones(b, bool) if still_pivot is None else np.asarray(still_pivot, bool)
         self.coef, arc, crane, self.d, self.parts = axis_velocities(
-            position, world_from_cam, logf, pivot, fps, cut, follow)
+            position, world_from_cam, logf, pivot, fps, cut)
         self.size_len = np.asarray(size_len, float)
         self.scale = pace_scale(size_len, self.d)
         self.norm = self.coef / self.scale[..., :7]
@@ -634,6 +756,20 @@ class _Frame:
         self.fps = fps
         # the shake's amplitude (normal paces x s): the integrated path less its smoothing
         self.amp = noise_rms(self.norm, fps, SMOOTH_S)
+
+    def following(self, rows, world_from_cam, follow, cut) -> "_Frame":
+        """This frame for shots ``rows``, its turns taken relative to ``follow`` (their (B', N,
+        3) world angular velocity; the turn coefficients are linear in it, the rest stays),
+        its pivot not standing still."""
+        out = self.take(rows)
+        turns = np.stack([np.broadcast_to(np.array([0.0, 1.0, 0.0]), follow.shape),
+                          world_from_cam[:, :-1, :, 0], world_from_cam[:, :-1, :, 2]], -1)
+        out.coef = out.coef.copy()
+        out.coef[..., 3:6] -= _solve3(turns, follow * ~cut[..., None])
+        out.norm = out.coef / out.scale[..., :7]
+        out.amp = noise_rms(out.norm, self.fps, SMOOTH_S)
+        out.still_pivot = np.zeros(len(rows), bool)
+        return out
 
     def take(self, rows) -> "_Frame":
         """This frame for shots ``rows`` only."""
@@ -662,8 +798,9 @@ class _Frame:
         self.parts["trans"][others] = np.eye(3)
         return self
 
-    def read(self, table, keep):
-        """Per segment: mean normalized velocity, the set that explains it."""
+    def read(self, table, keep, only=None):
+        """Per segment: mean normalized velocity, the set that explains it (for the shots
+        ``only`` (B,) bool marks, when given: the others read as nothing)."""
         shot, first, end, _ = table
         s = len(shot)
         b, n, _ = self.norm.shape
@@ -676,15 +813,13 @@ class _Frame:
         start = shot * n + first
         inv = _inverse3(self.parts["trans"].reshape(-1, 3, 3)[start])  # (S, 3, 3)
         speed = M.NORMAL_PACE["forward"] * self.size_len[shot]  # all three: subject lengths/s
-        m_step, _ = _seg_mean(self.parts["step"].reshape(-1, 3), flat, w, s)
-        m_rel, _ = _seg_mean(self.parts["rel"].reshape(-1, 3), flat, w, s)
+        # the five means in one pass: step, rel (3 each), norm, arc, crane (7 each)
+        means, _ = _seg_mean(np.concatenate([self.parts["step"].reshape(-1, 3), self.parts["rel"].reshape(-1, 3),
+                                             self.norm.reshape(-1, 7), self.arc.reshape(-1, 7),
+                                             self.crane.reshape(-1, 7)], -1), flat, w, s)
+        m_step, m_rel, mean_v, arc, crane = np.split(means, [3, 6, 13, 20], -1)
         x_h0 = self.parts["x_h"].reshape(-1, 3)[start]
         up = np.array([0.0, 1.0, 0.0])
-        norm = self.norm.reshape(-1, 7)
-        arc_p, crane_p = self.arc.reshape(-1, 7), self.crane.reshape(-1, 7)
-        mean_v, _ = _seg_mean(norm, flat, w, s)
-        arc, _ = _seg_mean(arc_p, flat, w, s)
-        crane, _ = _seg_mean(crane_p, flat, w, s)
         mean_v[:, :3] = np.einsum("sij,sj->si", inv, m_step) / speed[:, None]
         arc[:, :3] = np.einsum("sij,sj->si", inv, _cross(np.broadcast_to(up, m_rel.shape), m_rel)) * (
             np.radians(M.NORMAL_PACE["azimuth"]) / speed[:, None])
@@ -701,7 +836,15 @@ class _Frame:
         # the world and in the frames of turns after it)
         metres = np.where(self.still_pivot[shot], speed * seconds, np.inf)
         radial = (rel[start], r1, self.parts["trans"].reshape(-1, 3, 3)[start], metres)
-        mask, coef, res = explain(mean_v, arc, crane, noise, radial)
+        if only is None:
+            mask, coef, res = explain(mean_v, arc, crane, noise, radial)
+        else:
+            sel = np.flatnonzero(only[shot])
+            mask = np.zeros((s, len(AXES)), bool)
+            coef = np.zeros((s, len(AXES)))
+            res = np.linalg.norm(mean_v, axis=-1)
+            mask[sel], coef[sel], res[sel] = explain(mean_v[sel], arc[sel], crane[sel], noise[sel],
+                                                     tuple(a[sel] for a in radial))
         return dict(mean_v=mean_v, arc=arc, crane=crane, mask=mask, coef=coef, res=res)
 
 
@@ -794,8 +937,8 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             follow = sight_turn(position[m], pivot[m], fps)
             # turns relative to the sight line's (pan and tilt after the subject), and to its
             # pan alone (a fixed camera that only pans after it, as an operator on a head)
-            aimed = tuple(_Frame(position[m], world_from_cam[m], logf[m], pivot[m], fps, cut[m], size_len[m],
-                                 follow=f, still_pivot=np.zeros(len(m), bool)).expand(m, b) for f in (follow, follow * np.array([0.0, 1.0, 0.0])))
+            aimed = tuple(world.following(m, world_from_cam[m], f, cut[m]).expand(m, b)
+                          for f in (follow, follow * np.array([0.0, 1.0, 0.0])))
             frames.append(carried)
     # change points: in the world, or for a moving subject in its carried frame (where a
     # move made with it does not curve with its path)
@@ -874,8 +1017,8 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
     frame_of = np.zeros(s, int)  # 0 world, 1 subject frame, 2 ride, 3 turns with the sight line (4: its pan)
     mask, coef, mean_v = rw["mask"].copy(), rw["coef"].copy(), rw["mean_v"].copy()
     if carried is not None:
-        rc = carried.read(table, keep)
-        ra = aimed[0].read(table, keep)
+        rc = carried.read(table, keep, moving_subject)
+        ra = aimed[0].read(table, keep, moving_subject)
         moves_axes = [_AX[a] for a in AXES if a not in TURNS]
 
         def fixed_point(r):  # a set of turns only explaining the segment, or a hold
@@ -887,7 +1030,7 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
         # point readings — in the world, with the operator's pan after the subject taken
         # off, or with the pan and tilt after it — the one with the fewest axes (in that
         # order on a tie)
-        cands = [rw] + ([aimed[1].read(table, keep)] if aimed[1] is not None else []) + [ra]
+        cands = [rw, aimed[1].read(table, keep, moving_subject), ra]
         n_axes = np.stack([np.where(fixed_point(r), r["mask"].sum(-1), np.inf) for r in cands])
         n_axes[1:, ~moving_subject[shot]] = np.inf
         pick = np.argmin(n_axes, 0)  # the first of the fewest
@@ -900,8 +1043,7 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
         use_c = moving_subject[shot] & ~world_ok
         ride = use_c & ~rc["mask"].any(-1)
         frame_of = np.where(ride, 2, np.where(use_c, 1, np.where(use_a, 3, 0)))
-        if aimed[1] is not None:  # 4: turns relative to the operator's pan after the subject
-            frame_of = np.where(use_a & (pick == 1), 4, frame_of)
+        frame_of = np.where(use_a & (pick == 1), 4, frame_of)  # turns after the operator's pan
         for key, arr in (("mask", mask), ("coef", coef), ("mean_v", mean_v)):
             arr[use_c] = rc[key][use_c]
     # follow (behind the subject's travel) or track
@@ -994,15 +1136,12 @@ def _shake(values, tau, rate, seg_id, w, s, order=None):
     basis = np.stack([rate, np.ones_like(tau), tau * (order >= 1), tau * tau * (order >= 2),
                       tau ** 3 * (order >= 3)], -1)  # (P, 5)
     q = basis.shape[1]
-    gram = np.stack([np.bincount(seg_id, w * basis[:, i] * basis[:, j], minlength=s)
-                     for i in range(q) for j in range(q)], -1).reshape(s, q, q)
-    out = np.empty_like(values)
-    for c in range(values.shape[1]):
-        rhs = np.stack([np.bincount(seg_id, w * basis[:, i] * values[:, c], minlength=s)
-                        for i in range(q)], -1)
-        coef = np.linalg.solve(gram + 1e-9 * np.eye(q), rhs[..., None])[..., 0]
-        out[:, c] = values[:, c] - np.einsum("pq,pq->p", basis, coef[seg_id])
-    return out
+    ws = sparse.csr_matrix((w, (seg_id, np.arange(len(seg_id)))), shape=(s, len(seg_id)))
+    gram = np.asarray(ws @ (basis[:, :, None] * basis[:, None, :]).reshape(-1, q * q)).reshape(s, q, q)
+    c_n = values.shape[1]
+    rhs = np.asarray(ws @ (basis[:, :, None] * values[:, None, :]).reshape(-1, q * c_n)).reshape(s, q, c_n)
+    coef = np.linalg.solve(gram + 1e-9 * np.eye(q), rhs)  # (S, q, C)
+    return values - np.einsum("pq,pqc->pc", basis, coef[seg_id])
 
 
 def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind, carried=None,
