@@ -41,19 +41,10 @@ def _warm(call, prompts, k):
             "mean_ms": round(statistics.fmean(ms), 2), "n": len(ms)}
 
 
-def _sets(shot: dict) -> list[frozenset]:
-    out = []
-    segs = shot.get("segments") or ([{"movement": shot["movement"]}] if shot.get("movement") else [])
-    for seg in segs:
-        t = seg.get("movement", {}).get("type")
-        out.append(frozenset([t] if isinstance(t, str) else (t or ())))
-    return out
-
-
 def _e2e(n: int, list_misses: bool = False) -> dict:
     import lenscraft
     from lenscraft.inspect import inspect_trajectory
-    from lenscraft.inspect.roundtrip_v2 import axis_set, trade
+    from lenscraft.inspect.roundtrip_v2 import axis_set, filmed_sets, trade
     from lenscraft.text.paraphrase import generate_v2_corpus
 
     agree = total = failed = traded = 0
@@ -65,8 +56,9 @@ def _e2e(n: int, list_misses: bool = False) -> dict:
             except Exception:  # noqa: BLE001 - counted
                 failed += 1
                 continue
-        want = _sets(traj.extra["translation"]["shot"])
-        got = _sets(inspect_trajectory(traj).shot)
+        # as film shows them: a hold then a hold is one hold (the round trip's rule)
+        want = filmed_sets(traj.extra["translation"]["shot"])
+        got = filmed_sets(inspect_trajectory(traj).shot)
         total += len(want)
         agree += sum(k < len(got) and got[k] == w for k, w in enumerate(want))
         if list_misses and got != want:

@@ -444,6 +444,7 @@ def test_cli_shoot_prints_the_reading_and_warns(tmp_path):
 def test_end_to_end_translate_shoot_inspect_agree():
     import lenscraft
     from lenscraft.inspect import inspect_trajectory
+    from lenscraft.inspect.roundtrip_v2 import filmed_sets
 
     corpus = generate_v2_corpus(30, 5, "test", noise=False)
     agree = total = 0
@@ -451,8 +452,9 @@ def test_end_to_end_translate_shoot_inspect_agree():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             traj = lenscraft.shoot(prompt=text)
-        want = _sets(traj.extra["translation"]["shot"])
-        got = _sets(inspect_trajectory(traj).shot)
+        # as film shows them: a hold then a hold is one hold (the round trip's rule)
+        want = filmed_sets(traj.extra["translation"]["shot"])
+        got = filmed_sets(inspect_trajectory(traj).shot)
         total += len(want)
         agree += sum(k < len(got) and got[k] == w for k, w in enumerate(want))
     assert agree >= 0.9 * total, (agree, total)

@@ -21,9 +21,11 @@ from lenscraft.inspect.frames import SubjectArrays, measure_frames
 from lenscraft.inspect.segments import read_segments
 from lenscraft.language import meaning as M
 from lenscraft.language import vocabulary as V
+from lenscraft.simulate.sequence import TRAVEL_MIN
 
-#: an axis moved slower than this many normal paces was not filmed (clamped)
-FILMED_MIN = 0.1
+#: an axis moved slower than this many normal paces was not filmed (clamped; the sequence
+#: simulator's own threshold for a travel)
+FILMED_MIN = TRAVEL_MIN
 #: the shortest beat sampled (s): the inspector's segments last 0.4 s at least, and under
 #: shake a shorter beat cannot be told from it (docs/inspector.md)
 MIN_BEAT_S = 0.5
@@ -39,6 +41,21 @@ def trade(want: frozenset, got: frozenset) -> bool:
     """True when two axis sets differ only inside one of ``TRADES``."""
     diff = {a for a, _ in want ^ got}
     return any(diff <= group for group in TRADES)
+
+
+def filmed_sets(shot: dict) -> list[frozenset]:
+    """The movement names of a v2 (or v1) shot's segments as film can show them: neighbours
+    with the same names and no cut between are one segment (a hold then a hold is one
+    hold), as the round trip counts the simulator's truth."""
+    segs = shot.get("segments") or ([{"movement": shot["movement"]}] if shot.get("movement") else [])
+    out: list[frozenset] = []
+    for seg in segs:
+        t = seg.get("movement", {}).get("type")
+        names = frozenset([t] if isinstance(t, str) else (t or ()))
+        if out and names == out[-1] and not seg.get("cut"):
+            continue
+        out.append(names)
+    return out
 
 
 def axis_set(names) -> frozenset:

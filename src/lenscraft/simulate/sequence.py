@@ -323,8 +323,12 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps, frames=None
         c_t, yaw_t = _pose_at(subjects, np.repeat(shot, tn), times.ravel(), fps)
         c_t, yaw_t = c_t.reshape(m, tn, 3), yaw_t.reshape(m, tn)
     ride = seq.ride[rows]
-    sign = seq.sign[rows]
-    travels = np.any(sign[:, _TRAVEL] != 0, -1) | ride
+    # a travel the clamps left under TRAVEL_MIN of its normal pace (a pedestal down already
+    # at the ground) is no travel: the camera holds there, as for a hold, and does not ride
+    normal = _pace_speed(seq, rows, subjects.size[shot]) / seq.pace[rows, None]
+    with np.errstate(invalid="ignore"):
+        moved = np.abs(amt) >= TRAVEL_MIN * normal * np.maximum(t1 - t0, 1e-12)[:, None]
+    travels = np.any((seq.sign[rows][:, _TRAVEL] != 0) & moved[:, _TRAVEL], -1) | ride
     # carried: the plan rides with the subject, its translation and its heading smoothed
     # over the whole track (a camera carried with a weaving subject does not mirror every
     # swing; one smoothed track keeps the heading continuous across segment boundaries)
@@ -346,6 +350,9 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps, frames=None
     return pos, rot, focal
 
 
+#: a travel slower than this many normal paces (after the clamps) does not move the camera
+#: off its spot, nor carry it with a moving subject (the round trip leaves it out of the truth)
+TRAVEL_MIN = 0.1
 #: axes whose moves travel (and so ride with a moving subject)
 _TRAVEL = [AX[a] for a in moves.TRANSLATION_AXES + moves.ORBIT_AXES]
 
