@@ -158,7 +158,8 @@ def compare(out, seq, pace, readings) -> dict:
                 misses["set: a trade of equivalent axes (truck + pan = arc, pedestal + tilt = crane)"] += 1
             else:
                 misses[f"set {'+'.join(seq.filmed_names[row])} read {'+'.join(seg['names'])}"] += 1
-            moving = seq.names[row][0] not in ("static", "follow", "track")
+            # pace is read of what was filmed (a move clamped to nothing is a hold: no pace)
+            moving = seq.filmed_names[row][0] not in ("static", "follow", "track")
             if moving and want == got:
                 pace_n += 1
                 pace_ok += seg.get("pace") == pace[row]
