@@ -405,3 +405,23 @@ def test_round_trip_commands_refuse_bad_input_with_exit_2(argv):
     r = subprocess.run([sys.executable, *argv], capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert ("--shots" in r.stderr) or ("--weights" in r.stderr)
+
+
+def test_a_path_too_short_for_two_segments_reads_as_one():
+    """Under two minimum segments (0.8 s) the reader has no resolution for a boundary: a
+    path that dollies in and then trucks right within 0.3-0.75 s reads as one segment
+    (with one segment of 0.4 s at least the reader would otherwise split it anywhere)."""
+    rng = np.random.default_rng(7)
+    fps = 30.0
+    for _ in range(40):
+        t = int(rng.integers(10, 24))  # frames: n = t - 1 pairs < 2 x 12
+        half = t // 2
+        step = np.zeros((t - 1, 3))
+        step[:half, 2] = -rng.uniform(0.02, 0.05)  # towards the subject (-Z)
+        step[half:, 0] = rng.uniform(0.02, 0.05)  # then to the right
+        pos = np.concatenate([[[0.0, 1.6, 4.0]], [0.0, 1.6, 4.0] + np.cumsum(step, 0)])
+        quat = matrix_to_quat(quat_to_matrix(look_at_quat(pos, np.broadcast_to(PIVOT, pos.shape))))
+        subject = SubjectArrays(np.zeros((1, t, 3)) + [0.0, SIZE[1] / 2, 0.0], np.broadcast_to(SIZE, (1, t, 3)),
+                                np.zeros((1, t)), np.zeros((1, 3)), np.ones((1, 3)))
+        segs = read_segments(pos[None], quat[None], np.full((1, t), 35.0), (36.0, 20.25), fps, subject)[0]["segments"]
+        assert len(segs) == 1, (t, [s["names"] for s in segs])

@@ -435,7 +435,8 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
     the velocities) are weighted per channel by 1 / (shake + ``FLOOR``) so a split must
     explain more than the shake does. ``cut`` (B, N): a cut at pair i starts a segment at
     pair i + 1; no segment spans one. Segments last ``MIN_SEGMENT_S`` at least, but
-    between cuts. ``rho`` (B,): see ``RHO`` (its value by default)."""
+    between cuts; a path too short for two such is one segment (or one between each pair
+    of cuts). ``rho`` (B,): see ``RHO`` (its value by default)."""
     bsz, n = cut.shape
     rho = np.full(bsz, RHO) if rho is None else np.asarray(rho, float)
     step = max(1, int(round(GRID_S * fps)))
@@ -451,8 +452,8 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
     for k, s in cut_at:
         points[k].add(s)
     min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
-    if n < 2 * min_len:
-        min_len = 1
+    if n < 2 * min_len:  # too short for two segments: one (or the pieces between its cuts)
+        min_len = n
     weighted = []  # per signal: rows, weighted path, penalties
     for vel, use in signals:
         rows = np.flatnonzero(use)
