@@ -27,17 +27,24 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
    (both bases) or turns relative to the sight line to it. Channels are weighted by the
    measured shake (plus ``FLOOR``) and each segment costs ``BETA_MOVE`` / ``BETA_HOLD``,
    raised with the shake, so a split must explain more than shake can; pieces last
-   ``MIN_SEGMENT_S`` at least. Neighbours that read the same (without a cut between) are
-   then merged until none do.
+   ``MIN_SEGMENT_S`` at least (a path too short for two is one). The boundaries found on
+   the grid are then moved jointly to their best frames within ``REACH_FRAC`` of a grid
+   step (``_refine``). Neighbours that read the same (without a cut between) are then
+   merged until none do.
 5. **Movement set.** A segment's mean normalized velocity, in the translation basis of its
    first frame (a truck goes along the start's right), is explained by the fewest of the
    nine axes (the seven of the basis, plus azimuth and elevation about the pivot) that fit
    it within a tolerance growing with the measured shake (at most three, no set whose axes
    cancel one another): a truck is one axis, an arc is one axis, and a truck with a pan the
-   other way reads as the arc it is. With a moving subject a set of turns only is read in
-   the world or relative to the sight line to the subject (a turn that only keeps it framed
-   is no pan; the reading with fewer axes wins), a set that is nothing in the subject's
-   carried frame is a ride (follow behind it, else track), anything else in that frame.
+   other way reads as the arc it is. Where the pivot stands still in the frame read, a set
+   must also explain the distance to it at the segment's end (arcs and cranes keep it,
+   translations change it: the second-order fact that tells a truck with a pan from an
+   arc); between sets of one size that fit, the closer wins. With a moving subject a set of
+   turns only is read in the world, relative to the operator's pan after the subject, or
+   relative to its pan and tilt (``sight_turn``: a turn that only keeps it framed is no
+   pan; the reading with fewest axes wins, in that order), a set that is nothing in the
+   subject's carried frame is a ride (follow behind it, else track), anything else in that
+   frame.
 6. **Pace** = the largest mean speed over the set's axes / the normal pace, split at the
    geometric midpoints of ``meaning.PACE_FACTOR``. **Amount**: the measured turn (deg),
    travel (m and fraction of the pivot distance at the segment's start), focal ratio.
