@@ -330,12 +330,12 @@ def test_roundtrip_v2_against_the_sequence_simulator(roundtrip):
     """Issue 13's round trip: 2,000 sampled v2 shots (1-4 segments, compound sets of up to
     3 names, every pace, amount and style, static and moving subjects of every class).
     Regression floors under the measured figures (docs/inspector.md, "Inspector v2": count
-    87.6%, set 84.9% / 95.3% with trades, pace 96.9%, style 95.0%); the issue's targets
+    87.7%, set 85.3% / 95.5% with trades, pace 98.3%, style 95.0%); the issue's targets
     (segment count 95%, movement set 90%, pace 85%, style 90%) are met for pace and style,
     for the set only counting trades of equivalent axes, not for count."""
     res, _, _ = roundtrip
     assert res["shots"] >= 1900
-    assert res["pace"] >= 0.94
+    assert res["pace"] >= 0.96
     assert res["sets_or_trade"] >= 0.93
     assert res["sets"] >= 0.83
     assert res["count"] >= 0.86

@@ -1036,12 +1036,15 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
 
         # a turn that keeps a moving subject framed is no move of its own: of the fixed
         # point readings — in the world, with the operator's pan after the subject taken
-        # off, or with the pan and tilt after it — the one with the fewest axes (in that
-        # order on a tie)
+        # off, or with the pan and tilt after it — the one with the fewest axes; on a tie
+        # the pan-relative one, then the pan-and-tilt one, then the world's (a pan is how
+        # far the subject moves across the view: a camera panning right after a subject
+        # that runs left faster still pans right)
         cands = [rw, aimed[1].read(table, keep, moving_subject), ra]
         n_axes = np.stack([np.where(fixed_point(r), r["mask"].sum(-1), np.inf) for r in cands])
         n_axes[1:, ~moving_subject[shot]] = np.inf
-        pick = np.argmin(n_axes, 0)  # the first of the fewest
+        n_axes = n_axes + np.array([0.2, 0.0, 0.1])[:, None]  # the order on a tie
+        pick = np.argmin(n_axes, 0)
         world_ok = np.isfinite(n_axes.min(0))
         use_a = world_ok & (pick > 0)
         for c in range(1, len(cands)):
