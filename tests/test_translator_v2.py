@@ -439,8 +439,9 @@ def test_cli_shoot_prints_the_reading_and_warns(tmp_path):
     assert doc["translation"]["unsupported"] == ["over the shoulder"]
 
 
-@pytest.mark.xfail(reason="inspector v2 reads 84-85% of the translated segments' movement sets "
-                          "back (target 90%; docs/results.md, Translator v2)", strict=False)
+@pytest.mark.xfail(reason="inspector v2 reads 86.7% of the translated segments' movement sets "
+                          "back on 200 prompts, 88.5% on these 30 (target 90%; docs/results.md, "
+                          "Translator v2)", strict=False)
 def test_end_to_end_translate_shoot_inspect_agree():
     import lenscraft
     from lenscraft.inspect import inspect_trajectory
