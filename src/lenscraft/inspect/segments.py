@@ -921,7 +921,6 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
 
     world = _Frame(position, world_from_cam, logf, pivot, fps, cut, size_len,
                    still_pivot=pivot_kind != "ahead")  # the point ahead goes with the camera
-    frames = [world]
     moving_subject = np.zeros(b, bool)
     carried = aimed = pan_after = None
     if subject is not None:
@@ -947,9 +946,6 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             # pan alone (a fixed camera that only pans after it, as an operator on a head)
             aimed = tuple(world.following(m, world_from_cam[m], f, cut[m]).expand(m, b)
                           for f in (follow, follow * np.array([0.0, 1.0, 0.0])))
-            frames.append(carried)
-    # change points: in the world, or for a moving subject in its carried frame (where a
-    # move made with it does not curve with its path)
     # change points: each segment in whichever frame of reference and basis explains it
     # best (the world's camera basis and fixed axes; for a moving subject its carried frame
     # in both, or turns relative to the sight line to it: fully, or the operator's pan only)

@@ -324,7 +324,8 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps, frames=None
         c_t, yaw_t = c_t.reshape(m, tn, 3), yaw_t.reshape(m, tn)
     ride = seq.ride[rows]
     # a travel the clamps left under TRAVEL_MIN of its normal pace (a pedestal down already
-    # at the ground) is no travel: the camera holds there, as for a hold, and does not ride
+    # at the ground) is no travel: the camera is not carried with a moving subject but
+    # pans after it, as for a hold
     normal = _pace_speed(seq, rows, subjects.size[shot]) / seq.pace[rows, None]
     with np.errstate(invalid="ignore"):
         moved = np.abs(amt) >= TRAVEL_MIN * normal * np.maximum(t1 - t0, 1e-12)[:, None]
@@ -350,8 +351,8 @@ def _segment(seq, rows, st, shot, amt, t0, t1, times, subjects, fps, frames=None
     return pos, rot, focal
 
 
-#: a travel slower than this many normal paces (after the clamps) does not move the camera
-#: off its spot, nor carry it with a moving subject (the round trip leaves it out of the truth)
+#: a travel slower than this many normal paces (after the clamps) does not carry the camera
+#: with a moving subject (the round trip leaves it out of the truth)
 TRAVEL_MIN = 0.1
 #: axes whose moves travel (and so ride with a moving subject)
 _TRAVEL = [AX[a] for a in moves.TRANSLATION_AXES + moves.ORBIT_AXES]
