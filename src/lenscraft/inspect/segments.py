@@ -24,15 +24,17 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
    hold still or move along one direction with one easing's progress (the simulator's, and
    an operator's, beat). Each piece is costed in whichever frame of reference explains it
    best: the world's camera basis or fixed axes; for a moving subject its carried frame
-   (both bases) or turns relative to the sight line to it. Channels are weighted by the
+   (both bases) or turns relative to the sight line to it; and, where the pivot stands
+   still in a frame, polar rates about it (``polar_velocities``: a spiral, an arc with a
+   dolly, is straight there and bends in every Cartesian basis). Channels are weighted by the
    measured shake (plus ``FLOOR``) and each segment costs ``BETA_MOVE`` / ``BETA_HOLD``,
    raised with the shake, so a split must explain more than shake can; pieces last
    ``MIN_SEGMENT_S`` at least (a path too short for two is one). The boundaries found on
    the grid are then moved jointly to their best frames within ``REACH_FRAC`` of a grid
-   step (``_refine``). Neighbours that read the same (without a cut between) are then
-   merged until none do.
-5. **Movement set.** A segment's mean normalized velocity, in the translation basis of its
-   first frame (a truck goes along the start's right), is explained by the fewest of the
+   step, or dropped (``_refine``). Neighbours that read the same (without a cut between)
+   are then merged until none do.
+5. **Movement set.** A segment's mean normalized velocity (the ``TRIM`` pairs at a
+   boundary without a cut left out), in the translation basis of its first frame (a truck goes along the start's right), is explained by the fewest of the
    nine axes (the seven of the basis, plus azimuth and elevation about the pivot) that fit
    it within a tolerance growing with the measured shake (at most three, no set whose axes
    cancel one another): a truck is one axis, an arc is one axis, and a truck with a pan the
@@ -294,6 +296,24 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     return coef, arc, crane, d, parts
 
 
+def polar_velocities(position, pivot, turns_rel, size_len, fps, cut):
+    """Per-pair rates (B, N, 7) of a camera about a pivot that stands still in the frame
+    read: the distance to it (towards = +, m/s), its azimuth about world +Y and elevation
+    (rad/s), each in normal paces, then the turns relative to the sight line
+    (``turns_rel``: yaw, pitch, roll, focal in normal paces). The simulator composes an
+    orbit after the translations, so an arc with a dolly (a spiral) moves on straight
+    lines here and bends in every Cartesian basis."""
+    rel = position - pivot
+    r = np.maximum(np.linalg.norm(rel, axis=-1), 1e-9)
+    az = np.unwrap(np.arctan2(rel[..., 0], rel[..., 2]), axis=1)
+    el = np.arcsin(np.clip(rel[..., 1] / r, -1.0, 1.0))
+    keep = ~cut
+    radial = -np.diff(r, axis=1) * fps / (M.NORMAL_PACE["forward"] * np.asarray(size_len, float)[:, None])
+    out = np.stack([radial, np.diff(az, axis=1) * fps / np.radians(M.NORMAL_PACE["azimuth"]),
+                    np.diff(el, axis=1) * fps / np.radians(M.NORMAL_PACE["elevation"])], -1)
+    return np.concatenate([out * keep[..., None], turns_rel], -1)
+
+
 def pace_scale(size_len, d) -> np.ndarray:
     """Per-axis divisor (B, N, 9) turning basis coefficients (and the two pivot turns, rad/s)
     into multiples of the normal pace."""
@@ -319,6 +339,11 @@ PROGRESS_POLY = np.array([[0, 1, 0, 0], [0, 0, 1, 0], [0, 2, -1, 0], [0, 0, 3, -
 GRID_S = 0.3
 #: ... then each moved to the best frame within this share of a grid step of it
 REACH_FRAC = 0.5
+#: ... or dropped, up to this many in a row
+DROP = 1
+SHORT_FRAC = 3.0
+#: pairs either side of a boundary without a cut left out of a segment's reading
+TRIM = 1
 #: a channel's tolerance: its measured shake and this floor (normal paces x s), in quadrature
 FLOOR = 0.1
 #: the cost of one more segment (a move; a hold), in units of the weighted residual
@@ -395,15 +420,14 @@ def piece_costs(mom, q, shot, start, stop, beta_move, beta_hold, rho):
     return best
 
 
-def segment_costs(x, grid, beta_move, beta_hold, rho):
-    """Cost (B, G, G) of one segment over samples [grid[a], grid[b]) of weighted paths x
-    (B, T, C), grid (B, G) sample indices (``piece_costs``), penalties (B,); inf where
-    b <= a. All pairs a < b at once. ``rho`` (B,): see ``RHO``."""
-    bsz = x.shape[0]
+def segment_costs(mom, q, rows, grid, beta_move, beta_hold, rho):
+    """Cost (B, G, G) of one segment over samples [grid[a], grid[b]) of the paths ``rows``
+    (B,) of ``path_moments``' (mom, q), grid (B, G) sample indices (``piece_costs``),
+    penalties (B,); inf where b <= a. All pairs a < b at once. ``rho`` (B,): see ``RHO``."""
+    bsz = len(rows)
     g_n = grid.shape[1]
     ia, ib = np.triu_indices(g_n, 1)  # the pairs a < b: P of them
-    mom, q = path_moments(x)
-    shot = np.broadcast_to(np.arange(bsz)[:, None], (bsz, len(ia)))
+    shot = np.broadcast_to(np.asarray(rows)[:, None], (bsz, len(ia)))
     best = piece_costs(mom, q, shot, grid[:, ia], grid[:, ib], beta_move[:, None], beta_hold[:, None],
                        rho[:, None])
     out = np.full((bsz, g_n, g_n), np.inf)
@@ -461,7 +485,7 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
     min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
     if n < 2 * min_len:  # too short for two segments: one (or the pieces between its cuts)
         min_len = n
-    weighted = []  # per signal: rows, weighted path, penalties
+    weighted = []  # per signal: rows, the weighted path's moments, penalties
     for vel, use in signals:
         rows = np.flatnonzero(use)
         if not len(rows):
@@ -471,7 +495,7 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
         sig = np.sqrt(shake ** 2 + FLOOR ** 2)  # (B', C)
         raise_by = 1.0 + KAPPA * np.sum(shake ** 2 / sig ** 2, -1)
         x = np.concatenate([np.zeros((len(rows), 1, v.shape[-1])), np.cumsum(v, 1)[:, :-1] / fps], 1) / sig[:, None]
-        weighted.append((rows, x, BETA_MOVE * raise_by, BETA_HOLD * raise_by))
+        weighted.append((rows, path_moments(x), BETA_MOVE * raise_by, BETA_HOLD * raise_by))
     starts, winner = _grid_partition(points, weighted, cut_at, n, min_len, rho)
     return _refine(starts, winner, weighted, {(k, x) for k, x in cut_at}, n, min_len, rho,
                    int(REACH_FRAC * step))
@@ -481,66 +505,103 @@ def _refine(starts, winner, weighted, cuts, n, min_len, rho, reach) -> list[list
     """The boundaries found on the grid (not the cuts) moved to the best frames within
     ``reach`` of each, jointly (a chain of windows, by dynamic programming): a segment read
     a grid step into its neighbour takes a share of that neighbour's move into its mean.
-    Each segment is costed in the signal that explained it best on the grid (``winner``)."""
+    Each segment is costed in the signal that explained it best on the grid (``winner``).
+    A boundary may also be dropped (up to ``DROP`` in a row, never a cut), the piece that
+    spans it costed in every signal: on the grid a beat that ends between two grid points
+    can only be cut out with a short piece of its own, which costs less than either grid
+    point would, yet more than the boundary at its own frame."""
     where = []
     for rows, *_rest in weighted:
         loc = np.full(len(starts), -1)
         loc[rows] = np.arange(len(rows))
         where.append(loc)
-    # every candidate piece: shot, segment, its start and end frame, whether both ends are
-    # fixed (the ends, cuts: a piece between them may be short)
-    shot, seg, y0, y1, fixed = [], [], [], [], []
-    windows = []
+    bsz = len(starts)
+    n_seg = np.array([len(st) for st in starts])
+    m = int(n_seg.max())
+    width = 2 * reach + 1
+    # window j of shot k: the frames its boundary j may take (the ends and cuts: one),
+    # padded to ``width``; boundary n_seg[k] is the end
+    edges = np.full((bsz, m + 1), n)
+    pinned = np.ones((bsz, m + 1), bool)
     for k, st in enumerate(starts):
-        wins = [np.array([0])]
-        pinned = [True]
-        for x0 in st[1:]:
-            pinned.append((k, x0) in cuts)
-            wins.append(np.array([x0]) if pinned[-1] else
-                        np.arange(max(1, x0 - reach), min(n - 1, x0 + reach) + 1))
-        wins.append(np.array([n]))
-        pinned.append(True)
-        windows.append(wins)
-        for j in range(len(st)):
-            na, nb = len(wins[j]), len(wins[j + 1])
-            shot.append(np.full(na * nb, k))
-            seg.append(np.full(na * nb, j))
-            y0.append(np.repeat(wins[j], nb))
-            y1.append(np.tile(wins[j + 1], na))
-            fixed.append(np.full(na * nb, pinned[j] and pinned[j + 1]))
-    shot, seg, y0, y1, fixed = (np.concatenate(v) for v in (shot, seg, y0, y1, fixed))
-    sig = np.concatenate([np.asarray(w, int) for w in winner])[
-        np.concatenate([[0], np.cumsum([len(w) for w in winner])[:-1]])[shot] + seg]
-    cost = np.full(len(shot), np.inf)
-    for i, (_rows, x, beta_move, beta_hold) in enumerate(weighted):
-        use = np.flatnonzero(sig == i)
-        if not len(use):
-            continue
-        need, at = np.unique(where[i][shot[use]], return_inverse=True)
-        mom, q = path_moments(x[need])
-        cost[use] = piece_costs(mom, q, at, y0[use], y1[use], beta_move[need][at], beta_hold[need][at],
-                                rho[shot[use]])
-    cost = np.where((y1 - y0 >= min_len) | (fixed & (y1 > y0)), cost, np.inf)
-    # the chain's cheapest path, shot by shot
-    out, i = [], 0
+        edges[k, :len(st)] = st
+        pinned[k, 1:len(st)] = [(k, int(x)) in cuts for x in st[1:]]
+    lo = np.where(pinned, edges, np.maximum(1, edges - reach))
+    hi = np.where(pinned, edges, np.minimum(n - 1, edges + reach))
+    win = lo[..., None] + np.arange(width)
+    win_ok = win <= hi[..., None]
+    seg_len = np.diff(edges, axis=1)  # (B, m); 0 past a shot's end
+    flat_winner = np.full((bsz, m), -1)
+    for k, w in enumerate(winner):
+        flat_winner[k, :len(w)] = w
+    # the pieces from window j to window j + d (d - 1 boundaries dropped: never a cut, only
+    # beside a short segment, the grid's artefact): cost (B, m + 1, width, width) by j + d
+    costs = []
+    for d in range(1, DROP + 2):
+        cost = np.full((bsz, m + 1, width, width), np.inf)
+        j = np.arange(m + 1 - d)
+        ok = (j[None] + d) <= n_seg[:, None]
+        if d > 1:
+            inner = np.stack([pinned[:, j + e] for e in range(1, d)], -1).any(-1)
+            short = np.stack([seg_len[:, j + e] for e in range(d)], -1).min(-1) < SHORT_FRAC * min_len
+            ok &= ~inner & short
+        kk, jj = np.nonzero(ok)
+        if len(kk):
+            shape = (len(kk), width, width)
+            ia = np.broadcast_to(np.arange(width)[None, :, None], shape)
+            ib = np.broadcast_to(np.arange(width)[None, None, :], shape)
+            kk4 = np.broadcast_to(kk[:, None, None], shape)
+            jj4 = np.broadcast_to(jj[:, None, None], shape)
+            y0 = win[kk4, jj4, ia]
+            y1 = win[kk4, jj4 + d, ib]
+            good = win_ok[kk4, jj4, ia] & win_ok[kk4, jj4 + d, ib]
+            fixed = pinned[kk4, jj4] & pinned[kk4, jj4 + d]
+            good &= (y1 - y0 >= min_len) | (fixed & (y1 > y0))
+            sel = np.flatnonzero(good.ravel())
+            shot, jf, a_i, b_i = kk4.ravel()[sel], jj4.ravel()[sel], ia.ravel()[sel], ib.ravel()[sel]
+            y0, y1 = y0.ravel()[sel], y1.ravel()[sel]
+            sig = flat_winner[shot, jf] if d == 1 else np.full(len(shot), -1)
+            c = np.full(len(shot), np.inf)
+            for i, (_rows, (mom, q), beta_move, beta_hold) in enumerate(weighted):
+                # one step: the signal that explained the segment on the grid; a dropped
+                # boundary: every signal
+                use = np.flatnonzero(((sig == i) | (sig < 0)) & (where[i][shot] >= 0))
+                if not len(use):
+                    continue
+                at = where[i][shot[use]]
+                c[use] = np.minimum(c[use], piece_costs(mom, q, at, y0[use], y1[use], beta_move[at],
+                                                        beta_hold[at], rho[shot[use]]))
+            cost[shot, jf + d, a_i, b_i] = c
+        costs.append(cost)
+    # the chain's cheapest path, all shots at once: f (B, m + 1, width) the cost so far
+    f = np.full((bsz, m + 1, width), np.inf)
+    f[:, 0, 0] = 0.0
+    back_d = np.zeros((bsz, m + 1, width), int)
+    back_a = np.zeros((bsz, m + 1, width), int)
+    for j2 in range(1, m + 1):
+        best = np.full((bsz, width), np.inf)
+        for d, cost in enumerate(costs, 1):
+            if j2 - d < 0:
+                break
+            c = f[:, j2 - d, :, None] + cost[:, j2]  # (B, a, b)
+            a_best = np.argmin(c, 1)
+            c_best = np.take_along_axis(c, a_best[:, None], 1)[:, 0]
+            better = c_best < best
+            best = np.where(better, c_best, best)
+            back_d[:, j2] = np.where(better, d, back_d[:, j2])
+            back_a[:, j2] = np.where(better, a_best, back_a[:, j2])
+        f[:, j2] = best
+    out = []
     for k, st in enumerate(starts):
-        wins = windows[k]
-        f = np.zeros(1)  # cost so far, per frame of the current window
-        back = []
-        for j in range(len(st)):
-            na, nb = len(wins[j]), len(wins[j + 1])
-            c = cost[i:i + na * nb].reshape(na, nb) + f[:, None]
-            i += na * nb
-            back.append(np.argmin(c, 0))
-            f = c.min(0)
-        if not np.isfinite(f[0]):  # no path keeps every piece long enough: the grid's
-            out.append(st)
+        j, a = int(n_seg[k]), 0
+        if not np.isfinite(f[k, j, a]):  # no path keeps every piece long enough: the grid's
+            out.append(list(st))
             continue
-        pick = [0]  # the end's one frame, then back window by window to the start's
-        for j in range(len(st) - 1, -1, -1):
-            pick.append(int(back[j][pick[-1]]))
-        pick = pick[::-1]
-        out.append([wins[j][pick[j]] for j in range(len(st))])
+        picks = []
+        while j > 0:
+            j, a = j - int(back_d[k, j, a]), int(back_a[k, j, a])
+            picks.append(int(win[k, j, a]))
+        out.append(picks[::-1])
     return out
 
 
@@ -567,12 +628,12 @@ def _grid_partition(points, weighted, cut_at, n, min_len, rho, chunk: int = 64):
         grid = np.array([sorted(points[k]) + [n] * (width - len(points[k])) for k in ks])
         cost = np.full((len(ks), width, width), np.inf)
         which = np.zeros((len(ks), width, width), int)  # the signal each piece is cheapest in
-        for i_sig, ((_rows, x, beta_move, beta_hold), loc) in enumerate(zip(weighted, where)):
+        for i_sig, ((_rows, (mom, q), beta_move, beta_hold), loc) in enumerate(zip(weighted, where)):
             have = np.flatnonzero(loc[ks] >= 0)
             if not len(have):
                 continue
             r = loc[ks[have]]
-            c = segment_costs(x[r], grid[have], beta_move[r], beta_hold[r], rho[ks[have]])
+            c = segment_costs(mom, q, r, grid[have], beta_move[r], beta_hold[r], rho[ks[have]])
             which[have] = np.where(c < cost[have], i_sig, which[have])
             cost[have] = np.minimum(cost[have], c)
         length = grid[:, None, :] - grid[:, :, None]
@@ -947,14 +1008,30 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             aimed = tuple(world.following(m, world_from_cam[m], f, cut[m]).expand(m, b)
                           for f in (follow, follow * np.array([0.0, 1.0, 0.0])))
     # change points: each segment in whichever frame of reference and basis explains it
-    # best (the world's camera basis and fixed axes; for a moving subject its carried frame
-    # in both, or turns relative to the sight line to it: fully, or the operator's pan only)
+    # best. Translations along the world's fixed axes (turns as in the camera basis); where
+    # the pivot stands still (a still subject, the point the views converge on) the polar
+    # rates about it (distance, azimuth, elevation, turns relative to the sight line: an
+    # arc, and an arc with a dolly, are straight lines there), else the camera basis. For
+    # a moving subject: its carried frame in the camera basis, fixed axes and polar form,
+    # and turns relative to the operator's pan after it. (The camera basis of a still
+    # pivot and the turns relative to the full pan and tilt after a moving one won no
+    # shots the others did not: the round trip's count rose without them.)
     lin = 1.0 / (M.NORMAL_PACE["forward"] * np.asarray(size_len, float))[:, None, None]
 
     def fixed_axes(fr):  # translations along the world's axes, turns as in the camera basis
         return np.concatenate([fr.parts["step"] * lin, fr.norm[..., 3:]], -1)
 
-    signals = [(world.norm, ~moving_subject), (fixed_axes(world), ~moving_subject)]
+    def polar(fr, rows, pos, rot, piv):  # the frame ``fr`` (of shots ``rows``) in polar form
+        head = fr.following(np.arange(len(rows)), rot, sight_turn(pos, piv, fps), cut[rows])
+        out = np.zeros((b, n, 7))
+        out[rows] = polar_velocities(pos, piv, head.norm[..., 3:], size_len[rows], fps, cut[rows])
+        return out
+
+    still = world.still_pivot
+    signals = [(fixed_axes(world), ~moving_subject), (world.norm, ~moving_subject & ~still)]
+    if still.any():
+        rows = np.flatnonzero(still)
+        signals.append((polar(world.take(rows), rows, position[rows], world_from_cam[rows], pivot[rows]), still))
     if carried is not None:
         m = np.flatnonzero(moving_subject)
         # the operator's pan only: the sight line's turn about world +Y, which is the turn
@@ -962,7 +1039,8 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         pan_after = np.zeros((b, n))
         pan_after[m] = follow[..., 1] * ~cut[m]
         signals += [(carried.norm, moving_subject), (fixed_axes(carried), moving_subject),
-                    (aimed[0].norm, moving_subject), (aimed[1].norm, moving_subject)]
+                    (aimed[1].norm, moving_subject),
+                    (polar(carried.take(m), m, cpos, crot, cpivot), moving_subject)]
     starts = change_points(signals, cut, fps, np.where(pivot_kind == "subject", RHO, RHO_FREE))
     # on a path without a subject (tracked footage: no planned easing) the camera standing
     # nearly still for MIN_HOLD_S is a hold of its own, however cheaply a slow move's tail
@@ -1017,6 +1095,15 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
                 fps, n, aimed=None):
     shot, first, end, _ = table
     s = len(shot)
+    if TRIM:
+        # the TRIM pairs either side of a boundary without a cut are left out of the means:
+        # a boundary a frame off puts one pair of the neighbour's move (or its start's jerk)
+        # into a segment, and one pair at a carried move's speed outweighs a hold's tolerance
+        keep = keep.copy()
+        inner = np.flatnonzero((first > 0) & keep[shot, np.maximum(first - 1, 0)])
+        for d in range(TRIM):
+            keep[shot[inner], np.minimum(first[inner] + d, keep.shape[1] - 1)] = False
+            keep[shot[inner], first[inner] - 1 - d] = False
     rw = world.read(table, keep)
     frame_of = np.zeros(s, int)  # 0 world, 1 subject frame, 2 ride, 3 turns with the sight line (4: its pan)
     mask, coef, mean_v = rw["mask"].copy(), rw["coef"].copy(), rw["mean_v"].copy()
