@@ -6,6 +6,7 @@ amount words and explicit amounts; physical limits filming a person; style jitte
 from __future__ import annotations
 
 import itertools
+import subprocess
 
 import numpy as np
 import pytest
@@ -415,3 +416,34 @@ def test_sampled_v2_shots_have_no_jump_but_at_their_cuts():
                 if not (moving[b] and dist[max(i - 3, 0):i + 4].min() < subjects.size[b].max()):
                     jumps.append((int(b), i, float(pos[i]), float(ang[i])))
     assert not jumps, f"{len(jumps)} jumps, first {jumps[:5]}"
+
+
+def test_a_subject_that_runs_into_a_fixed_camera_is_reported(tmp_path):
+    """A hold in front of a subject walking at it: the subject reaches the camera and its
+    box would shove it along (no hold any more). `lenscraft shoot` films it all the same
+    and warns, naming the frame; the sequence simulator marks the shot as not filmable as
+    asked (the round trip and the v2 dataset leave such shots out). Filmed from behind,
+    the subject walks away: no warning."""
+    warned = []
+    for view in ("front", "back"):
+        spec = tmp_path / f"{view}.yaml"
+        spec.write_text(f"initial: {{subject_view: {view}, shot_size: MS}}\n"
+                        "segments: [{movement: {type: static}, duration_s: 8}]\n"
+                        "subject: {class: human, motion: linear}\n")
+        res = subprocess.run(["lenscraft", "shoot", str(spec), "--out", str(tmp_path / view)],
+                             capture_output=True, text=True)
+        assert res.returncode == 0, res.stderr
+        assert (tmp_path / view / "trajectory.json").exists()
+        warned.append("runs into the camera at frame" in res.stderr)
+    assert warned == [True, False]
+    # the sequence simulator: the same hold, filmed in a batch, is refused with the reason
+    from lenscraft.language.schema import parse_shot
+    from lenscraft.simulate import sequence as S
+    from lenscraft.subject import SubjectBatch, track_from_spec
+
+    shot = parse_shot({"initial": {"subject_view": "front", "shot_size": "MS"},
+                       "segments": [{"movement": {"type": "static"}, "duration_s": 8}]})
+    subjects = SubjectBatch.from_tracks([track_from_spec({"class": "human", "motion": "linear"}, 241, 30.0)])
+    seq = S.from_shots([shot], np.array([True]), 30.0)
+    out = S.film(seq, subjects, 30.0, np.random.default_rng(0))
+    assert not out.valid[0] and "runs into the camera" in out.reason[0] and out.shoved[0] > 0

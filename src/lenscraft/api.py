@@ -399,6 +399,8 @@ def _film_sequence(shot: Shot, batch, subject: SubjectTrack, n_frames: int, fps:
         raise InputError(reason[0])
     _check_spans(seq, duration, fps)
     out = S.render(seq, batch, fps, amount, duration, np.random.default_rng(seed))
+    if out.shoved[0] >= 0:  # filmed all the same: the user sees the path and the reason
+        warnings.warn(S.shove_message(int(out.shoved[0]), fps), UserWarning, stacklevel=3)
     traj = Trajectory(out.position[0], out.rotation[0], out.focal_length_mm[0], fps,
                       subject=subject, shot=shot.to_dict(), engine="simulator")
     traj.extra["segments"] = [{"first": int(a), "last": int(b), "cut": bool(c)}

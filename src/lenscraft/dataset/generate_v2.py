@@ -289,6 +289,7 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
     seq_all, cls_all, mot_all = sample_sequences(n, r_shot)
     col: dict[str, Any] = {k: [None] * n for k in ("shot", "shot_resolved", "caption", "caption_low")}
     n_frames, valid_of = np.zeros(n, np.int32), np.zeros(n, bool)
+    shoved_of = np.zeros(n, bool)
     moving_of, class_of, motion_of = np.zeros(n, bool), np.zeros(n, int), np.zeros(n, int)
     row_arrays = {name: np.zeros((n, 3)) for name in ROW_ARRAYS}
     where = np.zeros((n, 2), np.int64)  # (fps group, shot in the group)
@@ -348,6 +349,9 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
         n_segs.append(per_shot)
         where[shots, 0], where[shots, 1] = g, np.arange(len(shots))
         n_frames[shots], valid_of[shots] = film.n_frames, film.reason == ""
+        for part, out, _trimmed in film.parts:  # a subject that runs into the camera shoves it
+            shoved_of[shots[part]] = out.shoved >= 0
+        valid_of[shots] &= ~shoved_of[shots]
         moving_of[shots] = np.asarray(subjects.moving)
         class_of[shots], motion_of[shots] = subjects.class_index, subjects.motion_index
         for name, key in zip(ROW_ARRAYS, ("size", "abox_offset", "abox_size")):
@@ -376,7 +380,8 @@ def make_shard_v2(settings, index: int) -> tuple[dict[str, Any], bytes]:
     summary = {
         "index": int(index), "file": S.file_name(index), "rows": int(n),
         "sha256": S.sha256_bytes(data), "bytes": len(data), "sensor_mm": [36.0, 20.25],
-        "value_counts": counts, "rejections": {"cannot_reach_final": int(n - valid_of.sum())},
+        "value_counts": counts, "rejections": {"cannot_reach_final": int(n - valid_of.sum() - shoved_of.sum()),
+                       "subject_runs_into_camera": int(shoved_of.sum())},
         "sums": N.merge_sums(sums),
     }
     return summary, data

@@ -348,7 +348,7 @@ TRIM = 1
 FLOOR = 0.1
 #: the cost of one more segment (a move; a hold), in units of the weighted residual
 BETA_MOVE = 20.0
-BETA_HOLD = 10.0
+BETA_HOLD = 7.0
 #: ... raised by this x the share of the weighted signal that is shake (a split fits shake)
 KAPPA = 1.0
 #: a move's residual is forgiven in proportion to its size (the frame of reference bends a

@@ -65,6 +65,8 @@ SETUP = tuple(V.SETUP_FIELDS)
 DOLLY_IN_MAX = 0.85
 #: cranes and tilts stop this short of straight up or down
 MAX_ELEVATION = np.radians(85.0)
+#: a camera moved more than this share of the subject's length by its box was shoved
+SHOVE_MIN = 0.01
 #: the heading that carries follow / track is smoothed over this many seconds
 RIDE_SMOOTH_S = 0.3
 
@@ -123,6 +125,9 @@ class Filmed:
     duration: np.ndarray  # (n,) seconds
     valid: np.ndarray  # (B,) False where a request cannot be filmed (reason in ``reason``)
     reason: list = field(default_factory=list)  # (B,) '' or why
+    #: (B,) the first frame at which a moving subject ran into the camera and shoved it out
+    #: of its box (-1: never): the path no longer does what its segments say
+    shoved: np.ndarray | None = None
 
 
 # --- the subject's ROI and the camera state ---------------------------------------------------
@@ -522,7 +527,13 @@ def render(seq: SequenceBatch, subjects: SubjectBatch, fps: float, amount, durat
     half = size / 2.0 + (BOX_MARGIN * size.max(-1))[:, None]
     # radially from the box's centre: continuous where a move crosses into the box (the
     # nearest face flips between front and back when the camera nears the middle)
+    planned = pos
     pos = push_out_radial(pos, c, np.broadcast_to(half[:, None], pos.shape) * 1.0001, (np.cos(yaw), np.sin(yaw)))
+    # a camera pushed out of a moving subject's box was run into (a dolly that reaches a
+    # still subject is clamped before it gets there)
+    hit = (np.linalg.norm(pos - planned, axis=-1) > SHOVE_MIN * size.max(-1)[:, None]) & _moving(subjects)[:, None]
+    hit &= np.arange(t_max)[None] < n_frames[:, None]
+    shoved = np.where(hit.any(1), np.argmax(hit, 1), -1)
     style = np.where(seq.seg_style >= 0, seq.seg_style, seq.style[seq.shot])
     frame_style = np.where(frame_seg >= 0, style[np.maximum(frame_seg, 0)], 0)
     pivot = c + np.einsum("btij,bj->bti", yaw_matrix(yaw), st.off)  # the last setup's ROI
@@ -530,7 +541,7 @@ def render(seq: SequenceBatch, subjects: SubjectBatch, fps: float, amount, durat
                          np.random.default_rng(0) if rng is None else rng)
     pos[..., 1] = np.maximum(pos[..., 1], M.ground_clearance(size[:, 1])[:, None])
     return Filmed(pos, matrix_to_quat_fast(rot), focal, n_frames, first, last, amount, duration,
-                  np.ones(b, bool), [""] * b)
+                  np.ones(b, bool), [""] * b, shoved)
 
 
 def film(seq: SequenceBatch, subjects: SubjectBatch, fps: float,
@@ -540,9 +551,17 @@ def film(seq: SequenceBatch, subjects: SubjectBatch, fps: float,
     start: list = []
     amount, duration, reason = resolve(seq, subjects, fps, start_out=start)
     out = render(seq, subjects, fps, amount, duration, rng, start=start[0])
+    reason = [r or (shove_message(int(f), fps) if f >= 0 else "") for r, f in zip(reason, out.shoved)]
     out.valid = np.array([r == "" for r in reason])
-    out.reason = list(reason)
+    out.reason = reason
     return out
+
+
+def shove_message(frame: int, fps: float) -> str:
+    """Why a shot whose subject runs into the camera cannot be filmed as asked."""
+    return (f"the subject runs into the camera at frame {frame} ({frame / fps:.2f} s) and would shove "
+            "it out of its way; start the camera further from the subject's path, or let it travel "
+            "(a travel is carried with the subject)")
 
 
 # --- from descriptions ---------------------------------------------------------------------------
