@@ -339,7 +339,8 @@ PROGRESS_POLY = np.array([[0, 1, 0, 0], [0, 0, 1, 0], [0, 2, -1, 0], [0, 0, 3, -
 GRID_S = 0.3
 #: ... then each moved to the best frame within this share of a grid step of it
 REACH_FRAC = 0.5
-#: ... or dropped, up to this many in a row
+#: ... or dropped, up to this many in a row, beside a segment shorter than SHORT_FRAC x the
+#: minimum length
 DROP = 1
 SHORT_FRAC = 3.0
 #: pairs either side of a boundary without a cut left out of a segment's reading
@@ -506,10 +507,12 @@ def _refine(starts, winner, weighted, cuts, n, min_len, rho, reach) -> list[list
     ``reach`` of each, jointly (a chain of windows, by dynamic programming): a segment read
     a grid step into its neighbour takes a share of that neighbour's move into its mean.
     Each segment is costed in the signal that explained it best on the grid (``winner``).
-    A boundary may also be dropped (up to ``DROP`` in a row, never a cut), the piece that
-    spans it costed in every signal: on the grid a beat that ends between two grid points
-    can only be cut out with a short piece of its own, which costs less than either grid
-    point would, yet more than the boundary at its own frame."""
+    A boundary beside a segment shorter than ``SHORT_FRAC`` minimum lengths may also be
+    dropped (up to ``DROP`` in a row, never a cut), the piece that spans it costed in
+    every signal: on the grid a beat that ends between two grid points can only be cut
+    out with a short piece of its own, which costs less than either grid point would, yet
+    more than the boundary at its own frame. All shots at once: windows padded to
+    2 ``reach`` + 1 frames, costs (B, boundaries, frames, frames) per step."""
     where = []
     for rows, *_rest in weighted:
         loc = np.full(len(starts), -1)
