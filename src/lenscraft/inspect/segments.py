@@ -1025,9 +1025,16 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         return np.concatenate([fr.parts["step"] * lin, fr.norm[..., 3:]], -1)
 
     def polar(fr, rows, pos, rot, piv):  # the frame ``fr`` (of shots ``rows``) in polar form
-        head = fr.following(np.arange(len(rows)), rot, sight_turn(pos, piv, fps), cut[rows])
+        # the turns left after the sight line's, about world up, the horizontal right and
+        # the view axis (the rates of the yaw, pitch and roll angles): a tilt with a dutch
+        # turns about the horizontal, not about the rolling camera's own X
+        omega = (rotation_steps(rot) * fps - sight_turn(pos, piv, fps)) * ~cut[rows][..., None]
+        z_cam = rot[:, :-1, :, 2]
+        up = np.broadcast_to(np.array([0.0, 1.0, 0.0]), z_cam.shape)
+        turns = _solve3(np.stack([up, fr.parts["x_h"], z_cam], -1), omega)
+        rel = np.concatenate([turns / fr.scale[..., 3:6], fr.norm[..., 6:]], -1)
         out = np.zeros((b, n, 7))
-        out[rows] = polar_velocities(pos, piv, head.norm[..., 3:], size_len[rows], fps, cut[rows])
+        out[rows] = polar_velocities(pos, piv, rel, size_len[rows], fps, cut[rows])
         return out
 
     still = world.still_pivot
