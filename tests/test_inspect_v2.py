@@ -330,7 +330,7 @@ def test_roundtrip_v2_against_the_sequence_simulator(roundtrip):
     """Issue 13's round trip: 2,000 sampled v2 shots (1-4 segments, compound sets of up to
     3 names, every pace, amount and style, static and moving subjects of every class).
     Regression floors under the measured figures (docs/inspector.md, "Inspector v2": count
-    90.6%, set 85.9% / 95.7% with trades, pace 98.7%, style 95.0%, of 1,948 shots the
+    91.0%, set 85.8% / 95.6% with trades, pace 98.7%, style 95.1%, of 1,948 shots the
     simulator could film: 52 whose subject runs into the camera are refused); the issue's
     targets (segment count 95%, movement set 90%, pace 85%, style 90%) are met for pace and
     style, for the set only counting trades of equivalent axes, not for count."""

@@ -447,3 +447,27 @@ def test_a_subject_that_runs_into_a_fixed_camera_is_reported(tmp_path):
     seq = S.from_shots([shot], np.array([True]), 30.0)
     out = S.film(seq, subjects, 30.0, np.random.default_rng(0))
     assert not out.valid[0] and "runs into the camera" in out.reason[0] and out.shoved[0] > 0
+
+
+def test_sampled_v2_views_never_turn_over_the_vertical():
+    """A crane pitches the view by the angle it climbs and a tilt adds its own: together they
+    stop short of straight up or down (``sequence.MAX_ELEVATION``), over 400 sampled v2
+    shots filmed locked. A crane up with a tilt down used to carry the view past straight
+    down, where it turns over (the inspector read the crane's end as a crane down)."""
+    from lenscraft.dataset.sequences import sample_sequences
+    from lenscraft.simulate import sequence as S
+    from lenscraft.subject import sample_subjects
+
+    fps = 30.0
+    seq, cls, mot = sample_sequences(400, np.random.default_rng(17))
+    seq.style[:] = 0
+    probe = sample_subjects(cls, mot, 2, fps, np.random.default_rng(5))
+    _, duration, _ = S.resolve(seq, probe, fps)
+    frames = int(np.round(np.bincount(seq.shot, duration, minlength=400).max() * fps)) + 2
+    subjects = sample_subjects(cls, mot, frames, fps, np.random.default_rng(5))
+    out = S.film(seq, subjects, fps, np.random.default_rng(6))
+    view = Rotation.from_quat(out.rotation.reshape(-1, 4)).apply([0.0, 0.0, -1.0]).reshape(out.rotation.shape[:2] + (3,))
+    pitch = np.degrees(np.arcsin(np.clip(view[..., 1], -1, 1)))
+    inside = np.arange(out.rotation.shape[1])[None] < out.n_frames[:, None]
+    worst = np.abs(np.where(inside, pitch, 0.0)).max()
+    assert worst <= np.degrees(S.MAX_ELEVATION) + 0.5, worst

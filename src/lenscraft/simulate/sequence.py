@@ -277,7 +277,8 @@ def _amounts(seq, rows, st, shot, subjects, c, yaw):
 def _clamp(amt, st, shot, subjects, pivot, dist, c, yaw):
     """Keep planned moves physical: a dolly in stops short of the pivot and at the subject's
     box (with its margin) where its line enters it, a pedestal or crane above the ground
-    clearance and short of straight overhead, a tilt short of vertical."""
+    clearance and short of straight overhead, a tilt (with the crane's own pitch) short of
+    vertical."""
     amt = amt.copy()
     clear = M.ground_clearance(subjects.size[shot, 1])
     p = st.p[shot]
@@ -292,8 +293,11 @@ def _clamp(amt, st, shot, subjects, pivot, dist, c, yaw):
     amt[:, AX["elevation"]] = np.clip(amt[:, AX["elevation"]], np.minimum(el_low - el_now, 0.0),
                                       np.maximum(MAX_ELEVATION - el_now, 0.0))
     look = st.r[shot][:, :, 2]  # camera +Z (points back): pitch of the view = asin(-z_y)
-    pitch_now = np.arcsin(np.clip(-look[:, 1], -1, 1))
-    amt[:, AX["pitch"]] = np.clip(amt[:, AX["pitch"]], -MAX_ELEVATION - pitch_now, MAX_ELEVATION - pitch_now)
+    # the crane pitches the view down by the angle it climbs; the tilt adds its own, and
+    # together they stop short of vertical (past it the view turns over)
+    pitch_base = np.arcsin(np.clip(-look[:, 1], -1, 1)) - amt[:, AX["elevation"]]
+    amt[:, AX["pitch"]] = np.clip(amt[:, AX["pitch"]], np.minimum(-MAX_ELEVATION - pitch_base, 0.0),
+                                  np.maximum(MAX_ELEVATION - pitch_base, 0.0))
     return amt
 
 
