@@ -379,6 +379,23 @@ def test_a_spec_file_given_where_the_prompt_goes_is_read_as_the_spec(tmp_path):
     assert len(doc["segments"]) == 3 and "translation" not in doc
 
 
+def _film_sampled_locked(n: int, seeds: tuple[int, int, int], fps: float = 30.0):
+    """``n`` sampled v2 shots (``dataset.sequences``, every class, half moving) filmed
+    locked by the sequence simulator, their subjects' tracks long enough for the longest
+    -> (SequenceBatch, SubjectBatch, Filmed). ``seeds``: descriptions, subjects, film."""
+    from lenscraft.dataset.sequences import sample_sequences
+    from lenscraft.simulate import sequence as S
+    from lenscraft.subject import sample_subjects
+
+    seq, cls, mot = sample_sequences(n, np.random.default_rng(seeds[0]))
+    seq.style[:] = 0
+    probe = sample_subjects(cls, mot, 2, fps, np.random.default_rng(seeds[1]))
+    _, duration, _ = S.resolve(seq, probe, fps)
+    frames = int(np.round(np.bincount(seq.shot, duration, minlength=n).max() * fps)) + 2
+    subjects = sample_subjects(cls, mot, frames, fps, np.random.default_rng(seeds[1]))
+    return seq, subjects, S.film(seq, subjects, fps, np.random.default_rng(seeds[2]))
+
+
 def test_sampled_v2_shots_have_no_jump_but_at_their_cuts():
     """Sampled v2 shots (every subject class, half of them moving, weaving ones included;
     dollies into long subjects; rides after other moves), filmed locked: no step in position
@@ -387,18 +404,7 @@ def test_sampled_v2_shots_have_no_jump_but_at_their_cuts():
     moving subject walks into the camera's place (the camera is pushed out of its box). Dollies crossing into a long
     subject's box used to flip between its front and back faces, and rides started with a
     turn by the heading's smoothing."""
-    from lenscraft.dataset.sequences import sample_sequences
-    from lenscraft.simulate import sequence as S
-    from lenscraft.subject import sample_subjects
-
-    fps = 30.0
-    seq, cls, mot = sample_sequences(300, np.random.default_rng(11))
-    seq.style[:] = 0
-    probe = sample_subjects(cls, mot, 2, fps, np.random.default_rng(3))
-    _, duration, _ = S.resolve(seq, probe, fps)
-    frames = int(np.round(np.bincount(seq.shot, duration, minlength=300).max() * fps)) + 2
-    subjects = sample_subjects(cls, mot, frames, fps, np.random.default_rng(3))
-    out = S.film(seq, subjects, fps, np.random.default_rng(4))
+    seq, subjects, out = _film_sampled_locked(300, seeds=(11, 3, 4))
     moving = np.linalg.norm(np.ptp(subjects.center, axis=1), axis=-1) > 1e-6
     jumps = []
     for b in np.flatnonzero(out.valid):
@@ -454,18 +460,9 @@ def test_sampled_v2_views_never_turn_over_the_vertical():
     stop short of straight up or down (``sequence.MAX_ELEVATION``), over 400 sampled v2
     shots filmed locked. A crane up with a tilt down used to carry the view past straight
     down, where it turns over (the inspector read the crane's end as a crane down)."""
-    from lenscraft.dataset.sequences import sample_sequences
     from lenscraft.simulate import sequence as S
-    from lenscraft.subject import sample_subjects
 
-    fps = 30.0
-    seq, cls, mot = sample_sequences(400, np.random.default_rng(17))
-    seq.style[:] = 0
-    probe = sample_subjects(cls, mot, 2, fps, np.random.default_rng(5))
-    _, duration, _ = S.resolve(seq, probe, fps)
-    frames = int(np.round(np.bincount(seq.shot, duration, minlength=400).max() * fps)) + 2
-    subjects = sample_subjects(cls, mot, frames, fps, np.random.default_rng(5))
-    out = S.film(seq, subjects, fps, np.random.default_rng(6))
+    _, _, out = _film_sampled_locked(400, seeds=(17, 5, 6))
     view = Rotation.from_quat(out.rotation.reshape(-1, 4)).apply([0.0, 0.0, -1.0]).reshape(out.rotation.shape[:2] + (3,))
     pitch = np.degrees(np.arcsin(np.clip(view[..., 1], -1, 1)))
     inside = np.arange(out.rotation.shape[1])[None] < out.n_frames[:, None]
