@@ -103,6 +103,10 @@ MIN_HOLD_S = 0.5
 #: a set explains a segment when its residual is below FIT_ABS + FIT_REL x the motion
 FIT_ABS = 0.06
 FIT_REL = 0.12
+#: the channel groups (indices into BASIS) a set must each explain within FIT_ABS + FIT_REL x
+#: that group's motion: translations and the pan and tilt (the arc and the crane mix them),
+#: the roll, the focal length
+GROUPS = ([0, 1, 2, 3, 4], [5], [6])
 #: sets whose columns' Gram matrix has det / prod(diag) below this are dependent
 HADAMARD_MIN = 0.05
 #: an axis of a set carries at least this many normal paces
@@ -359,12 +363,22 @@ RHO = 0.03
 RHO_FREE = 0.06
 
 
-def noise_rms(vel, fps, smooth_s=0.15):
+def noise_rms(vel, fps, smooth_s=0.15, robust=False):
     """Shake amplitude (B, C) of per-pair velocities (B, N, C), in their integrated units:
-    the RMS of the path less its Gaussian smoothing over ``smooth_s``."""
+    the RMS of the path less its Gaussian smoothing over ``smooth_s``. ``robust``: read
+    from the median square instead (a Gaussian's median square is ROBUST_SQ of its mean
+    square), so one jerk (a boundary, a fast beat) does not pass for a shaky shot."""
     sm = gaussian_filter1d(vel, smooth_s * fps, axis=1, mode="nearest")
     drift = np.cumsum(vel - sm, 1) / fps
-    return np.sqrt(np.mean((drift - drift.mean(1, keepdims=True)) ** 2, 1))
+    sq = (drift - drift.mean(1, keepdims=True)) ** 2
+    if robust:
+        return np.sqrt(np.median(sq, 1) / ROBUST_SQ)
+    return np.sqrt(np.mean(sq, 1))
+
+
+#: the median of chi-square with one degree of freedom: a Gaussian's median square over its
+#: mean square
+ROBUST_SQ = float(chi2.ppf(0.5, 1))
 
 
 def _power_sums(n_max, k_max=6):
@@ -686,6 +700,12 @@ def explain(mean_v, arc, crane, noise=None, radial=None):
     cols = np.concatenate([np.broadcast_to(np.eye(7), (s, 7, 7)), arc[..., None], crane[..., None]], -1)
     norm = np.linalg.norm(mean_v, axis=-1)
     tol = FIT_ABS + FIT_REL * norm + 2.0 * np.linalg.norm(noise, axis=-1)
+    # each group of channels is held to its own tolerance: the relative part allows for
+    # the columns' mismatch inside a group (the arc and the crane mix translations and
+    # turns), which cannot leak into the roll or the focal length; a large arc must not
+    # hide a zoom beside it
+    tol_g = np.stack([FIT_ABS + FIT_REL * np.linalg.norm(mean_v[:, g], axis=-1)
+                      + 2.0 * np.linalg.norm(noise[:, g], axis=-1) for g in GROUPS], -1)  # (S, G)
     # an axis must carry more than the shake could: per axis of the basis; the pivot turns
     # take the noise of the turn they include
     floor = AXIS_MIN + 2.0 * np.concatenate([noise, noise[:, 3:4], noise[:, 4:5]], -1)  # (S, 9)
@@ -706,10 +726,13 @@ def explain(mean_v, arc, crane, noise=None, radial=None):
         gtg = np.swapaxes(g, -1, -2) @ g + 1e-9 * np.eye(k)
         rhs = np.einsum("sqji,sj->sqi", g, mv)
         coef, hadamard = _solve_small(gtg, rhs)  # (S', Q, k)
-        res = np.linalg.norm(mv[:, None] - np.einsum("sqjk,sqk->sqj", g, coef), axis=-1)
+        miss = mv[:, None] - np.einsum("sqjk,sqk->sqj", g, coef)  # (S', Q, 7)
+        res_g = np.stack([np.linalg.norm(miss[..., gr], axis=-1) for gr in GROUPS], -1)  # (S', Q, G)
         if radial is not None:
-            res = np.hypot(res, _radial_miss(radial, open_rows, subs, coef))
+            res_g[..., 0] = np.hypot(res_g[..., 0], _radial_miss(radial, open_rows, subs, coef))
+        res = np.linalg.norm(res_g, axis=-1)
         weak = (np.abs(coef) < floor[open_rows][:, subs]).any(-1)
+        weak |= (res_g > tol_g[open_rows][:, None]).any(-1)
         # sets whose axes can cancel one another (a truck, a pan and the arc they make)
         # explain noise with large opposite amounts: not a reading
         weak |= hadamard < HADAMARD_MIN
@@ -718,7 +741,7 @@ def explain(mean_v, arc, crane, noise=None, radial=None):
         # tells a truck with a pan from an arc)
         q = np.argmin(res, -1)
         r = res[np.arange(len(open_rows)), q]
-        take = r <= tol[open_rows]
+        take = np.isfinite(r)
         local = np.flatnonzero(take)
         idx = open_rows[local]
         for j in range(k):
@@ -827,7 +850,7 @@ class _Frame:
         self.crane = crane * np.radians(M.NORMAL_PACE["elevation"]) / self.scale[..., :7]
         self.fps = fps
         # the shake's amplitude (normal paces x s): the integrated path less its smoothing
-        self.amp = noise_rms(self.norm, fps, SMOOTH_S)
+        self.amp = noise_rms(self.norm, fps, SMOOTH_S, robust=True)
 
     def following(self, rows, world_from_cam, follow, cut) -> "_Frame":
         """This frame for shots ``rows``, its turns taken relative to ``follow`` (their (B', N,
@@ -839,7 +862,7 @@ class _Frame:
         out.coef = out.coef.copy()
         out.coef[..., 3:6] -= _solve3(turns, follow * ~cut[..., None])
         out.norm = out.coef / out.scale[..., :7]
-        out.amp = noise_rms(out.norm, self.fps, SMOOTH_S)
+        out.amp = noise_rms(out.norm, self.fps, SMOOTH_S, robust=True)
         out.still_pivot = np.zeros(len(rows), bool)
         return out
 

@@ -44,13 +44,18 @@ _Y = np.array([0.0, 1.0, 0.0])
 
 
 def horizontal_right(rotation):
-    """The camera's right vector (..., 3) laid flat: its X column without the vertical part
-    (world +X-like when looking straight down with X vertical, which cannot happen for a
-    camera whose X column is horizontal at the start)."""
-    x = rotation[..., :, 0].copy()
-    x[..., 1] = 0.0
+    """The view's horizontal right (..., 3): across the line of sight and level,
+    whatever the camera's roll (a dutch tilts the frame, not the track a truck runs on or
+    the axis a crane swings about). Looking straight up or down, where the line of sight
+    gives no horizontal, the camera's X column laid flat (world +X if that is vertical too)."""
+    z = rotation[..., :, 2]
+    x = np.stack([z[..., 2], np.zeros_like(z[..., 0]), -z[..., 0]], -1)  # -z x world up
     n = np.linalg.norm(x, axis=-1, keepdims=True)
-    return np.where(n > 1e-9, x / np.maximum(n, 1e-12), np.array([1.0, 0.0, 0.0]))
+    flat = rotation[..., :, 0].copy()
+    flat[..., 1] = 0.0
+    nf = np.linalg.norm(flat, axis=-1, keepdims=True)
+    flat = np.where(nf > 1e-9, flat / np.maximum(nf, 1e-12), np.array([1.0, 0.0, 0.0]))
+    return np.where(n > 1e-3, x / np.maximum(n, 1e-12), flat)
 
 
 def turn_world_y(rot, angle, inplace: bool = False):
