@@ -372,13 +372,17 @@ def noise_rms(vel, fps, smooth_s=0.15, robust=False):
     drift = np.cumsum(vel - sm, 1) / fps
     sq = (drift - drift.mean(1, keepdims=True)) ** 2
     if robust:
-        return np.sqrt(np.median(sq, 1) / ROBUST_SQ)
+        cap = np.quantile(sq, ROBUST_Q, axis=1, keepdims=True)
+        kept = np.where(sq <= cap, sq, 0.0).sum(1) / np.maximum((sq <= cap).sum(1), 1)
+        return np.sqrt(kept / ROBUST_SQ)
     return np.sqrt(np.mean(sq, 1))
 
 
-#: the median of chi-square with one degree of freedom: a Gaussian's median square over its
-#: mean square
-ROBUST_SQ = float(chi2.ppf(0.5, 1))
+#: the share of a shot's squared shake offsets kept (the largest left out), and a Gaussian's
+#: mean square below that quantile over its whole mean square (x f_1(x) = f_3(x) for
+#: chi-square densities)
+ROBUST_Q = 0.5
+ROBUST_SQ = float(chi2.cdf(chi2.ppf(ROBUST_Q, 1), 3) / ROBUST_Q)
 
 
 def _power_sums(n_max, k_max=6):
