@@ -330,17 +330,18 @@ def test_roundtrip_v2_against_the_sequence_simulator(roundtrip):
     """Issue 13's round trip: 2,000 sampled v2 shots (1-4 segments, compound sets of up to
     3 names, every pace, amount and style, static and moving subjects of every class).
     Regression floors under the measured figures (docs/inspector.md, "Inspector v2": count
-    91.0%, set 85.8% / 95.6% with trades, pace 98.7%, style 95.1%, of 1,948 shots the
+    92.5%, set 90.2% / 97.3% with trades, pace 98.6%, style 95.8%, of 1,948 shots the
     simulator could film: 52 whose subject runs into the camera are refused); the issue's
-    targets (segment count 95%, movement set 90%, pace 85%, style 90%) are met for pace and
-    style, for the set only counting trades of equivalent axes, not for count."""
+    targets (segment count 95%, movement set 90%, pace 85%, style 90%) are met for the set
+    (by 0.2 points; the floor leaves room for a few segments), pace and style, not for
+    count."""
     res, _, _ = roundtrip
     assert res["shots"] >= 1900
     assert res["pace"] >= 0.97
-    assert res["sets_or_trade"] >= 0.95
-    assert res["sets"] >= 0.85
-    assert res["count"] >= 0.89
-    assert res["style"] >= 0.94
+    assert res["sets_or_trade"] >= 0.965
+    assert res["sets"] >= 0.895
+    assert res["count"] >= 0.915
+    assert res["style"] >= 0.95
 
 
 def test_roundtrip_readings_are_valid_sequences(roundtrip):

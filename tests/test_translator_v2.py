@@ -439,9 +439,10 @@ def test_cli_shoot_prints_the_reading_and_warns(tmp_path):
     assert doc["translation"]["unsupported"] == ["over the shoulder"]
 
 
-@pytest.mark.xfail(reason="inspector v2 reads 86.7% of the translated segments' movement sets "
-                          "back on 200 prompts, 88.5% on these 30 (target 90%; docs/results.md, "
-                          "Translator v2)", strict=False)
+@pytest.mark.xfail(reason="inspector v2 reads 90.0% of the translated segments' movement sets "
+                          "back on 200 prompts and 55 of these 30 prompts' 61 (90.2%): the target "
+                          "(90%) holds with no margin, so one segment read otherwise would fail it "
+                          "(docs/results.md, Translator v2)", strict=False)
 def test_end_to_end_translate_shoot_inspect_agree():
     import lenscraft
     from lenscraft.inspect import inspect_trajectory

@@ -288,7 +288,7 @@ def _movement_v2(seg: dict) -> dict[str, Any]:
 #: a one-segment compound reading gives way to v1's single name when that name's axes are
 #: in the set and every other axis moves at under this share of its rate (a lens or
 #: framing correction along a v1 move, not a second move)
-V1_MAIN_SHARE = 0.5
+V1_MAIN_SHARE = 0.4
 
 
 def _v1_holds(v1_type: str, seg: dict) -> bool:

@@ -274,7 +274,7 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     rel = p0 - pivot[:, :-1]
     d = np.maximum(np.linalg.norm(rel, axis=-1), 1e-9)
     up = np.broadcast_to(np.array([0.0, 1.0, 0.0]), rel.shape)
-    x_cam, z_cam = r0[..., :, 0], r0[..., :, 2]
+    z_cam = r0[..., :, 2]
     # the horizontal right: across the view (whatever the roll); looking straight up or
     # down, the one the camera's up points from
     x_h = _cross(-z_cam, up)
@@ -282,7 +282,15 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     x_h = _unit(np.where(flat, _cross(r0[..., :, 1], up) * -1.0, x_h))
     towards = -rel / d[..., None]
     trans = np.stack([towards, x_h, up], -1)  # (B, N, 3, 3) columns
-    turns = np.stack([up, x_cam, z_cam], -1)
+    # turns about world up, the horizontal right and the view axis (the rates of the yaw,
+    # pitch and roll angles): a tripod head tilts about the horizontal whatever the dutch.
+    # The axes are those halfway through each pair: looking steeply down, up and the view
+    # axis are nearly one, and the start's axes put a pan's own step into the roll
+    z_mid = _unit(z_cam + world_from_cam[:, 1:, :, 2])
+    x_m = _cross(-z_mid, up)
+    flat_m = np.linalg.norm(x_m, axis=-1, keepdims=True) < 1e-3
+    x_m = _unit(np.where(flat_m, _cross(r0[..., :, 1] + world_from_cam[:, 1:, :, 1], up) * -1.0, x_m))
+    turns = np.stack([up, x_m, z_mid], -1)
     step = np.diff(position, axis=1) * fps
     omega = rotation_steps(world_from_cam) * fps
     zoom = np.diff(logf, axis=1) * fps
@@ -293,10 +301,10 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     arc_t = _solve3(trans, _cross(up, rel) / d[..., None])
     crane_t = _solve3(trans, -_cross(x_h, rel) / d[..., None])
     arc = np.concatenate([arc_t, _solve3(turns, up), np.zeros(rel.shape[:2] + (1,))], -1)
-    crane = np.concatenate([crane_t, _solve3(turns, -x_h), np.zeros(rel.shape[:2] + (1,))], -1)
+    crane = np.concatenate([crane_t, _solve3(turns, -x_m), np.zeros(rel.shape[:2] + (1,))], -1)
     # what a segment's reading redoes in the translation basis of its first pair (a truck
     # goes along the start's right, a dolly along the start's line to the pivot)
-    parts = dict(trans=trans, step=step, rel=rel, x_h=x_h)
+    parts = dict(trans=trans, step=step, rel=rel, x_h=x_h, turns=turns)
     return coef, arc, crane, d, parts
 
 
@@ -687,10 +695,17 @@ def _subsets(n_axes: int, most: int = 3):
 SUBSETS = _subsets(len(AXES))
 
 
-def explain(mean_v, arc, crane, noise=None, radial=None):
+def explain(mean_v, arc, crane, noise=None, radial=None, orbit=None):
     """Fewest axes explaining mean normalized velocities ``mean_v`` (S, 7) with the arc and
     crane directions (S, 7) -> (mask (S, 9) of axes used, coefficients (S, 9), residual (S,)).
     ``noise`` (S, 7): the shake's expected share of each mean (raises the tolerances).
+
+    ``orbit``: (translation basis (S, 3, 3), its inverse, radians of azimuth and of
+    elevation per normal pace over the segment (S,) each; zero where the pivot does not
+    stand still). With it a set that holds an orbit and a translation is refitted with the
+    translation turned by the orbit as it goes (``orbit_turned``): the simulator turns the
+    translations with the orbit, so a truck beside an arc runs along the camera's right as
+    it is at each moment, not as it was at the start.
 
     ``radial``: (start offset from the pivot (S, 3), end offset (S, 3), translation basis
     (S, 3, 3), metres per normal pace over the segment (S,)). With it a set must also
@@ -730,6 +745,8 @@ def explain(mean_v, arc, crane, noise=None, radial=None):
         gtg = np.swapaxes(g, -1, -2) @ g + 1e-9 * np.eye(k)
         rhs = np.einsum("sqji,sj->sqi", g, mv)
         coef, hadamard = _solve_small(gtg, rhs)  # (S', Q, k)
+        if orbit is not None:
+            g, coef, hadamard = _refit_orbiting(g, coef, hadamard, subs, mv, orbit, open_rows)
         miss = mv[:, None] - np.einsum("sqjk,sqk->sqj", g, coef)  # (S', Q, 7)
         res_g = np.stack([np.linalg.norm(miss[..., gr], axis=-1) for gr in GROUPS], -1)  # (S', Q, G)
         if radial is not None:
@@ -770,6 +787,59 @@ def explain(mean_v, arc, crane, noise=None, radial=None):
             best_coef[rest, subs[q, j]] = coef[np.arange(len(rest)), q, j]
         best_res[rest] = res[np.arange(len(rest)), q]
     return best_mask, best_coef, best_res
+
+
+def orbit_turned(angle_y, angle_h, h):
+    """The mean over a move's progress p in [0, 1] of Ry(angle_y p) Rh(-angle_h p) (..., 3, 3):
+    what a translation planned before an arc (``angle_y``, about world up) and a crane
+    (``angle_h``, about the horizontal right ``h`` (..., 3); + = up, the camera turning down)
+    averages to, as the simulator composes them (``simulate.moves.plan``). Rodrigues: the
+    mean of R(a p) about a unit axis with cross matrix K is I + (1 - cos a)/a K +
+    (1 - sin a / a) K^2; the mean of the product is taken as the product of the means (exact
+    for one orbit; a second-order term off for both)."""
+    def mean_turn(a, axis):
+        small = np.abs(a) < 1e-6
+        a_ = np.where(small, 1.0, a)
+        c1 = np.where(small, a / 2.0, (1.0 - np.cos(a_)) / a_)
+        c2 = np.where(small, a ** 2 / 6.0, 1.0 - np.sin(a_) / a_)
+        x, y, z = axis[..., 0], axis[..., 1], axis[..., 2]
+        zero = np.zeros_like(x)
+        k = np.stack([np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1),
+                      np.stack([-y, x, zero], -1)], -2)
+        return np.eye(3) + c1[..., None, None] * k + c2[..., None, None] * (k @ k)
+
+    up = np.broadcast_to(np.array([0.0, 1.0, 0.0]), h.shape)
+    return mean_turn(angle_y, up) @ mean_turn(-angle_h, h)
+
+
+def _refit_orbiting(g, coef, hadamard, subs, mv, orbit, rows):
+    """``explain``'s fit redone for the sets that hold an orbit and a translation, their
+    translation columns turned by the orbit the first fit found (``orbit_turned``)."""
+    basis, inv, az_per, el_per = (a[rows] for a in orbit)
+    is_t, is_az, is_el = subs < 3, subs == _AX["azimuth"], subs == _AX["elevation"]
+    q_sel = np.flatnonzero(is_t.any(-1) & (is_az | is_el).any(-1))
+    live = np.flatnonzero((az_per != 0) | (el_per != 0))
+    if not len(q_sel) or not len(live):
+        return g, coef, hadamard
+    c = coef[np.ix_(live, q_sel)]  # (L, Q', k)
+    a_y = np.sum(c * is_az[q_sel], -1) * az_per[live, None]
+    a_h = np.sum(c * is_el[q_sel], -1) * el_per[live, None]
+    b = basis[live]
+    turn = orbit_turned(a_y, a_h, np.broadcast_to(b[:, None, :, 1], a_y.shape + (3,)))
+    r3 = inv[live, None] @ turn @ b[:, None]  # (L, Q', 3, 3): normalized units, turned
+    g2 = g[np.ix_(live, q_sel)].copy()  # (L, Q', 7, k)
+    for j in range(subs.shape[1]):
+        t = subs[q_sel, j]
+        col = np.take_along_axis(r3, np.minimum(t, 2)[None, :, None, None], axis=3)[..., 0]
+        g2[:, :, :3, j] = np.where((t < 3)[None, :, None], col, g2[:, :, :3, j])
+    k = subs.shape[1]
+    gtg = np.swapaxes(g2, -1, -2) @ g2 + 1e-9 * np.eye(k)
+    rhs = np.einsum("sqji,sj->sqi", g2, mv[live])
+    c2, h2 = _solve_small(gtg, rhs)
+    g, coef, hadamard = g.copy(), coef.copy(), hadamard.copy()
+    ix = np.ix_(live, q_sel)
+    g[ix], coef[ix], hadamard[ix] = g2, c2, h2
+    return g, coef, hadamard
 
 
 def _radial_miss(radial, rows, subs, coef):
@@ -861,10 +931,8 @@ class _Frame:
         3) world angular velocity; the turn coefficients are linear in it, the rest stays),
         its pivot not standing still."""
         out = self.take(rows)
-        turns = np.stack([np.broadcast_to(np.array([0.0, 1.0, 0.0]), follow.shape),
-                          world_from_cam[:, :-1, :, 0], world_from_cam[:, :-1, :, 2]], -1)
         out.coef = out.coef.copy()
-        out.coef[..., 3:6] -= _solve3(turns, follow * ~cut[..., None])
+        out.coef[..., 3:6] -= _solve3(out.parts["turns"], follow * ~cut[..., None])
         out.norm = out.coef / out.scale[..., :7]
         out.amp = noise_rms(out.norm, self.fps, SMOOTH_S, robust=True)
         out.still_pivot = np.zeros(len(rows), bool)
@@ -895,6 +963,7 @@ class _Frame:
         self.parts = {k: grow(v) for k, v in self.parts.items()}
         others = np.setdiff1d(np.arange(b), rows)
         self.parts["trans"][others] = np.eye(3)
+        self.parts["turns"][others] = np.eye(3)
         return self
 
     def read(self, table, keep, only=None):
@@ -934,16 +1003,21 @@ class _Frame:
         # where the pivot stands still in this frame (a moving subject's pivot walks on in
         # the world and in the frames of turns after it)
         metres = np.where(self.still_pivot[shot], speed * seconds, np.inf)
-        radial = (rel[start], r1, self.parts["trans"].reshape(-1, 3, 3)[start], metres)
+        basis = self.parts["trans"].reshape(-1, 3, 3)[start]
+        radial = (rel[start], r1, basis, metres)
+        still = self.still_pivot[shot]
+        orbit = (basis, inv, np.where(still, np.radians(M.NORMAL_PACE["azimuth"]) * seconds, 0.0),
+                 np.where(still, np.radians(M.NORMAL_PACE["elevation"]) * seconds, 0.0))
         if only is None:
-            mask, coef, res = explain(mean_v, arc, crane, noise, radial)
+            mask, coef, res = explain(mean_v, arc, crane, noise, radial, orbit)
         else:
             sel = np.flatnonzero(only[shot])
             mask = np.zeros((s, len(AXES)), bool)
             coef = np.zeros((s, len(AXES)))
             res = np.linalg.norm(mean_v, axis=-1)
             mask[sel], coef[sel], res[sel] = explain(mean_v[sel], arc[sel], crane[sel], noise[sel],
-                                                     tuple(a[sel] for a in radial))
+                                                     tuple(a[sel] for a in radial),
+                                                     tuple(a[sel] for a in orbit))
         return dict(mean_v=mean_v, arc=arc, crane=crane, mask=mask, coef=coef, res=res)
 
 

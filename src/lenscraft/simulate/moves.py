@@ -12,8 +12,9 @@ moves only its own channel (``vocabulary.MOVEMENT_AXIS`` gives the signs):
   (+ = the camera goes to its own right);
 - ``elevation`` (crane): about the horizontal axis through C0 along the camera's right
   vector (+ = up; the camera pitches down by the same angle, so C0 stays put in frame);
-- ``yaw`` (pan) about world +Y (+ = left), ``pitch`` (tilt) about the camera's own X
-  (+ = up), ``roll`` (dutch) about its view axis (+ = the up vector leans left);
+- ``yaw`` (pan) about world +Y (+ = left), ``pitch`` (tilt) about the view's horizontal
+  right (+ = up; the camera's own X unless it is dutched), ``roll`` (dutch) about its view
+  axis (+ = the up vector leans left);
 - ``focal`` (zoom): the focal length times exp(amount); a dolly-zoom instead keeps the
   pivot's size, focal proportional to the distance to C0.
 
@@ -99,8 +100,9 @@ def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
     progress (n, T) in [0, 1] (already eased); dolly_zoom (n,) rows whose focal length
     keeps the pivot's size instead of following ``amount[:, focal]``.
 
-    R(t) = Ry(yaw + azimuth) . Rh(-elevation) . R0 . Rx(pitch) . Rz(roll): the pan and the
-    arc both turn about world Y; the crane turns about the start's horizontal right h.
+    R(t) = Ry(yaw + azimuth) . Rh(-elevation) . Rh(pitch) . R0 . Rz(roll): the pan and the
+    arc both turn about world Y; the crane and the tilt about the start's horizontal right h
+    (``horizontal_right``); the dutch about the view axis.
     Returns position (n, T, 3), rotation (n, T, 3, 3), focal (n, T)."""
     n, t_n = progress.shape
     q = progress[..., None]  # (n, T, 1)
@@ -112,6 +114,12 @@ def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
              + amount[:, AX["vertical"], None] * _Y)  # (n, 3)
     pos = p0[:, None] + q * shift[:, None]
     rot = np.broadcast_to(r0[:, None], (n, t_n, 3, 3)).copy()
+    # the tilt: about the start's horizontal right h, as a tripod head tilts (a dutched
+    # camera tilts its view straight up or down, not along its leaning X)
+    i = np.flatnonzero(amount[:, AX["pitch"]] != 0)
+    if len(i):
+        tl = axis_angle(np.broadcast_to(right[i, None], (len(i), t_n, 3)), amount[i, AX["pitch"], None] * progress[i])
+        rot[i] = tl @ rot[i]
     # the crane: position and orientation about the horizontal right through the pivot
     cr = np.flatnonzero(amount[:, AX["elevation"]] != 0)
     if len(cr):
@@ -128,10 +136,9 @@ def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
     i = np.flatnonzero((amount[:, AX["azimuth"]] != 0) | (amount[:, AX["yaw"]] != 0))
     if len(i):
         rot[i] = turn_world_y(rot[i], (az[i] + amount[i, AX["yaw"], None] * progress[i]), inplace=True)
-    for axis, local in (("pitch", 0), ("roll", 2)):
-        i = np.flatnonzero(amount[:, AX[axis]] != 0)
-        if len(i):
-            rot[i] = turn_local(rot[i], amount[i, AX[axis], None] * progress[i], local, inplace=True)
+    i = np.flatnonzero(amount[:, AX["roll"]] != 0)
+    if len(i):
+        rot[i] = turn_local(rot[i], amount[i, AX["roll"], None] * progress[i], 2, inplace=True)
     focal = f0[:, None] * np.exp(amount[:, AX["focal"], None] * progress)
     dz = np.flatnonzero(dolly_zoom)
     if len(dz):

@@ -277,8 +277,8 @@ def _amounts(seq, rows, st, shot, subjects, c, yaw):
 def _clamp(amt, st, shot, subjects, pivot, dist, c, yaw):
     """Keep planned moves physical: a dolly in stops short of the pivot and at the subject's
     box (with its margin) where its line enters it, a pedestal or crane above the ground
-    clearance and short of straight overhead, a tilt (with the crane's own pitch) short of
-    vertical."""
+    clearance, a crane short of straight overhead and of a view straight down or up, a
+    tilt (with the crane's own pitch) short of vertical."""
     amt = amt.copy()
     clear = M.ground_clearance(subjects.size[shot, 1])
     p = st.p[shot]
@@ -290,12 +290,17 @@ def _clamp(amt, st, shot, subjects, pivot, dist, c, yaw):
     amt[:, AX["vertical"]] = np.maximum(amt[:, AX["vertical"]], clear - p[:, 1])
     el_now = np.arcsin(np.clip((p[:, 1] - pivot[:, 1]) / np.maximum(dist, 1e-12), -1, 1))
     el_low = np.arcsin(np.clip((clear - pivot[:, 1]) / np.maximum(dist, 1e-12), -1, 1))
-    amt[:, AX["elevation"]] = np.clip(amt[:, AX["elevation"]], np.minimum(el_low - el_now, 0.0),
-                                      np.maximum(MAX_ELEVATION - el_now, 0.0))
     look = st.r[shot][:, :, 2]  # camera +Z (points back): pitch of the view = asin(-z_y)
-    # the crane pitches the view down by the angle it climbs; the tilt adds its own, and
-    # together they stop short of vertical (past it the view turns over)
-    pitch_base = np.arcsin(np.clip(-look[:, 1], -1, 1)) - amt[:, AX["elevation"]]
+    pitch_now = np.arcsin(np.clip(-look[:, 1], -1, 1))
+    # the crane pitches the view down by the angle it climbs: it stops where the camera
+    # stands overhead or the view points straight down, whichever comes first (a view
+    # already tilted down by an earlier beat turns over sooner), and likewise going down
+    amt[:, AX["elevation"]] = np.clip(
+        amt[:, AX["elevation"]], np.minimum(np.maximum(el_low - el_now, pitch_now - MAX_ELEVATION), 0.0),
+        np.maximum(np.minimum(MAX_ELEVATION - el_now, pitch_now + MAX_ELEVATION), 0.0))
+    # the tilt adds its own pitch, and together they stop short of vertical (past it the
+    # view turns over)
+    pitch_base = pitch_now - amt[:, AX["elevation"]]
     amt[:, AX["pitch"]] = np.clip(amt[:, AX["pitch"]], np.minimum(-MAX_ELEVATION - pitch_base, 0.0),
                                   np.maximum(MAX_ELEVATION - pitch_base, 0.0))
     return amt
