@@ -193,20 +193,25 @@ def convergence_point(position, forward):
     return point, ok
 
 
-def _solve3(cols, v, eps=1e-9):
+def _solve3(cols, v, *more, eps=1e-9):
     """Coefficients (..., 3) of v (..., 3) in the basis whose columns are ``cols`` (..., 3, 3):
-    the inverse from cross products, a regularized solve where the columns are near flat."""
+    the inverse from cross products, a regularized solve where the columns are near flat.
+    With ``more`` right-hand sides, a tuple of coefficients, one per side (the cross
+    products made once)."""
     a, b, c = cols[..., :, 0], cols[..., :, 1], cols[..., :, 2]
     bc, ca, ab = _cross(b, c), _cross(c, a), _cross(a, b)
     det = np.sum(a * bc, -1)
-    out = np.stack([np.sum(bc * v, -1), np.sum(ca * v, -1), np.sum(ab * v, -1)], -1) / np.where(
-        np.abs(det) > 1e-3, det, 1.0)[..., None]
     flat = np.abs(det) <= 1e-3
-    if flat.any():
-        g = np.swapaxes(cols[flat], -1, -2) @ cols[flat] + eps * np.eye(3)
-        rhs = np.einsum("...ji,...j->...i", cols[flat], v[flat])
-        out[flat] = np.linalg.solve(g, rhs[..., None])[..., 0]
-    return out
+    scale = 1.0 / np.where(flat, 1.0, det)[..., None]
+    outs = []
+    for w in (v,) + more:
+        out = np.stack([np.sum(bc * w, -1), np.sum(ca * w, -1), np.sum(ab * w, -1)], -1) * scale
+        if flat.any():
+            g = np.swapaxes(cols[flat], -1, -2) @ cols[flat] + eps * np.eye(3)
+            rhs = np.einsum("...ji,...j->...i", cols[flat], np.broadcast_to(w, v.shape)[flat])
+            out[flat] = np.linalg.solve(g, rhs[..., None])[..., 0]
+        outs.append(out)
+    return tuple(outs) if more else outs[0]
 
 
 def _inverse3(cols, eps=1e-9):
@@ -296,12 +301,12 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     zoom = np.diff(logf, axis=1) * fps
     keep = ~cut[..., None]
     step, omega, zoom = step * keep, omega * keep, zoom * keep[..., 0]
-    coef = np.concatenate([_solve3(trans, step / d[..., None]), _solve3(turns, omega),
-                           zoom[..., None]], -1)
-    arc_t = _solve3(trans, _cross(up, rel) / d[..., None])
-    crane_t = _solve3(trans, -_cross(x_h, rel) / d[..., None])
-    arc = np.concatenate([arc_t, _solve3(turns, up), np.zeros(rel.shape[:2] + (1,))], -1)
-    crane = np.concatenate([crane_t, _solve3(turns, -x_m), np.zeros(rel.shape[:2] + (1,))], -1)
+    move_t, arc_t, crane_t = _solve3(trans, step / d[..., None], _cross(up, rel) / d[..., None],
+                                     -_cross(x_h, rel) / d[..., None])
+    turn_r, arc_r, crane_r = _solve3(turns, omega, up, -x_m)
+    coef = np.concatenate([move_t, turn_r, zoom[..., None]], -1)
+    arc = np.concatenate([arc_t, arc_r, np.zeros(rel.shape[:2] + (1,))], -1)
+    crane = np.concatenate([crane_t, crane_r, np.zeros(rel.shape[:2] + (1,))], -1)
     # what a segment's reading redoes in the translation basis of its first pair (a truck
     # goes along the start's right, a dolly along the start's line to the pivot)
     parts = dict(trans=trans, step=step, rel=rel, x_h=x_h, turns=turns)
@@ -380,8 +385,8 @@ def noise_rms(vel, fps, smooth_s=0.15, robust=False):
     drift = np.cumsum(vel - sm, 1) / fps
     sq = (drift - drift.mean(1, keepdims=True)) ** 2
     if robust:
-        cap = np.quantile(sq, ROBUST_Q, axis=1, keepdims=True)
-        kept = np.where(sq <= cap, sq, 0.0).sum(1) / np.maximum((sq <= cap).sum(1), 1)
+        k = max(int(ROBUST_Q * sq.shape[1]), 1)
+        kept = np.partition(sq, k - 1, axis=1)[:, :k].mean(1)  # the k smallest, unordered
         return np.sqrt(kept / ROBUST_SQ)
     return np.sqrt(np.mean(sq, 1))
 
@@ -818,27 +823,29 @@ def _refit_orbiting(g, coef, hadamard, subs, mv, orbit, rows):
     basis, inv, az_per, el_per = (a[rows] for a in orbit)
     is_t, is_az, is_el = subs < 3, subs == _AX["azimuth"], subs == _AX["elevation"]
     q_sel = np.flatnonzero(is_t.any(-1) & (is_az | is_el).any(-1))
-    live = np.flatnonzero((az_per != 0) | (el_per != 0))
-    if not len(q_sel) or not len(live):
+    if not len(q_sel):
         return g, coef, hadamard
-    c = coef[np.ix_(live, q_sel)]  # (L, Q', k)
-    a_y = np.sum(c * is_az[q_sel], -1) * az_per[live, None]
-    a_h = np.sum(c * is_el[q_sel], -1) * el_per[live, None]
-    b = basis[live]
-    turn = orbit_turned(a_y, a_h, np.broadcast_to(b[:, None, :, 1], a_y.shape + (3,)))
-    r3 = inv[live, None] @ turn @ b[:, None]  # (L, Q', 3, 3): normalized units, turned
-    g2 = g[np.ix_(live, q_sel)].copy()  # (L, Q', 7, k)
+    live = (az_per != 0) | (el_per != 0)
+    si, qj = np.nonzero(np.broadcast_to(live[:, None], (len(live), len(q_sel))))
+    if not len(si):
+        return g, coef, hadamard
+    qi = q_sel[qj]
+    cp = coef[si, qi]  # (P, k)
+    a_y = np.sum(cp * is_az[qi], -1) * az_per[si]
+    a_h = np.sum(cp * is_el[qi], -1) * el_per[si]
+    b = basis[si]
+    r3 = inv[si] @ orbit_turned(a_y, a_h, b[:, :, 1]) @ b  # (P, 3, 3): normalized units, turned
+    g2 = g[si, qi].copy()  # (P, 7, k)
     for j in range(subs.shape[1]):
-        t = subs[q_sel, j]
-        col = np.take_along_axis(r3, np.minimum(t, 2)[None, :, None, None], axis=3)[..., 0]
-        g2[:, :, :3, j] = np.where((t < 3)[None, :, None], col, g2[:, :, :3, j])
+        t = subs[qi, j]
+        col = np.take_along_axis(r3, np.minimum(t, 2)[:, None, None], axis=2)[..., 0]
+        g2[:, :3, j] = np.where((t < 3)[:, None], col, g2[:, :3, j])
     k = subs.shape[1]
     gtg = np.swapaxes(g2, -1, -2) @ g2 + 1e-9 * np.eye(k)
-    rhs = np.einsum("sqji,sj->sqi", g2, mv[live])
+    rhs = np.einsum("pji,pj->pi", g2, mv[si])
     c2, h2 = _solve_small(gtg, rhs)
     g, coef, hadamard = g.copy(), coef.copy(), hadamard.copy()
-    ix = np.ix_(live, q_sel)
-    g[ix], coef[ix], hadamard[ix] = g2, c2, h2
+    g[si, qi], coef[si, qi], hadamard[si, qi] = g2, c2, h2
     return g, coef, hadamard
 
 

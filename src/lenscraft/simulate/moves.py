@@ -80,6 +80,22 @@ def turn_world_y_vec(v, angle):
     return out
 
 
+def turn_about(rot, axis, angle):
+    """R_axis(angle) @ rot for rotations (n, T, 3, 3), a fixed world axis per row (n, 3)
+    (unit) and angles (n, T): each column turned by Rodrigues' formula, written out (the
+    hot path; no 3 x 3 matrix per frame)."""
+    c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
+    k = axis[:, None, :]  # (n, 1, 3)
+    out = np.empty_like(rot)
+    for j in range(3):
+        v = rot[..., :, j]
+        kxv = np.stack([k[..., 1] * v[..., 2] - k[..., 2] * v[..., 1],
+                        k[..., 2] * v[..., 0] - k[..., 0] * v[..., 2],
+                        k[..., 0] * v[..., 1] - k[..., 1] * v[..., 0]], -1)
+        out[..., :, j] = v * c + kxv * s + k * (np.sum(k * v, -1, keepdims=True) * (1.0 - c))
+    return out
+
+
 def turn_local(rot, angle, axis: int, inplace: bool = False):
     """rot @ R_axis(angle): a turn about the camera's own X (0), Y (1) or Z (2) axis
     (``inplace`` overwrites ``rot``)."""
@@ -118,8 +134,7 @@ def plan(p0, r0, f0, c0, amount, progress, dolly_zoom):
     # camera tilts its view straight up or down, not along its leaning X)
     i = np.flatnonzero(amount[:, AX["pitch"]] != 0)
     if len(i):
-        tl = axis_angle(np.broadcast_to(right[i, None], (len(i), t_n, 3)), amount[i, AX["pitch"], None] * progress[i])
-        rot[i] = tl @ rot[i]
+        rot[i] = turn_about(rot[i], right[i], amount[i, AX["pitch"], None] * progress[i])
     # the crane: position and orientation about the horizontal right through the pivot
     cr = np.flatnonzero(amount[:, AX["elevation"]] != 0)
     if len(cr):
