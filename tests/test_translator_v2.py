@@ -439,11 +439,10 @@ def test_cli_shoot_prints_the_reading_and_warns(tmp_path):
     assert doc["translation"]["unsupported"] == ["over the shoulder"]
 
 
-@pytest.mark.xfail(reason="inspector v2 reads 90.0% of the translated segments' movement sets "
-                          "back on 200 prompts and 55 of these 30 prompts' 61 (90.2%): the target "
-                          "(90%) holds with no margin, so one segment read otherwise would fail it "
-                          "(docs/results.md, Translator v2)", strict=False)
 def test_end_to_end_translate_shoot_inspect_agree():
+    """Issue 14's end to end on 30 held-out prompts: translate -> shoot -> inspect reads
+    back the translation's movement set at each segment for >= 90% of segments (57 of 61
+    at the commit after 4134156; 373 of 412 on 200 prompts, docs/results.md)."""
     import lenscraft
     from lenscraft.inspect import inspect_trajectory
     from lenscraft.inspect.roundtrip_v2 import filmed_sets

@@ -286,9 +286,12 @@ def _movement_v2(seg: dict) -> dict[str, Any]:
 
 
 #: a one-segment compound reading gives way to v1's single name when that name's axes are
-#: in the set and every other axis moves at under this share of its rate (a lens or
-#: framing correction along a v1 move, not a second move)
-V1_MAIN_SHARE = 0.4
+#: in the set and every other axis moves at under V1_MAIN_SHARE of its rate and under
+#: V1_FOLD_EXTENT normal paces x seconds in all (about half a ``slight`` amount of any axis:
+#: 7.5 deg of pan, 5 deg of arc, a zoom of x1.12): a lens or framing correction along a v1
+#: move, not a second move
+V1_MAIN_SHARE = 0.5
+V1_FOLD_EXTENT = 0.5
 
 
 def _v1_holds(v1_type: str, seg: dict) -> bool:
@@ -299,7 +302,9 @@ def _v1_holds(v1_type: str, seg: dict) -> bool:
     if not axes or not axes <= set(rates):
         return False
     main = max(abs(rates[a]) for a in axes)
-    return all(abs(r) < V1_MAIN_SHARE * main for a, r in rates.items() if a not in axes)
+    seconds = seg.get("duration_s", 0.0)
+    return all(abs(r) < V1_MAIN_SHARE * main and abs(r) * seconds < V1_FOLD_EXTENT
+               for a, r in rates.items() if a not in axes)
 
 
 def shot_v2(shot_v1: dict, v2: dict, arrays: dict, fps: float, n_frames: int) -> dict:
