@@ -442,7 +442,7 @@ def test_cli_shoot_prints_the_reading_and_warns(tmp_path):
 def test_end_to_end_translate_shoot_inspect_agree():
     """Issue 14's end to end on 30 held-out prompts: translate -> shoot -> inspect reads
     back the translation's movement set at each segment for >= 90% of segments (57 of 61
-    at the commit after 4134156; 373 of 412 on 200 prompts, docs/results.md)."""
+    at b238542; 373 of 412 on 200 prompts, docs/results.md)."""
     import lenscraft
     from lenscraft.inspect import inspect_trajectory
     from lenscraft.inspect.roundtrip_v2 import filmed_sets
