@@ -106,7 +106,7 @@ FIT_REL = 0.12
 #: the channel groups (indices into BASIS) a set must each explain within FIT_ABS + FIT_REL x
 #: that group's motion: translations and the pan and tilt (the arc and the crane mix them),
 #: the roll, the focal length
-GROUPS = ([0, 1, 2, 3, 4], [5], [6])
+GROUPS = (slice(0, 5), slice(5, 6), slice(6, 7))
 #: sets whose columns' Gram matrix has det / prod(diag) below this are dependent
 HADAMARD_MIN = 0.05
 #: an axis of a set carries at least this many normal paces
@@ -753,10 +753,12 @@ def explain(mean_v, arc, crane, noise=None, radial=None, orbit=None):
         if orbit is not None:
             g, coef, hadamard = _refit_orbiting(g, coef, hadamard, subs, mv, orbit, open_rows)
         miss = mv[:, None] - np.einsum("sqjk,sqk->sqj", g, coef)  # (S', Q, 7)
-        res_g = np.stack([np.linalg.norm(miss[..., gr], axis=-1) for gr in GROUPS], -1)  # (S', Q, G)
+        miss *= miss
+        res_g = np.stack([miss[..., gr].sum(-1) for gr in GROUPS], -1)  # (S', Q, G), squared
         if radial is not None:
-            res_g[..., 0] = np.hypot(res_g[..., 0], _radial_miss(radial, open_rows, subs, coef))
-        res = np.linalg.norm(res_g, axis=-1)
+            res_g[..., 0] += _radial_miss(radial, open_rows, subs, coef) ** 2
+        res = np.sqrt(res_g.sum(-1))
+        res_g = np.sqrt(res_g)
         weak = (np.abs(coef) < floor[open_rows][:, subs]).any(-1)
         weak |= (res_g > tol_g[open_rows][:, None]).any(-1)
         # sets whose axes can cancel one another (a truck, a pan and the arc they make)
@@ -844,7 +846,7 @@ def _refit_orbiting(g, coef, hadamard, subs, mv, orbit, rows):
     gtg = np.swapaxes(g2, -1, -2) @ g2 + 1e-9 * np.eye(k)
     rhs = np.einsum("pji,pj->pi", g2, mv[si])
     c2, h2 = _solve_small(gtg, rhs)
-    g, coef, hadamard = g.copy(), coef.copy(), hadamard.copy()
+    # ``explain``'s arrays are its own (made for this size of set): changed in place
     g[si, qi], coef[si, qi], hadamard[si, qi] = g2, c2, h2
     return g, coef, hadamard
 
