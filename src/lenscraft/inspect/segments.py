@@ -100,10 +100,11 @@ MIN_SEGMENT_S = 0.4
 #: MIN_HOLD_S (s) at least
 STILL_SPEED = 0.08
 MIN_HOLD_S = 0.5
-#: a set explains a segment when its residual is below FIT_ABS + FIT_REL x the motion
+#: a set explains a segment when, in each of GROUPS, its residual is below FIT_ABS +
+#: FIT_REL x that group's motion (plus the shake's share)
 FIT_ABS = 0.06
 FIT_REL = 0.12
-#: the channel groups (indices into BASIS) a set must each explain within FIT_ABS + FIT_REL x
+#: the channel groups (slices of BASIS) a set must each explain within FIT_ABS + FIT_REL x
 #: that group's motion: translations and the pan and tilt (the arc and the crane mix them),
 #: the roll, the focal length
 GROUPS = (slice(0, 5), slice(5, 6), slice(6, 7))
@@ -271,6 +272,16 @@ def sight_turn(position, pivot, fps) -> np.ndarray:
     return np.where(steep, smallest, head)
 
 
+def _level_right(z_cam, y_cam):
+    """The horizontal right (..., 3) of views whose camera Z (back) and Y (up) are given:
+    across the view whatever the roll; looking straight up or down, the one the camera's
+    up points from."""
+    up = np.broadcast_to(np.array([0.0, 1.0, 0.0]), z_cam.shape)
+    x = _cross(-z_cam, up)
+    flat = np.linalg.norm(x, axis=-1, keepdims=True) < 1e-3
+    return _unit(np.where(flat, _cross(y_cam, up) * -1.0, x))
+
+
 def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     """Per-pair coefficients in ``BASIS`` (B, N, 7) (fraction of the pivot distance per
     second, rad/s, log ratio/s), the arc and crane directions in the same basis
@@ -280,11 +291,7 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     d = np.maximum(np.linalg.norm(rel, axis=-1), 1e-9)
     up = np.broadcast_to(np.array([0.0, 1.0, 0.0]), rel.shape)
     z_cam = r0[..., :, 2]
-    # the horizontal right: across the view (whatever the roll); looking straight up or
-    # down, the one the camera's up points from
-    x_h = _cross(-z_cam, up)
-    flat = np.linalg.norm(x_h, axis=-1, keepdims=True) < 1e-3
-    x_h = _unit(np.where(flat, _cross(r0[..., :, 1], up) * -1.0, x_h))
+    x_h = _level_right(z_cam, r0[..., :, 1])
     towards = -rel / d[..., None]
     trans = np.stack([towards, x_h, up], -1)  # (B, N, 3, 3) columns
     # turns about world up, the horizontal right and the view axis (the rates of the yaw,
@@ -292,9 +299,7 @@ def axis_velocities(position, world_from_cam, logf, pivot, fps, cut):
     # The axes are those halfway through each pair: looking steeply down, up and the view
     # axis are nearly one, and the start's axes put a pan's own step into the roll
     z_mid = _unit(z_cam + world_from_cam[:, 1:, :, 2])
-    x_m = _cross(-z_mid, up)
-    flat_m = np.linalg.norm(x_m, axis=-1, keepdims=True) < 1e-3
-    x_m = _unit(np.where(flat_m, _cross(r0[..., :, 1] + world_from_cam[:, 1:, :, 1], up) * -1.0, x_m))
+    x_m = _level_right(z_mid, r0[..., :, 1] + world_from_cam[:, 1:, :, 1])
     turns = np.stack([up, x_m, z_mid], -1)
     step = np.diff(position, axis=1) * fps
     omega = rotation_steps(world_from_cam) * fps
@@ -378,9 +383,10 @@ RHO_FREE = 0.06
 
 def noise_rms(vel, fps, smooth_s=0.15, robust=False):
     """Shake amplitude (B, C) of per-pair velocities (B, N, C), in their integrated units:
-    the RMS of the path less its Gaussian smoothing over ``smooth_s``. ``robust``: read
-    from the median square instead (a Gaussian's median square is ROBUST_SQ of its mean
-    square), so one jerk (a boundary, a fast beat) does not pass for a shaky shot."""
+    the RMS of the path less its Gaussian smoothing over ``smooth_s``. ``robust``: the mean
+    of the smaller ROBUST_Q share of the squares instead, scaled by ROBUST_SQ to a
+    Gaussian's mean square, so one jerk (a boundary, a fast beat) does not pass for a shaky
+    shot."""
     sm = gaussian_filter1d(vel, smooth_s * fps, axis=1, mode="nearest")
     drift = np.cumsum(vel - sm, 1) / fps
     sq = (drift - drift.mean(1, keepdims=True)) ** 2
@@ -935,7 +941,7 @@ class _Frame:
         # the shake's amplitude (normal paces x s): the integrated path less its smoothing
         self.amp = noise_rms(self.norm, fps, SMOOTH_S, robust=True)
 
-    def following(self, rows, world_from_cam, follow, cut) -> "_Frame":
+    def following(self, rows, follow, cut) -> "_Frame":
         """This frame for shots ``rows``, its turns taken relative to ``follow`` (their (B', N,
         3) world angular velocity; the turn coefficients are linear in it, the rest stays),
         its pivot not standing still."""
@@ -1118,7 +1124,7 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             follow = sight_turn(position[m], pivot[m], fps)
             # turns relative to the sight line's (pan and tilt after the subject), and to its
             # pan alone (a fixed camera that only pans after it, as an operator on a head)
-            aimed = tuple(world.following(m, world_from_cam[m], f, cut[m]).expand(m, b)
+            aimed = tuple(world.following(m, f, cut[m]).expand(m, b)
                           for f in (follow, follow * np.array([0.0, 1.0, 0.0])))
     # change points: each segment in whichever frame of reference and basis explains it
     # best. Translations along the world's fixed axes (turns as in the camera basis); where
