@@ -52,3 +52,14 @@ def test_upsample_passes_through_its_knots():
     p, r, f = upsample(pos, rot, focal, 12 + 11 * 4)  # knots land on frames 0, 5, 10, ...
     assert np.allclose(p[::5], pos) and np.allclose(f[::5], focal)
     assert np.allclose((Rotation.from_quat(r[::5]).inv() * Rotation.from_quat(rot)).magnitude(), 0, atol=1e-9)
+
+
+@pytest.mark.parametrize("frames", [30, 90])
+def test_keyframe_report_passes_through_the_keyframes_at_any_length(frames):
+    from lenscraft.train.report import keyframes
+
+    res = keyframes(n=6, frames=frames)
+    assert res["frames"] == frames
+    assert res["projected_at_keyframes"]["position_rel"] < 1e-6
+    assert res["projected_at_keyframes"]["rotation_deg"] < 1e-4
+    assert np.isfinite(res["projected_other_frames"]["position_rel"])

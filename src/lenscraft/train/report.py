@@ -1,7 +1,7 @@
 """Measurements of a trained model for docs/results.md, each a function and a subcommand:
 
     python -m lenscraft.train.report adherence [--weights W] [--n 1000] [--seed 2]
-    python -m lenscraft.train.report keyframes [--weights W] [--n 500]
+    python -m lenscraft.train.report keyframes [--weights W] [--n 500] [--frames 30]
     python -m lenscraft.train.report source    [--weights W] [--n 500]
     python -m lenscraft.train.report ablation  [--steps 300] [--n-train 10000]
     python -m lenscraft.train.report confusion [--weights W] [--n 1000]
@@ -127,11 +127,17 @@ def _pose_errors(pred: dict, gt: dict, rows: dict, mask: np.ndarray) -> dict:
     return {"position_rel": float(dpos[mask].mean()), "rotation_deg": float(ang[mask].mean())}
 
 
-def keyframes(weights=None, n: int = 500, seed: int = 0) -> dict:
-    """1-10 random full-pose keyframes from the simulator's shot, with the asked prompt:
-    error at the keyframes of the network alone and after the keyframe projection."""
+def keyframes(weights=None, n: int = 500, seed: int = 0, frames: int = 30) -> dict:
+    """1-10 random full-pose keyframes from the simulator's shot of ``frames`` frames, with
+    the asked prompt: error at the keyframes of the network alone and after the keyframe
+    projection. Longer than the network's window, the network films the shot at its native
+    length over the same duration (the subject resampled to it, no keyframes), the result is
+    upsampled with the splines of ``pipeline.upsample`` and projected through the keyframes
+    at the full length: what ``lenscraft shoot --engine model --frames N`` does."""
+    from lenscraft.model.pipeline import upsample
+
     model = load_model(weights)
-    rows = rows_from_simulator(n, TEST_SEED)
+    rows = rows_from_simulator(n, TEST_SEED, n_frames=frames)
     gt = _camera(rows)
     b, t = gt["position"].shape[:2]
     g = np.random.default_rng(seed)
@@ -139,16 +145,37 @@ def keyframes(weights=None, n: int = 500, seed: int = 0) -> dict:
     for i in range(b):
         vis[i, g.choice(t, size=g.integers(1, 11), replace=False)] = True
     asked = asked_codes(rows)
-    raw = sample(model, asked, _subject(rows), gt, vis)
+    native = model.config.max_frames
+    if t <= native:
+        raw = sample(model, asked, _subject(rows), gt, vis)
+    else:
+        short = sample(model, asked, _resampled_subject(rows, native))
+        raw = {"position": np.empty((b, t, 3)), "rotation": np.empty((b, t, 4)),
+               "focal_length_mm": np.empty((b, t))}
+        for i in range(b):
+            raw["position"][i], raw["rotation"][i], raw["focal_length_mm"][i] = upsample(
+                short["position"][i], short["rotation"][i], short["focal_length_mm"][i], t)
     proj = {k: v.copy() for k, v in raw.items()}
     for i in range(b):
         kfs = [{"frame": int(f), "position": gt["position"][i, f], "rotation": gt["rotation"][i, f],
                 "focal_length_mm": float(gt["focal_length_mm"][i, f])} for f in np.flatnonzero(vis[i])]
         proj["position"][i], proj["rotation"][i], proj["focal_length_mm"][i] = project(
             raw["position"][i], raw["rotation"][i], raw["focal_length_mm"][i], kfs)
-    return {"n": n, "network_at_keyframes": _pose_errors(raw, gt, rows, vis),
+    return {"n": n, "frames": t, "network_at_keyframes": _pose_errors(raw, gt, rows, vis),
             "projected_at_keyframes": _pose_errors(proj, gt, rows, vis),
             "projected_other_frames": _pose_errors(proj, gt, rows, ~vis)}
+
+
+def _resampled_subject(rows: dict, n_frames: int) -> dict:
+    """The rows' subjects at ``n_frames`` frames over the same span (centre linear, heading
+    unwrapped then linear), as the model engine resamples a long shot's subject."""
+    center, yaw = rows["subject.center"], np.unwrap(rows["subject.yaw"], axis=1)
+    t_old = np.linspace(0.0, 1.0, center.shape[1])
+    t_new = np.linspace(0.0, 1.0, n_frames)
+    sub = _subject(rows)
+    sub["center"] = np.stack([np.stack([np.interp(t_new, t_old, c[:, k]) for k in range(3)], -1) for c in center])
+    sub["yaw"] = np.stack([np.interp(t_new, t_old, y) for y in yaw])
+    return sub
 
 
 def source(weights=None, n: int = 500) -> dict:
@@ -283,11 +310,16 @@ def main(argv=None) -> int:
     p.add_argument("--only", nargs="*", default=None)
     p.add_argument("--batch-size", type=int, default=64)
     p.add_argument("--out", default="runs/ablation", help="ablation: where the variants' runs go")
+    p.add_argument("--frames", type=int, default=30, help="keyframes: frames a shot (default 30)")
     p.add_argument("--seed", type=int, default=TEST_SEED,
                    help=f"adherence: seed of the test draw (default {TEST_SEED}; not 0 or 1, the training draws)")
     a = p.parse_args(argv)
     if a.seed in TRAIN_SEEDS:
         p.error(f"--seed {a.seed} drew the training shots; use another (default {TEST_SEED})")
+    if a.frames < 2:
+        p.error(f"--frames: expected at least 2, got {a.frames}")
+    if a.frames != 30 and a.what != "keyframes":
+        p.error("--frames applies to keyframes only")
     if a.seed != TEST_SEED and a.what != "adherence":
         p.error("--seed applies to adherence only")
     if a.what == "curves":
@@ -296,7 +328,7 @@ def main(argv=None) -> int:
         res = ablation(a.steps, a.n_train, a.n or 300, out=a.out, only=a.only, batch_size=a.batch_size)
     else:
         fn = {"adherence": adherence, "keyframes": keyframes, "source": source, "confusion": confusion}[a.what]
-        kw = {"seed": a.seed} if a.what == "adherence" else {}
+        kw = {"seed": a.seed} if a.what == "adherence" else {"frames": a.frames} if a.what == "keyframes" else {}
         res = fn(a.weights, a.n or (1000 if a.what in ("adherence", "confusion") else 500), **kw)
     json.dump(res, sys.stdout, indent=1)
     sys.stdout.write("\n")
