@@ -379,6 +379,11 @@ KAPPA = 1.0
 #: without a subject (tracked footage: no planned easing, scene units)
 RHO = 0.03
 RHO_FREE = 0.06
+#: the velocities are smoothed over this (s) before they are costed: the top of a shaky
+#: shot's 3-10 Hz shake goes (a planned move, under 1 Hz, stays), so the shake that sets
+#: the weights and raises the penalties is the part that could hide a beat, not the
+#: frame-to-frame jitter (round trip, shaky shots' count: 81 / 91% -> 93 / 97%)
+PATH_SMOOTH_S = 0.05
 
 
 def noise_rms(vel, fps, smooth_s=0.15, robust=False):
@@ -500,8 +505,8 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
 
     ``signals``: (velocities (B, N, C) in normal paces, use (B,) bool) pairs, the same path
     in different frames of reference or bases; each segment is costed in the one that
-    explains it best. The paths (integrated velocities: shake stays small there, unlike in
-    the velocities) are weighted per channel by 1 / (shake + ``FLOOR``) so a split must
+    explains it best. The paths (integrated velocities, smoothed over ``PATH_SMOOTH_S``:
+    shake stays small there, unlike in the velocities) are weighted per channel by 1 / (shake + ``FLOOR``) so a split must
     explain more than the shake does. ``cut`` (B, N): a cut at pair i starts a segment at
     pair i + 1; no segment spans one. Segments last ``MIN_SEGMENT_S`` at least, but
     between cuts; a path too short for two such is one segment (or one between each pair
@@ -528,7 +533,7 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
         rows = np.flatnonzero(use)
         if not len(rows):
             continue
-        v = vel[rows]
+        v = gaussian_filter1d(vel[rows], PATH_SMOOTH_S * fps, axis=1, mode="nearest")
         shake = noise_rms(v, fps)
         sig = np.sqrt(shake ** 2 + FLOOR ** 2)  # (B', C)
         raise_by = 1.0 + KAPPA * np.sum(shake ** 2 / sig ** 2, -1)
