@@ -328,20 +328,20 @@ def roundtrip():
 
 def test_roundtrip_v2_against_the_sequence_simulator(roundtrip):
     """Issue 13's round trip: 2,000 sampled v2 shots (1-4 segments, compound sets of up to
-    3 names, every pace, amount and style, static and moving subjects of every class).
-    Regression floors under the measured figures (docs/inspector.md, "Inspector v2": count
-    92.5%, set 90.2% / 97.3% with trades, pace 98.6%, style 95.8%, of 1,948 shots the
-    simulator could film: 52 whose subject runs into the camera are refused); the issue's
-    targets (segment count 95%, movement set 90%, pace 85%, style 90%) are met for the set
-    (by 0.2 points; the floor leaves room for a few segments), pace and style, not for
-    count."""
+    3 names, every pace, amount and style, static and moving subjects of every class), of
+    which the simulator films 1,948 (52 whose subject runs into the camera are refused).
+    The issue's targets, asserted as they stand: segment count 95%, movement set 90%, pace
+    85%, style 90% (measured: 95.2%, 90.3% / 97.6% with trades, 98.7%, 95.9%;
+    docs/inspector.md, "Inspector v2"). The count holds by 4 shots (1,855 of 1,948) and the
+    set by 11 segments (4,111 of 4,555): a change to the reader or the simulator that costs more fails
+    here."""
     res, _, _ = roundtrip
     assert res["shots"] >= 1900
-    assert res["pace"] >= 0.97
+    assert res["count"] >= 0.95
+    assert res["sets"] >= 0.90
+    assert res["pace"] >= 0.85
+    assert res["style"] >= 0.90
     assert res["sets_or_trade"] >= 0.965
-    assert res["sets"] >= 0.895
-    assert res["count"] >= 0.915
-    assert res["style"] >= 0.95
 
 
 def test_roundtrip_readings_are_valid_sequences(roundtrip):

@@ -61,6 +61,7 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
 from __future__ import annotations
 
 import copy
+from functools import lru_cache
 from itertools import combinations
 from math import comb
 
@@ -409,10 +410,13 @@ ROBUST_Q = 0.5
 ROBUST_SQ = float(chi2.cdf(chi2.ppf(ROBUST_Q, 1), 3) / ROBUST_Q)
 
 
+@lru_cache(maxsize=64)
 def _power_sums(n_max, k_max=6):
-    """S[k, n] = sum_{j<n} j^k for n <= n_max."""
+    """S[k, n] = sum_{j<n} j^k for n <= n_max (cached: read-only)."""
     j = np.arange(n_max + 1, dtype=float)
-    return np.stack([np.concatenate([[0.0], np.cumsum(j[:-1] ** k)]) for k in range(k_max + 1)])
+    out = np.stack([np.concatenate([[0.0], np.cumsum(j[:-1] ** k)]) for k in range(k_max + 1)])
+    out.flags.writeable = False
+    return out
 
 
 def path_moments(x):
@@ -499,7 +503,44 @@ def _partition(cost):
     return out
 
 
-def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
+def weigh_signals(signals, fps) -> list:
+    """The weighted paths ``change_points`` costs (see there): per signal that covers any
+    shot, (rows, ``path_moments`` of the weighted path, move penalties, hold penalties)."""
+    weighted = []
+    for vel, use in signals:
+        rows = np.flatnonzero(use)
+        if not len(rows):
+            continue
+        v = gaussian_filter1d(vel[rows], PATH_SMOOTH_S * fps, axis=1, mode="nearest")
+        shake = noise_rms(v, fps)
+        sig = np.sqrt(shake ** 2 + FLOOR ** 2)  # (B', C)
+        raise_by = 1.0 + KAPPA * np.sum(shake ** 2 / sig ** 2, -1)
+        x = np.concatenate([np.zeros((len(rows), 1, v.shape[-1])), np.cumsum(v, 1)[:, :-1] / fps], 1) / sig[:, None]
+        weighted.append((rows, path_moments(x), BETA_MOVE * raise_by, BETA_HOLD * raise_by))
+    return weighted
+
+
+def piece_cost_any(weighted, shot, start, stop, rho):
+    """Cost (P,) of pieces [start, stop) of shots ``shot`` (P,) in whichever weighted signal
+    explains each best, and that signal's move penalty (P,)."""
+    best = np.full(len(shot), np.inf)
+    beta = np.full(len(shot), np.inf)
+    for rows, (mom, q), beta_move, beta_hold in weighted:
+        loc = np.full(int(shot.max()) + 1 if len(shot) else 0, -1)
+        inside = rows[rows < len(loc)]
+        loc[inside] = np.flatnonzero(rows < len(loc))
+        use = np.flatnonzero(loc[shot] >= 0)
+        if not len(use):
+            continue
+        at = loc[shot[use]]
+        c = piece_costs(mom, q, at, start[use], stop[use], beta_move[at], beta_hold[at], rho[shot[use]])
+        better = c < best[use]
+        best[use] = np.where(better, c, best[use])
+        beta[use] = np.where(better, beta_move[at], beta[use])
+    return best, beta
+
+
+def change_points(signals, cut, fps, rho=None, weighted=None) -> list[list[int]]:
     """Segment starts (pair indices, first 0) of B paths: the partition whose segments each
     hold still or move along one direction with one easing's progress, at least cost.
 
@@ -510,7 +551,8 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
     explain more than the shake does. ``cut`` (B, N): a cut at pair i starts a segment at
     pair i + 1; no segment spans one. Segments last ``MIN_SEGMENT_S`` at least, but
     between cuts; a path too short for two such is one segment (or one between each pair
-    of cuts). ``rho`` (B,): see ``RHO`` (its value by default)."""
+    of cuts). ``rho`` (B,): see ``RHO`` (its value by default). ``weighted``: the
+    signals' ``weigh_signals``, if already made."""
     bsz, n = cut.shape
     rho = np.full(bsz, RHO) if rho is None else np.asarray(rho, float)
     step = max(1, int(round(GRID_S * fps)))
@@ -528,17 +570,8 @@ def change_points(signals, cut, fps, rho=None) -> list[list[int]]:
     min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
     if n < 2 * min_len:  # too short for two segments: one (or the pieces between its cuts)
         min_len = n
-    weighted = []  # per signal: rows, the weighted path's moments, penalties
-    for vel, use in signals:
-        rows = np.flatnonzero(use)
-        if not len(rows):
-            continue
-        v = gaussian_filter1d(vel[rows], PATH_SMOOTH_S * fps, axis=1, mode="nearest")
-        shake = noise_rms(v, fps)
-        sig = np.sqrt(shake ** 2 + FLOOR ** 2)  # (B', C)
-        raise_by = 1.0 + KAPPA * np.sum(shake ** 2 / sig ** 2, -1)
-        x = np.concatenate([np.zeros((len(rows), 1, v.shape[-1])), np.cumsum(v, 1)[:, :-1] / fps], 1) / sig[:, None]
-        weighted.append((rows, path_moments(x), BETA_MOVE * raise_by, BETA_HOLD * raise_by))
+    if weighted is None:
+        weighted = weigh_signals(signals, fps)
     starts, winner = _grid_partition(points, weighted, cut_at, n, min_len, rho)
     return _refine(starts, winner, weighted, {(k, x) for k, x in cut_at}, n, min_len, rho,
                    int(REACH_FRAC * step))
@@ -1172,7 +1205,9 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         signals += [(carried.norm, moving_subject), (fixed_axes(carried), moving_subject),
                     (aimed[1].norm, moving_subject),
                     (polar(carried.take(m), m, cpos, crot, cpivot), moving_subject)]
-    starts = change_points(signals, cut, fps, np.where(pivot_kind == "subject", RHO, RHO_FREE))
+    rho = np.where(pivot_kind == "subject", RHO, RHO_FREE)
+    weighted = weigh_signals(signals, fps)
+    starts = change_points(signals, cut, fps, rho, weighted)
     # on a path without a subject (tracked footage: no planned easing) the camera standing
     # nearly still for MIN_HOLD_S is a hold of its own, however cheaply a slow move's tail
     # would absorb it (a planned slow move's eased ends are that slow for longer)
@@ -1186,9 +1221,12 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
     table = _segment_table(starts, n)
     result = _read_table(table, starts, world, carried, moving_subject, subject, position,
                          pivot, keep, fps, n, aimed)
+    changed = None  # the shots read again by the last pass (None: all, the first time)
     while True:
         merged = _merge_same(starts, table, result["names"], cut)
+        merged = _merge_related(merged, starts, table, result["names"], cut, weighted, rho, n, changed)
         rows = np.array([i for i in range(b) if merged[i] != starts[i]], int)
+        changed = sorted(set(rows.tolist()))
         starts = merged
         if not len(rows):
             break
@@ -1322,6 +1360,64 @@ def _merge_same(starts, table, names, cut):
             keep.append(x)
             prev = cur
         out.append(keep)
+    return out
+
+
+#: a boundary (not a cut) between neighbours whose sets share a movement (an axis in the
+#: same sense) stays only if it saves more than this share of a move's penalty
+RELATED_KEEP = 0.5
+
+
+def _related(a: tuple, b: tuple) -> bool:
+    """Whether two readings' movement sets share an axis in the same sense (holds: no)."""
+    axes = [{ax for n in names for ax in V.MOVEMENT_AXIS[n]} for names in (a, b)]
+    return bool(axes[0] & axes[1])
+
+
+def _merge_related(merged, starts, table, names, cut, weighted, rho, n, only=None):
+    """Drop the boundaries of ``merged`` (not cuts) between neighbours that share a
+    movement and whose split saves less than ``RELATED_KEEP`` of a move's penalty in the
+    segmenter's own costs: the same motion going on, with an axis gained or lost, is where
+    shake or a path that bends in every frame of reference most often puts an extra
+    boundary (the round trip: 45 of its 85 extra boundaries, 214 of its 2,297 true
+    ones). Only boundaries ``starts`` had between two read segments are weighed (``names``
+    by ``starts``' segments); those ``_merge_same`` dropped stay dropped. One boundary of
+    two adjacent candidates per pass (the caller reads again and repeats); ``only``: the
+    shots to weigh (default all)."""
+    name_of = {}
+    j = 0
+    for k, st in enumerate(starts):
+        for x in st:
+            name_of[(k, x)] = names[j]
+            j += 1
+    cand = []  # (shot, index in merged[k]) of each boundary to weigh
+    for k in range(len(merged)) if only is None else only:
+        st = merged[k]
+        for i in range(1, len(st)):
+            x = st[i]
+            if cut[k, x - 1] or (k, st[i - 1]) not in name_of or (k, x) not in name_of:
+                continue
+            if _related(name_of[(k, st[i - 1])], name_of[(k, x)]):
+                cand.append((k, i))
+    if not cand:
+        return merged
+    shot = np.array([k for k, _ in cand])
+    ends = [list(merged[k]) + [n] for k, _ in cand]
+    a = np.array([e[i - 1] for e, (_, i) in zip(ends, cand)])
+    x = np.array([e[i] for e, (_, i) in zip(ends, cand)])
+    z = np.array([e[i + 1] for e, (_, i) in zip(ends, cand)])
+    m = len(cand)
+    cost, beta = piece_cost_any(weighted, np.tile(shot, 3), np.concatenate([a, a, x]),
+                                np.concatenate([z, x, z]), rho)
+    gain = (cost[:m] - cost[m:2 * m] - cost[2 * m:]) / beta[:m]
+    out = [list(st) for st in merged]
+    dropped = set()
+    for (k, i), g in sorted(zip(cand, gain), key=lambda c: c[1]):
+        if g >= RELATED_KEEP or (k, i - 1) in dropped or (k, i + 1) in dropped:
+            continue
+        dropped.add((k, i))
+    for k, i in sorted(dropped, reverse=True):
+        del out[k][i]
     return out
 
 
