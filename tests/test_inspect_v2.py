@@ -333,14 +333,15 @@ def test_roundtrip_v2_against_the_sequence_simulator(roundtrip):
     The issue's targets, asserted as they stand: segment count 95%, movement set 90%, pace
     85%, style 90% (measured: 95.2%, 90.3% / 97.6% with trades, 98.7%, 95.9%;
     docs/inspector.md, "Inspector v2"). The count holds by 4 shots (1,855 of 1,948) and the
-    set by 11 segments (4,111 of 4,555): a change to the reader or the simulator that costs more fails
-    here."""
+    set by 11 segments (4,111 of 4,555): a change to the reader or the simulator that costs
+    more fails here. Pace and style, far above their targets, keep the floors under their
+    measured figures."""
     res, _, _ = roundtrip
     assert res["shots"] >= 1900
     assert res["count"] >= 0.95
     assert res["sets"] >= 0.90
-    assert res["pace"] >= 0.85
-    assert res["style"] >= 0.90
+    assert res["pace"] >= 0.97
+    assert res["style"] >= 0.95
     assert res["sets_or_trade"] >= 0.965
 
 

@@ -526,9 +526,8 @@ def piece_cost_any(weighted, shot, start, stop, rho):
     best = np.full(len(shot), np.inf)
     beta = np.full(len(shot), np.inf)
     for rows, (mom, q), beta_move, beta_hold in weighted:
-        loc = np.full(int(shot.max()) + 1 if len(shot) else 0, -1)
-        inside = rows[rows < len(loc)]
-        loc[inside] = np.flatnonzero(rows < len(loc))
+        loc = np.full(max(int(rows.max()), int(shot.max(initial=0))) + 1, -1)  # shot -> its row
+        loc[rows] = np.arange(len(rows))
         use = np.flatnonzero(loc[shot] >= 0)
         if not len(use):
             continue
@@ -547,8 +546,8 @@ def change_points(signals, cut, fps, rho=None, weighted=None) -> list[list[int]]
     ``signals``: (velocities (B, N, C) in normal paces, use (B,) bool) pairs, the same path
     in different frames of reference or bases; each segment is costed in the one that
     explains it best. The paths (integrated velocities, smoothed over ``PATH_SMOOTH_S``:
-    shake stays small there, unlike in the velocities) are weighted per channel by 1 / (shake + ``FLOOR``) so a split must
-    explain more than the shake does. ``cut`` (B, N): a cut at pair i starts a segment at
+    shake stays small there, unlike in the velocities) are weighted per channel by
+    1 / (shake + ``FLOOR``) so a split must explain more than the shake does. ``cut`` (B, N): a cut at pair i starts a segment at
     pair i + 1; no segment spans one. Segments last ``MIN_SEGMENT_S`` at least, but
     between cuts; a path too short for two such is one segment (or one between each pair
     of cuts). ``rho`` (B,): see ``RHO`` (its value by default). ``weighted``: the
@@ -1224,7 +1223,7 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
     changed = None  # the shots read again by the last pass (None: all, the first time)
     while True:
         merged = _merge_same(starts, table, result["names"], cut)
-        merged = _merge_related(merged, starts, table, result["names"], cut, weighted, rho, n, changed)
+        merged = _merge_related(merged, starts, result["names"], cut, weighted, rho, n, changed)
         rows = np.array([i for i in range(b) if merged[i] != starts[i]], int)
         changed = sorted(set(rows.tolist()))
         starts = merged
@@ -1374,7 +1373,7 @@ def _related(a: tuple, b: tuple) -> bool:
     return bool(axes[0] & axes[1])
 
 
-def _merge_related(merged, starts, table, names, cut, weighted, rho, n, only=None):
+def _merge_related(merged, starts, names, cut, weighted, rho, n, only=None):
     """Drop the boundaries of ``merged`` (not cuts) between neighbours that share a
     movement and whose split saves less than ``RELATED_KEEP`` of a move's penalty in the
     segmenter's own costs: the same motion going on, with an axis gained or lost, is where
