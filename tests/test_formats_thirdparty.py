@@ -168,11 +168,10 @@ for _n in ("O", "O_0.2x", "O_0.4x", "O_1.0x", "O_2.0x"):
 
 #: real clips the inspector v2 misreads today, each with its cause (docs/inspector.md): the
 #: mark is strict, so a fix shows up as an unexpected pass to be moved back
-KNOWN_MISSES = {
-    "datadop/text_rgbd_case2_transforms_cleaning.json":
-        "a subject-less path in small scene units: its translation is under the reference "
-        "person's pace, only its 13-degree pan reads",
-}
+#: file -> why its reading is known to miss (a strict xfail). None now: DataDoP case 2's
+#: move left and forward, in MonST3R's scene units, reads since the importer records the
+#: scene depth those units fix (``scene_depth_m``)
+KNOWN_MISSES: dict[str, str] = {}
 
 
 def _cases():

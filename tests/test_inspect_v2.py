@@ -280,35 +280,52 @@ def test_et_truck_left():
 
 def test_et_truck_right_then_static():
     """'The camera trucks right ... once the character stops, the camera remains static':
-    a move to the right first, a hold last."""
+    a move to the right, then one hold to the end (E.T.'s own tags: static from pair 92).
+    The hold turns 6 deg after frame 110, slower and smaller than a slight, slow pan: its
+    drift, not a move of its own."""
     name = "2011_MCkKihQrNA4_00014_00000"
     segs = _real(THIRD / "et" / "traj" / f"{name}.txt", fmt="kitti",
                  intrinsics=THIRD / "et" / "intrinsics" / f"{name}.npy")
-    assert _names(segs[0]) & RIGHTWARD
-    assert segs[-1]["names"] == ("static",) and segs[-1]["first"] < 160
+    assert len(segs) == 2 and _names(segs[0]) & RIGHTWARD
+    assert segs[-1]["names"] == ("static",) and 75 < segs[-1]["first"] < 100
+    assert 3.0 < segs[-1]["drift_deg"] < 10.0
 
 
 DATADOP = THIRD / "datadop"
 
 
+def test_datadop_files_carry_monst3rs_scene_depth():
+    """DataDoP's transforms are MonST3R's scene units: the import records the depth those
+    fix (0.5), and it follows the unit scale."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        path = DATADOP / "text_rgbd_case2_transforms_cleaning.json"
+        assert import_file(path).extra["scene_depth_m"] == pytest.approx(0.5)
+        assert import_file(path, unit_scale=0.1).extra["scene_depth_m"] == pytest.approx(5.0)
+        other = import_file(THIRD / "motionctrl" / "basic" / "test_camera_Round-RI.json")
+    assert "scene_depth_m" not in other.extra
+
+
 def test_datadop_case1_yaw_left_then_static():
     """'Moves right while yawing left, then shifts right and forward, and finally remains
-    static': the move right with the yaw left (a truck right with a pan left, or the arc
-    right they make about the point the views converge on), and the final hold."""
+    static': the move right with the yaw left (the arc right they make about the point the
+    views converge on) and forward, then the final hold. The first two beats blend into one
+    another (the yaw fades as the forward move grows) and read as one compound move."""
     segs = _real(DATADOP / "text_rgbd_case1_transforms_cleaning.json")
     first = _names(segs[0])
-    assert "arcRight" in first or {"truckRight", "panLeft"} <= first
-    assert segs[-1]["names"] == ("static",) and len(segs) >= 2
+    assert ("arcRight" in first or {"truckRight", "panLeft"} <= first) and "dollyIn" in first
+    assert segs[-1]["names"] == ("static",) and len(segs) == 2
 
 
-def test_datadop_case2_holds_then_moves_with_its_pan():
-    """'Remains static, then moves left and forward, and finally holds': the opening hold
-    (the first second) reads, then the 13 deg pan right the move holds; the translations
-    (scene units) fall under the reference person's pace (docs/inspector.md)."""
+def test_datadop_case2_holds_moves_left_and_forward_then_holds():
+    """'Remains static, then moves left and forward, and finally holds a static position
+    again': the opening hold, the move left (with the pan right it makes, an arc left) and
+    forward, and the last hold, which turns 5 deg: its drift."""
     segs = _real(DATADOP / "text_rgbd_case2_transforms_cleaning.json")
+    assert len(segs) == 3
     assert segs[0]["names"] == ("static",) and segs[0]["last"] < 40
-    assert "panRight" in _names(segs[1])
-    assert 10 < segs[1]["amount"]["angle_deg"] < 16
+    assert _names(segs[1]) & LEFTWARD and "dollyIn" in _names(segs[1])
+    assert segs[2]["names"] == ("static",) and segs[2]["drift_deg"] < 7.5
 
 
 def test_datadop_case3_forward_throughout():
@@ -428,3 +445,86 @@ def test_a_path_too_short_for_two_segments_reads_as_one():
                                 np.zeros((1, t)), np.zeros((1, 3)), np.ones((1, 3)))
         segs = read_segments(pos[None], quat[None], np.full((1, t), 35.0), (36.0, 20.25), fps, subject)[0]["segments"]
         assert len(segs) == 1, (t, [s["names"] for s in segs])
+
+
+def _pan_in_a_hold(angle_deg, pan_s, axis="y", fps=30.0, before_s=1.0, total_s=4.5):
+    """A still camera (no subject) that holds, turns ``angle_deg`` about its own ``axis``
+    over ``pan_s`` with a smoothstep ease, and holds again."""
+    t = np.arange(int(round(total_s * fps)) + 1) / fps
+    u = np.clip((t - before_s) / pan_s, 0.0, 1.0)
+    angle = np.radians(angle_deg) * u * u * (3.0 - 2.0 * u)
+    quat = Rotation.from_euler(axis, angle[:, None]).as_quat()
+    return Trajectory(position=np.zeros((len(t), 3)), rotation=quat, focal_length_mm=np.full(len(t), 35.0), fps=fps)
+
+
+@pytest.mark.parametrize("axis", ["y", "x", "z"], ids=["pan", "tilt", "roll"])
+def test_a_reframe_under_the_smallest_words_is_the_holds_drift(axis):
+    """A turn smaller than 0.6 x a "slight" amount and slower than 0.6 x the "slow" pace in a
+    hold reads as one hold that drifts that much (segments.DRIFT); one at least slight and
+    slow reads as the move it is, between two holds."""
+    rng = np.random.default_rng({"y": 1, "x": 2, "z": 3}[axis])
+    slight = M.AMOUNT["roll_deg" if axis == "z" else "angle_deg"]["slight"]
+    slow = M.NORMAL_PACE["roll" if axis == "z" else "yaw"] * M.PACE_FACTOR["slow"]
+    for _ in range(6):
+        angle = rng.uniform(0.2, 0.6) * slight * rng.choice([-1, 1])
+        rate = rng.uniform(0.2, 0.6) * slow
+        segs = inspect_trajectory(_pan_in_a_hold(angle, max(abs(angle) / rate, 0.5), axis)).v2["segments"]
+        assert [s["names"] for s in segs] == [("static",)], (angle, rate)
+        assert segs[0]["drift_deg"] == pytest.approx(abs(angle), rel=0.05)
+    for _ in range(6):
+        angle = rng.uniform(1.0, 3.0) * slight * rng.choice([-1, 1])
+        rate = rng.uniform(1.0, 3.0) * slow
+        segs = inspect_trajectory(_pan_in_a_hold(angle, abs(angle) / rate, axis)).v2["segments"]
+        assert len(segs) == 3 and segs[0]["names"] == segs[2]["names"] == ("static",), (angle, rate)
+        assert segs[1]["amount"]["angle_deg"] == pytest.approx(abs(angle), rel=0.05)
+
+
+SUBJECTLESS = [(DATADOP / f"text_rgbd_case{c}_transforms_cleaning.json", {}) for c in (1, 2, 3)] + [
+    (THIRD / "et" / "traj" / f"{n}.txt", {"fmt": "kitti", "intrinsics": THIRD / "et" / "intrinsics" / f"{n}.npy"})
+    for n in ("2011_F_EuMeT2wBo_00014_00001", "2011_MCkKihQrNA4_00014_00000")] + [
+    (p, {"fmt": "re10k"}) for p in sorted((THIRD / "realestate10k").glob("*.txt"))[:4]]
+
+
+@pytest.mark.parametrize("path,opts", SUBJECTLESS, ids=[p.stem[:24] for p, _ in SUBJECTLESS])
+def test_a_path_without_a_subject_reads_the_same_at_any_scale_given_its_depth(path, opts):
+    """Scene units are arbitrary: a subject-less path scaled by k, read with its scene depth
+    scaled by k, reads the same segments (a path is read against what it films)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = import_file(path, **opts)
+    depth = traj.extra.get("scene_depth_m", 3.0)
+
+    def read(k):
+        scaled = Trajectory(position=traj.position * k, rotation=traj.rotation,
+                            focal_length_mm=traj.focal_length_mm, fps=traj.fps, sensor_mm=traj.sensor_mm)
+        segs = inspect_trajectory(scaled, scene_depth=depth * k).v2["segments"]
+        return [(s["names"], s["first"], s["last"]) for s in segs]
+
+    base = read(1.0)
+    for k in (0.01, 0.37, 12.0, 250.0):
+        assert read(k) == base, k
+
+
+def test_cli_inspects_a_datadop_import_against_its_scene_depth(tmp_path):
+    """`lenscraft import` of a DataDoP file keeps its scene depth; `lenscraft inspect` reads
+    the three beats of its caption with it, `--scene-depth` overrides it, and a depth that is
+    no positive number exits 2 naming the option."""
+    src = DATADOP / "text_rgbd_case2_transforms_cleaning.json"
+    out = tmp_path / "case2.json"
+    r = subprocess.run(["lenscraft", "import", str(src), "--out", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(out.read_text())["scene_depth_m"] == pytest.approx(0.5)
+    r = subprocess.run(["lenscraft", "inspect", str(out), "--json"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    segs = json.loads(r.stdout)["shot"]["segments"]
+    assert len(segs) == 3 and segs[0]["movement"]["type"] == segs[2]["movement"]["type"] == "static"
+    # read as metres (3 m away), the move left and forward is too small to be one
+    r = subprocess.run(["lenscraft", "inspect", str(out), "--json", "--scene-depth", "3"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert len(json.loads(r.stdout)["shot"]["segments"]) == 2
+    text = subprocess.run(["lenscraft", "inspect", str(out)], capture_output=True, text=True)
+    assert text.returncode == 0 and "drifts" in text.stdout
+    for bad in ("0", "-2", "nan"):
+        r = subprocess.run(["lenscraft", "inspect", str(out), "--scene-depth", bad], capture_output=True, text=True)
+        assert r.returncode == 2 and "scene_depth" in r.stderr, (bad, r.stderr)

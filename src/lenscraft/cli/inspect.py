@@ -17,6 +17,10 @@ def register(app: typer.Typer) -> None:
         tags: str = typer.Option(None, "--tags",
                                  help="Also tag every frame pair: 'et' = E.T.'s 27 camera "
                                       "translation tags (REFERENCE.md §4)."),
+        scene_depth: float = typer.Option(None, "--scene-depth",
+                                          help="A path without a subject: how far away what it "
+                                               "films is, in the file's units (default: the file's "
+                                               "scene_depth_m, else metres are assumed and 3 m)."),
     ) -> None:
         """Measure a trajectory: shot size, angle, view, framing and visibility per frame;
         movement type and speed for the shot (DESIGN.md §1). Without a subject in the file
@@ -28,7 +32,7 @@ def register(app: typer.Typer) -> None:
         if tags is not None and tags.strip().lower() != "et":
             raise InputError(f"--tags: unknown tagger {tags!r}; the one there is: et")
         traj = Trajectory.load(file)
-        reading = inspect_trajectory(traj, tags=None if tags is None else "et")
+        reading = inspect_trajectory(traj, tags=None if tags is None else "et", scene_depth=scene_depth)
         if as_json:
             typer.echo(reading.to_json())
             return
@@ -94,6 +98,8 @@ def _render_v2(reading) -> None:
         words += [seg[key] for key in ("pace", "speed") if key in seg]
         if amount:
             words.append(amount)
+        if seg.get("drift_deg", 0.0) >= 0.5:
+            words.append(f"drifts {seg['drift_deg']:g} deg")
         if seg["cut"]:
             words.insert(1, "cut")
         lines.append(", ".join(words))

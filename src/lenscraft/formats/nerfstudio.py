@@ -60,6 +60,15 @@ def write_nerfstudio(scene: Scene, path: Path) -> list[Path]:
     return [write_text_atomic(path, json.dumps(doc, indent=1) + "\n")]
 
 
+#: the depth (scene units) of what a MonST3R reconstruction films, written as
+#: ``scene_depth_m`` for transforms whose frames carry ``monst3r_im_id`` (DataDoP's): its
+#: network regresses each pair's points at a mean distance of 1 from the first camera
+#: (DUSt3R's "avg_dis" normalization), and the global alignment holds the pairs' scale
+#: factors at a geometric mean of 0.5 (``base_scale``), so the scene's points lie about 0.5
+#: units away. The inspector reads such paths against that depth (docs/inspector.md).
+MONST3R_SCENE_DEPTH = 0.5
+
+
 def read_nerfstudio(path: Path, **opts):
     """A camera_path.json (``camera_path`` list) or a transforms.json (``frames`` list with
     ``transform_matrix``; intrinsics ``fl_x``/``fl_y``/``w``/``h`` or ``camera_angle_x``, at
@@ -85,9 +94,13 @@ def read_nerfstudio(path: Path, **opts):
     up = _file_up(path, opts.get("up", "auto"), marker, kind, rot)
     position, world_from_camera = cv.pose_from_opengl_c2w(c2w, cv.file_from_world_for_up(up))
     fps = check_fps(opts.get("fps")) or fps
-    return build_trajectory("nerfstudio", path, position, world_from_camera, focal, fps=fps, sensor_mm=sensor,
-                            unit_scale=float(opts.get("unit_scale", marker.get("unit_scale", 1.0))),
-                            extra={"world_up": up})
+    unit_scale = float(opts.get("unit_scale", marker.get("unit_scale", 1.0)))
+    traj = build_trajectory("nerfstudio", path, position, world_from_camera, focal, fps=fps, sensor_mm=sensor,
+                            unit_scale=unit_scale, extra={"world_up": up})
+    if kind == "frames" and all(isinstance(f, dict) and "monst3r_im_id" in f for f in doc["frames"]):
+        # MonST3R's scenes (DataDoP's) have no metres; their depth is fixed instead
+        traj.extra["scene_depth_m"] = MONST3R_SCENE_DEPTH / unit_scale
+    return traj
 
 
 def _matrix(path, where, value) -> np.ndarray:

@@ -16,6 +16,7 @@ sensor) and, when present, the subject's boxes — never anything an engine know
 from __future__ import annotations
 
 import json
+import numbers
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -248,10 +249,14 @@ def reading_from_arrays(arrays: dict[str, np.ndarray], focal_mm, has_subject: bo
     return Reading(shot=shot, frames=frames, channels=channels, arrays=arrays)
 
 
-def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds(), tags: str | None = None) -> Reading:
+def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds(), tags: str | None = None,
+                       scene_depth: float | None = None) -> Reading:
     """Read one ``Trajectory`` (with or without a subject) -> ``Reading``: the v1 readings
     and, over them, the v2 shot of DESIGN.md §6 (``shot_v2``). ``tags="et"`` adds E.T.'s
-    per-pair translation tags (``et_tags``)."""
+    per-pair translation tags (``et_tags``). ``scene_depth`` (the file's units; default the
+    file's own ``scene_depth_m``, which the importers write where the source fixes its
+    scene's scale): for a path without a subject, how far away what it films is
+    (``segments.read_segments``)."""
     subject = None
     if traj.subject is not None:
         s = traj.subject
@@ -264,7 +269,8 @@ def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds(), tags: str
     reading = reading_from_arrays(arrays, traj.focal_length_mm, traj.subject is not None)
     subj = None if subject is None else SubjectArrays.from_any(subject, 1, traj.n_frames)
     v2 = read_segments(traj.position[None], traj.rotation[None], traj.focal_length_mm[None],
-                       traj.sensor_mm, traj.fps, subj, arrays.get("roi_offset"))[0]
+                       traj.sensor_mm, traj.fps, subj, arrays.get("roi_offset"),
+                       scene_depth=_scene_depth(traj, scene_depth))[0]
     reading.shot = shot_v2(reading.shot, v2, arrays, traj.fps, traj.n_frames)
     reading.v2 = v2
     if tags is not None:
@@ -274,6 +280,18 @@ def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds(), tags: str
 
         reading.et_tags = names(et_tags(traj.position[None], traj.rotation[None], traj.fps))[0]
     return reading
+
+
+def _scene_depth(traj, given) -> float | None:
+    """The scene depth to read a subject-less path with: ``given``, else the file's
+    ``scene_depth_m``; a clear error when it is not a positive number."""
+    value, where = (given, "scene_depth") if given is not None else (traj.extra.get("scene_depth_m"), "scene_depth_m")
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value) or value <= 0:
+        raise InputError(f"{where}: expected a positive distance (the trajectory's units) to what the "
+                         f"camera films, got {value!r}")
+    return float(value)
 
 
 def _movement_v2(seg: dict) -> dict[str, Any]:

@@ -100,7 +100,7 @@ MIN_SEGMENT_S = 0.4
 #: a still run (paths without a subject): the smoothed speed (normal paces) under this for
 #: MIN_HOLD_S (s) at least
 STILL_SPEED = 0.08
-MIN_HOLD_S = 0.5
+MIN_HOLD_S = MIN_SEGMENT_S  # a still run as long as the shortest segment
 #: a set explains a segment when, in each of GROUPS, its residual is below FIT_ABS +
 #: FIT_REL x that group's motion (plus the shake's share)
 FIT_ABS = 0.06
@@ -1097,11 +1097,17 @@ def _pair_segments(table, b, n):
 
 
 def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
-                  roi_offset=None) -> list[dict]:
+                  roi_offset=None, scene_depth=None) -> list[dict]:
     """Read B paths as v2 shots -> one dict a shot: ``segments`` (each ``first``, ``last``
     (frames), ``cut``, ``names`` (movement names), ``pace``, ``speed``, ``amount`` (dict),
     ``duration_s``, ``rates`` (axis -> normal paces)), ``style``, ``jitter`` and ``pivot``
-    ("subject", "convergence" or "ahead")."""
+    ("subject", "convergence" or "ahead").
+
+    ``scene_depth`` (scalar or (B,), the path's own units; paths without a subject only):
+    how far away what the camera films is, where the file says (``scene_depth_m``, e.g.
+    MonST3R's normalized scenes) or the user does. The point ahead is put that far, and the
+    reference person stands as far as they would at ``FALLBACK_DISTANCE_M``: translations
+    are read against that depth instead of metres. None: the path is in metres."""
     position = np.asarray(position, float)
     world_from_cam = quat_to_matrix(np.asarray(rotation, float))
     b, t = position.shape[:2]
@@ -1119,9 +1125,12 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
         pivot_kind = np.full(b, "subject", object)
     else:
         point, ok = convergence_point(position, forward)
-        ahead = position + FALLBACK_DISTANCE_M * forward
+        depth = np.broadcast_to(np.asarray(FALLBACK_DISTANCE_M if scene_depth is None else scene_depth,
+                                           float), (b,))
+        ahead = position + depth[:, None, None] * forward
         pivot = np.where(ok[:, None, None], np.broadcast_to(point[:, None], (b, t, 3)), ahead)
-        size_len = np.full(b, M.REFERENCE_LENGTH_M)  # no subject: the reference person
+        # no subject: the reference person, at the scene's depth as at FALLBACK_DISTANCE_M
+        size_len = M.REFERENCE_LENGTH_M * depth / FALLBACK_DISTANCE_M
         pivot_kind = np.where(ok, "convergence", "ahead")
     d0 = np.maximum(np.linalg.norm(position - pivot, axis=-1), 1e-9)
     cut = detect_cuts(position, world_from_cam, logf, d0[:, :-1])
@@ -1317,6 +1326,11 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
         pair_seg = _pair_segments(table, *keep.shape)
         mean_cos, _ = _seg_mean(cosb[:, :-1].reshape(-1, 1), pair_seg.ravel(), np.ones(pair_seg.size), s)
         behind = mean_cos[:, 0] < np.cos(np.radians(M.BEHIND_MIN_DEG))
+    # a reframe: turns only, read in the world, smaller and slower than the language's
+    # smallest words (DRIFT x "slight" and x "slow" on every axis) are part of a hold
+    drift = _drift(mask, coef, (first, end), fps) & (frame_of == 0)
+    mask[drift] = False
+    coef[drift] = 0.0
     names = []
     for j in range(s):
         if frame_of[j] == 2:
@@ -1324,6 +1338,32 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
             continue
         names.append(set_names(mask[j], coef[j]))
     return dict(names=names, mask=mask, coef=coef, mean_v=mean_v, frame_of=frame_of)
+
+
+#: a turn under this share of both the smallest amount word ("slight") and the slowest pace
+#: ("slow") of its axis, with no other move beside it, is a hold's drift (an operator's
+#: reframe), not a move of its own
+DRIFT = 0.75
+_DRIFT_AXES = {"yaw": "angle_deg", "pitch": "angle_deg", "roll": "roll_deg"}
+
+
+def _drift(mask, coef, bounds, fps) -> np.ndarray:
+    """(S,) segments whose set is turns only (pan, tilt, roll), each under DRIFT x its
+    axis' slowest pace and DRIFT x its smallest amount word."""
+    first, end = bounds
+    dur = (np.asarray(end) - np.asarray(first)) / fps
+    turn_ix = [_AX[a] for a in _DRIFT_AXES]
+    others = np.ones(len(AXES), bool)
+    others[turn_ix] = False
+    out = mask[:, turn_ix].any(-1) & ~mask[:, others].any(-1)
+    slow = M.PACE_FACTOR["slow"]
+    for a, row in _DRIFT_AXES.items():
+        i = _AX[a]
+        rate = np.abs(coef[:, i])
+        deg = rate * M.NORMAL_PACE[a] * dur
+        small = (rate < DRIFT * slow) & (deg < DRIFT * M.AMOUNT[row]["slight"])
+        out &= ~mask[:, i] | small
+    return out
 
 
 def set_names(mask, coef) -> tuple[str, ...]:
@@ -1566,5 +1606,9 @@ def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind
                 amount["zoom_ratio"] = round(float(np.exp(turns[j, 3])), 4)
             if amount:
                 seg["amount"] = amount
+        elif names == ("static",):
+            # what the hold turns (deg, its largest of pan, tilt and roll): a real hold drifts,
+            # and a reframe under DRIFT x "slight" reads as part of it (``_drift``)
+            seg["drift_deg"] = round(float(np.degrees(np.abs(turns[j, :3]).max())), 2)
         out[shot[j]]["segments"].append(seg)
     return out
