@@ -7,7 +7,10 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
    frame of each setup (the frame after a cut starts a new one); without, the point the
    optical axes converge on (least-squares closest point to them, used when the axes
    spread and the point lies in front of the camera), else a point ``FALLBACK_DISTANCE_M``
-   ahead of each frame, so an orbit round an unseen point still reads as an arc.
+   ahead of each frame, so an orbit round an unseen point still reads as an arc. Without
+   a subject translations are read against the reference person at 3 m, or, where the
+   scene's depth is known (``scene_depth``: scene units of unknown size), as far away as
+   that depth.
 2. **Cuts.** A pair whose jump (position over the pivot distance, rotation angle, log focal
    ratio) is far above the path's own frame-to-frame motion (``CUT_RATIO`` x its median,
    and above ``CUT_MIN``) is a cut; the jump is removed before anything is smoothed.
@@ -46,7 +49,8 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
    relative to its pan and tilt (``sight_turn``: a turn that only keeps it framed is no
    pan; the reading with fewest axes wins, in that order), a set that is nothing in the
    subject's carried frame is a ride (follow behind it, else track), anything else in that
-   frame.
+   frame. A world reading of pan, tilt or roll alone under ``DRIFT`` x the slight amount
+   and x the slow pace is a hold (its drift).
 6. **Pace** = the largest mean speed over the set's axes / the normal pace, split at the
    geometric midpoints of ``meaning.PACE_FACTOR``. **Amount**: the measured turn (deg),
    travel (m and fraction of the pivot distance at the segment's start), focal ratio.
