@@ -479,6 +479,29 @@ def test_a_reframe_under_the_smallest_words_is_the_holds_drift(axis):
         assert segs[1]["amount"]["angle_deg"] == pytest.approx(abs(angle), rel=0.05)
 
 
+def test_the_drift_rule_leaves_paths_with_a_subject_alone(monkeypatch):
+    """The drift rule is for camera paths alone: framing a still subject, a small slow pan
+    reads the same with it and without it (segments.DRIFT = 0 turns it off)."""
+    from lenscraft.inspect import segments
+
+    for angle in (3.0, 5.0, 6.5):
+        cam = _pan_in_a_hold(angle, 2.0)
+        subject = SubjectTrack(center=np.tile([0.0, SIZE[1] / 2, -4.0], (cam.n_frames, 1)),
+                               size=np.tile(SIZE, (cam.n_frames, 1)),
+                               yaw=np.zeros(cam.n_frames), class_name="human")
+        traj = Trajectory(position=cam.position + [0.0, 0.9, 0.0], rotation=cam.rotation,
+                          focal_length_mm=cam.focal_length_mm, fps=cam.fps, subject=subject)
+        with_rule = inspect_trajectory(traj)
+        monkeypatch.setattr(segments, "DRIFT", 0.0)
+        without = inspect_trajectory(traj)
+        monkeypatch.undo()
+        assert with_rule.shot == without.shot
+        assert [s["names"] for s in with_rule.v2["segments"]] == [s["names"] for s in without.v2["segments"]]
+        # and without the subject the rule reads one hold
+        alone = inspect_trajectory(cam).v2["segments"]
+        assert [s["names"] for s in alone] == [("static",)]
+
+
 SUBJECTLESS = [(DATADOP / f"text_rgbd_case{c}_transforms_cleaning.json", {}) for c in (1, 2, 3)] + [
     (THIRD / "et" / "traj" / f"{n}.txt", {"fmt": "kitti", "intrinsics": THIRD / "et" / "intrinsics" / f"{n}.npy"})
     for n in ("2011_F_EuMeT2wBo_00014_00001", "2011_MCkKihQrNA4_00014_00000")] + [
@@ -525,6 +548,12 @@ def test_cli_inspects_a_datadop_import_against_its_scene_depth(tmp_path):
     assert len(json.loads(r.stdout)["shot"]["segments"]) == 2
     text = subprocess.run(["lenscraft", "inspect", str(out)], capture_output=True, text=True)
     assert text.returncode == 0 and "drifts" in text.stdout
-    for bad in ("0", "-2", "nan"):
+    for bad in ("0", "-2", "nan", "inf", "1e308", "1e-300"):
         r = subprocess.run(["lenscraft", "inspect", str(out), "--scene-depth", bad], capture_output=True, text=True)
-        assert r.returncode == 2 and "scene_depth" in r.stderr, (bad, r.stderr)
+        assert r.returncode == 2 and "--scene-depth" in r.stderr and "Traceback" not in r.stderr, (bad, r.stderr)
+    doc = json.loads(out.read_text())
+    for bad in ("far", True, -0.5, 1e308, [0.5]):
+        doc["scene_depth_m"] = bad
+        (tmp_path / "bad.json").write_text(json.dumps(doc))
+        r = subprocess.run(["lenscraft", "inspect", str(tmp_path / "bad.json")], capture_output=True, text=True)
+        assert r.returncode == 2 and "scene_depth_m" in r.stderr and "Traceback" not in r.stderr, (bad, r.stderr)

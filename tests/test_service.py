@@ -8,20 +8,24 @@ import json
 import signal
 import subprocess
 import time
+import warnings
 import zipfile
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import lenscraft
 from lenscraft.errors import InputError
-from lenscraft.formats import EXPORT_FORMATS, export
+from lenscraft.formats import EXPORT_FORMATS, export, import_file
 from lenscraft.language import vocabulary as V
 from lenscraft.service import MAX_BODY_BYTES, MAX_FRAMES
 from lenscraft.service.app import MEDIA_TYPES
 from lenscraft.service.process import free_port, serve_command, served, wait_healthy
 from lenscraft.trajectory import Trajectory
+
+THIRDPARTY = Path(__file__).resolve().parents[1] / ".." / "shared" / "thirdparty"
 
 httpx = pytest.importorskip("httpx", reason="httpx is in the dev extra: pip install -e '.[dev]'")
 
@@ -154,6 +158,20 @@ def test_inspect_is_the_cli_json(client, tmp_path):
     cli = subprocess.run(["lenscraft", "inspect", str(path), "--json"], capture_output=True, text=True, timeout=120)
     assert cli.returncode == 0, cli.stderr
     assert res.json() == json.loads(cli.stdout)
+
+
+def test_inspect_takes_the_files_scene_depth_or_the_query(client):
+    """A DataDoP path (MonST3R scene units) reads its three beats against the depth its
+    import records; ``?scene_depth=3`` reads it as metres, as `--scene-depth 3` does; a depth
+    that is no positive number is a 422 naming it."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        doc = import_file(THIRDPARTY / "datadop" / "text_rgbd_case2_transforms_cleaning.json").to_dict()
+    assert len(client.post("/inspect", json=doc).json()["shot"]["segments"]) == 3
+    assert len(client.post("/inspect", params={"scene_depth": 3}, json=doc).json()["shot"]["segments"]) == 2
+    for bad in (0, -1, "nan", 1e308):
+        res = client.post("/inspect", params={"scene_depth": bad}, json=doc)
+        assert res.status_code == 422 and "scene_depth" in res.json()["detail"], res.text
 
 
 @pytest.mark.parametrize("fmt", EXPORT_FORMATS)

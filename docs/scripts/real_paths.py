@@ -19,17 +19,17 @@ from lenscraft.inspect import segments as S
 
 
 def paths(root: Path):
-    """(path, import options) of every real path, in a fixed order."""
+    """(source label, path, import options) of every real path, in a fixed order."""
     et = root / "et"
     for traj in sorted((et / "traj").glob("*.txt")):
-        yield traj, {"fmt": "kitti", "intrinsics": et / "intrinsics" / f"{traj.stem}.npy"}
+        yield "et", traj, {"fmt": "kitti", "intrinsics": et / "intrinsics" / f"{traj.stem}.npy"}
     for p in sorted((root / "datadop").glob("*transforms*.json")):
-        yield p, {}
-    for folder in ("basic", "realestate10k"):
+        yield "datadop", p, {}
+    for folder, label in (("basic", "motionctrl"), ("realestate10k", "motionctrl-re10k")):
         for p in sorted((root / "motionctrl" / folder).glob("*.json")):
-            yield p, {}
+            yield label, p, {}
     for p in sorted((root / "realestate10k").glob("*.txt")):
-        yield p, {"fmt": "re10k"}
+        yield "re10k", p, {"fmt": "re10k"}
 
 
 def main(argv: list[str]) -> None:
@@ -37,14 +37,19 @@ def main(argv: list[str]) -> None:
     args = list(argv)
     while "--set" in args:
         i = args.index("--set")
-        name, value = args[i + 1].split("=", 1)
-        if not hasattr(S, name):
-            raise SystemExit(f"--set: lenscraft.inspect.segments has no constant {name}")
-        setattr(S, name, type(getattr(S, name))(float(value)))
+        spec = args[i + 1] if i + 1 < len(args) else ""
+        name, _, value = spec.partition("=")
+        if not value or not hasattr(S, name):
+            raise SystemExit(f"--set: expected NAME=VALUE with NAME a constant of "
+                             f"lenscraft.inspect.segments, got {spec!r}")
+        try:
+            setattr(S, name, type(getattr(S, name))(float(value)))
+        except ValueError:
+            raise SystemExit(f"--set {name}: expected a number, got {value!r}") from None
         del args[i:i + 2]
     if args:
         root = Path(args[0])
-    for path, opts in paths(root):
+    for label, path, opts in paths(root):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # the importers' notes (up axis, focal length)
             traj = import_file(path, **opts)
@@ -54,7 +59,7 @@ def main(argv: list[str]) -> None:
             drift = seg.get("drift_deg", 0.0)
             segs.append(f"{'+'.join(seg['names'])} {seg['first']}-{seg['last']}"
                         + (f" (drift {drift:g} deg)" if drift >= 0.5 else ""))
-        print(f"{path.parent.name:13s} {path.stem[:34]:34s} {v2['pivot']:11s} {' | '.join(segs)}")
+        print(f"{label:16s} {path.stem[:34]:34s} {v2['pivot']:11s} {' | '.join(segs)}")
 
 
 if __name__ == "__main__":

@@ -26,12 +26,17 @@ def register(app: typer.Typer) -> None:
         movement type and speed for the shot (DESIGN.md §1). Without a subject in the file
         only the camera's own movement is read."""
         from lenscraft.errors import InputError
-        from lenscraft.inspect import inspect_trajectory
+        from lenscraft.inspect import check_scene_depth, inspect_trajectory
         from lenscraft.trajectory import Trajectory
 
         if tags is not None and tags.strip().lower() != "et":
             raise InputError(f"--tags: unknown tagger {tags!r}; the one there is: et")
+        if scene_depth is not None:
+            check_scene_depth(scene_depth, "--scene-depth")
         traj = Trajectory.load(file)
+        if scene_depth is not None and traj.subject is not None:
+            typer.echo("note: --scene-depth is for paths without a subject; this file has one, "
+                       "so distances are read against it", err=True)
         reading = inspect_trajectory(traj, tags=None if tags is None else "et", scene_depth=scene_depth)
         if as_json:
             typer.echo(reading.to_json())

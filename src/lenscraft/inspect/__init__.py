@@ -36,7 +36,7 @@ from lenscraft.language.vocabulary import (
     SUBJECT_VIEWS,
 )
 
-__all__ = ["inspect_batch", "inspect_trajectory", "read_segments", "shot_v2", "Reading",
+__all__ = ["inspect_batch", "inspect_trajectory", "check_scene_depth", "read_segments", "shot_v2", "Reading",
            "Thresholds", "SubjectArrays", "SETUP_CODES"]
 
 #: per-frame setup readings -> the vocabulary their codes index
@@ -282,16 +282,28 @@ def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds(), tags: str
     return reading
 
 
+#: the scene depths a path can be read with (its units): those of its positions' limits
+SCENE_DEPTH_RANGE = (1e-6, 1e6)
+
+
+def check_scene_depth(value, where: str = "scene_depth") -> float:
+    """``value`` as a scene depth (a positive distance in the trajectory's units within
+    ``SCENE_DEPTH_RANGE``), or ``InputError`` naming ``where``."""
+    lo, hi = SCENE_DEPTH_RANGE
+    if (isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value)
+            or not lo <= value <= hi):
+        raise InputError(f"{where}: expected the distance to what the camera films, in the "
+                         f"trajectory's units ({lo:g} to {hi:g}), got {value!r}")
+    return float(value)
+
+
 def _scene_depth(traj, given) -> float | None:
     """The scene depth to read a subject-less path with: ``given``, else the file's
-    ``scene_depth_m``; a clear error when it is not a positive number."""
-    value, where = (given, "scene_depth") if given is not None else (traj.extra.get("scene_depth_m"), "scene_depth_m")
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value) or value <= 0:
-        raise InputError(f"{where}: expected a positive distance (the trajectory's units) to what the "
-                         f"camera films, got {value!r}")
-    return float(value)
+    ``scene_depth_m`` (None where neither is)."""
+    if given is not None:
+        return check_scene_depth(given)
+    value = traj.extra.get("scene_depth_m")
+    return None if value is None else check_scene_depth(value, "scene_depth_m")
 
 
 def _movement_v2(seg: dict) -> dict[str, Any]:

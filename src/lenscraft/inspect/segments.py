@@ -49,8 +49,8 @@ How a path is read (arrays batch-first, B shots of T frames, N = T - 1 frame pai
    relative to its pan and tilt (``sight_turn``: a turn that only keeps it framed is no
    pan; the reading with fewest axes wins, in that order), a set that is nothing in the
    subject's carried frame is a ride (follow behind it, else track), anything else in that
-   frame. A world reading of pan, tilt or roll alone under ``DRIFT`` x the slight amount
-   and x the slow pace is a hold (its drift).
+   frame. Without a subject a reading of pan, tilt or roll alone under ``DRIFT`` x the
+   slight amount and x the slow pace is a hold (its drift).
 6. **Pace** = the largest mean speed over the set's axes / the normal pace, split at the
    geometric midpoints of ``meaning.PACE_FACTOR``. **Amount**: the measured turn (deg),
    travel (m and fraction of the pivot distance at the segment's start), focal ratio.
@@ -1330,11 +1330,14 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
         pair_seg = _pair_segments(table, *keep.shape)
         mean_cos, _ = _seg_mean(cosb[:, :-1].reshape(-1, 1), pair_seg.ravel(), np.ones(pair_seg.size), s)
         behind = mean_cos[:, 0] < np.cos(np.radians(M.BEHIND_MIN_DEG))
-    # a reframe: turns only, read in the world, smaller and slower than the language's
-    # smallest words (DRIFT x "slight" and x "slow" on every axis) are part of a hold
-    drift = _drift(mask, coef, (first, end), fps) & (frame_of == 0)
-    mask[drift] = False
-    coef[drift] = 0.0
+    # on a path without a subject (tracked footage, as the still runs): a reframe, turns
+    # only, smaller and slower than the language's smallest words (DRIFT x "slight" and x
+    # "slow" on every axis), is part of a hold. With a subject the turn is read as the
+    # move it is (and v1's single-name reading of it stands, ``shot_v2``)
+    if subject is None:
+        drift = _drift(mask, coef, (first, end), fps)
+        mask[drift] = False
+        coef[drift] = 0.0
     names = []
     for j in range(s):
         if frame_of[j] == 2:
@@ -1610,9 +1613,11 @@ def _assemble(table, result, cut, world, keep, focal, sensor, fps, t, pivot_kind
                 amount["zoom_ratio"] = round(float(np.exp(turns[j, 3])), 4)
             if amount:
                 seg["amount"] = amount
-        elif names == ("static",):
-            # what the hold turns (deg, its largest of pan, tilt and roll): a real hold drifts,
-            # and a reframe under DRIFT x "slight" reads as part of it (``_drift``)
+        elif names == ("static",) and result["frame_of"][j] == 0:
+            # what the hold turns in the world (deg, its largest net pan, tilt or roll): a
+            # real hold drifts, and without a subject a reframe under DRIFT x "slight" reads
+            # as part of it (``_drift``). A hold read after a moving subject has none: its
+            # turn is the subject's
             seg["drift_deg"] = round(float(np.degrees(np.abs(turns[j, :3]).max())), 2)
         out[shot[j]]["segments"].append(seg)
     return out

@@ -270,10 +270,12 @@ def create_app() -> FastAPI:
         return _json({"candidates": [c.to_dict() for c in cands]}, notes)
 
     @app.post("/inspect", summary="What a trajectory shows (lenscraft inspect --json)")
-    def inspect(doc: Any = Body(...)) -> Response:
+    def inspect(doc: Any = Body(...), scene_depth: Optional[float] = Query(
+            None, description="a path without a subject: how far away what it films is, in its "
+                              "units (lenscraft inspect --scene-depth)")) -> Response:
         from lenscraft.inspect import inspect_trajectory
 
-        reading, notes = _warned(lambda: inspect_trajectory(_trajectory(doc)))
+        reading, notes = _warned(lambda: inspect_trajectory(_trajectory(doc), scene_depth=scene_depth))
         return _json(reading.to_json(indent=None), notes)
 
     @app.post("/export", summary="A trajectory in another tool's format, as a file")
