@@ -306,6 +306,23 @@ def test_datadop_files_carry_monst3rs_scene_depth():
     assert "scene_depth_m" not in other.extra
 
 
+def test_the_scene_depth_survives_a_nerfstudio_export(tmp_path):
+    """A DataDoP path exported to a nerfstudio camera_path.json (at any unit scale) and
+    imported again keeps its scene depth, and reads the same segments."""
+    from lenscraft.formats import export
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = import_file(DATADOP / "text_rgbd_case2_transforms_cleaning.json")
+        want = [(s["names"], s["first"], s["last"]) for s in inspect_trajectory(traj).v2["segments"]]
+        for scale in (1.0, 100.0):
+            out = export(traj, "nerfstudio", tmp_path / f"path_{scale:g}.json", unit_scale=scale)[0]
+            back = import_file(out)
+            assert back.extra["scene_depth_m"] == pytest.approx(0.5)
+            got = [(s["names"], s["first"], s["last"]) for s in inspect_trajectory(back).v2["segments"]]
+            assert got == want, scale
+
+
 def test_datadop_case1_yaw_left_then_static():
     """'Moves right while yawing left, then shifts right and forward, and finally remains
     static': the move right with the yaw left (the arc right they make about the point the

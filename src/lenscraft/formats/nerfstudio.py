@@ -57,6 +57,9 @@ def write_nerfstudio(scene: Scene, path: Path) -> list[Path]:
         "crop": None,
         "lenscraft": {"world_up": "+z", "sensor_mm": scene.sensor_mm.tolist(), "unit_scale": scene.unit_scale},
     }
+    depth = scene.trajectory.extra.get("scene_depth_m")
+    if isinstance(depth, (int, float)) and not isinstance(depth, bool):
+        doc["lenscraft"]["scene_depth"] = float(depth) * scene.unit_scale  # scene units, as the poses
     return [write_text_atomic(path, json.dumps(doc, indent=1) + "\n")]
 
 
@@ -100,6 +103,8 @@ def read_nerfstudio(path: Path, **opts):
     if kind == "frames" and all(isinstance(f, dict) and "monst3r_im_id" in f for f in doc["frames"]):
         # MonST3R's scenes (DataDoP's) have no metres; their depth is fixed instead
         traj.extra["scene_depth_m"] = MONST3R_SCENE_DEPTH / unit_scale
+    elif isinstance(marker.get("scene_depth"), (int, float)) and not isinstance(marker["scene_depth"], bool):
+        traj.extra["scene_depth_m"] = float(marker["scene_depth"]) / unit_scale  # our own export's
     return traj
 
 
