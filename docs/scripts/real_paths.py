@@ -32,6 +32,11 @@ def paths(root: Path):
         yield "re10k", p, {"fmt": "re10k"}
 
 
+def _usage(message: str) -> None:
+    print(message, file=sys.stderr)
+    raise SystemExit(2)
+
+
 def main(argv: list[str]) -> None:
     root = Path("../shared/thirdparty")
     args = list(argv)
@@ -40,15 +45,17 @@ def main(argv: list[str]) -> None:
         spec = args[i + 1] if i + 1 < len(args) else ""
         name, _, value = spec.partition("=")
         if not value or not hasattr(S, name):
-            raise SystemExit(f"--set: expected NAME=VALUE with NAME a constant of "
-                             f"lenscraft.inspect.segments, got {spec!r}")
+            _usage(f"--set: expected NAME=VALUE with NAME a constant of "
+                   f"lenscraft.inspect.segments, got {spec!r}")
         try:
             setattr(S, name, type(getattr(S, name))(float(value)))
         except ValueError:
-            raise SystemExit(f"--set {name}: expected a number, got {value!r}") from None
+            _usage(f"--set {name}: expected a number, got {value!r}")
         del args[i:i + 2]
     if args:
         root = Path(args[0])
+    if not root.is_dir():
+        _usage(f"THIRDPARTY: no folder {root} (run from the project root, or name the folder)")
     for label, path, opts in paths(root):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # the importers' notes (up axis, focal length)

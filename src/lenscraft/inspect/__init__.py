@@ -35,6 +35,7 @@ from lenscraft.language.vocabulary import (
     SUBJECT_FRAMINGS,
     SUBJECT_VIEWS,
 )
+from lenscraft.trajectory import MAX_DISTANCE_M
 
 __all__ = ["inspect_batch", "inspect_trajectory", "check_scene_depth", "read_segments", "shot_v2", "Reading",
            "Thresholds", "SubjectArrays", "SETUP_CODES"]
@@ -282,8 +283,8 @@ def inspect_trajectory(traj, *, thresholds: Thresholds = Thresholds(), tags: str
     return reading
 
 
-#: the scene depths a path can be read with (its units): those of its positions' limits
-SCENE_DEPTH_RANGE = (1e-6, 1e6)
+#: the scene depths a path can be read with (its units): up to its positions' limit
+SCENE_DEPTH_RANGE = (1e-6, MAX_DISTANCE_M)
 
 
 def check_scene_depth(value, where: str = "scene_depth") -> float:

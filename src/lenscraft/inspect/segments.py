@@ -1351,7 +1351,7 @@ def _read_table(table, starts, world, carried, moving_subject, subject, position
 #: ("slow") of its axis, with no other move beside it, is a hold's drift (an operator's
 #: reframe), not a move of its own
 DRIFT = 0.75
-_DRIFT_AXES = {"yaw": "angle_deg", "pitch": "angle_deg", "roll": "roll_deg"}
+_DRIFT_AXES = ("yaw", "pitch", "roll")
 
 
 def _drift(mask, coef, bounds, fps) -> np.ndarray:
@@ -1364,11 +1364,11 @@ def _drift(mask, coef, bounds, fps) -> np.ndarray:
     others[turn_ix] = False
     out = mask[:, turn_ix].any(-1) & ~mask[:, others].any(-1)
     slow = M.PACE_FACTOR["slow"]
-    for a, row in _DRIFT_AXES.items():
+    for a in _DRIFT_AXES:
         i = _AX[a]
         rate = np.abs(coef[:, i])
         deg = rate * M.NORMAL_PACE[a] * dur
-        small = (rate < DRIFT * slow) & (deg < DRIFT * M.AMOUNT[row]["slight"])
+        small = (rate < DRIFT * slow) & (deg < DRIFT * M.AMOUNT[M.AXIS_AMOUNT[a]]["slight"])
         out &= ~mask[:, i] | small
     return out
 
