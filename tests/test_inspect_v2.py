@@ -323,15 +323,17 @@ def test_the_scene_depth_survives_a_nerfstudio_export(tmp_path):
             assert got == want, scale
 
 
-def test_datadop_case1_yaw_left_then_static():
+def test_datadop_case1_arcs_right_then_shifts_right_and_forward_then_holds():
     """'Moves right while yawing left, then shifts right and forward, and finally remains
-    static': the move right with the yaw left (the arc right they make about the point the
-    views converge on) and forward, then the final hold. The first two beats blend into one
-    another (the yaw fades as the forward move grows) and read as one compound move."""
+    static': the move right with the yaw left (the arc right it makes about the point the
+    views converge on), then the move right without it (a truck) and forward, then the
+    hold. The first two beats blend (the yaw fades as the camera goes on); the change of
+    course between them is a beat of its own (segments._split_courses)."""
     segs = _real(DATADOP / "text_rgbd_case1_transforms_cleaning.json")
-    first = _names(segs[0])
-    assert ("arcRight" in first or {"truckRight", "panLeft"} <= first) and "dollyIn" in first
-    assert segs[-1]["names"] == ("static",) and len(segs) == 2
+    assert len(segs) == 3
+    assert "arcRight" in _names(segs[0]) and segs[0]["last"] < 60
+    assert {"truckRight", "dollyIn"} <= _names(segs[1]) and "arcRight" not in _names(segs[1])
+    assert segs[2]["names"] == ("static",) and segs[2]["first"] > 90
 
 
 def test_datadop_case2_holds_moves_left_and_forward_then_holds():
@@ -517,6 +519,86 @@ def test_the_drift_rule_leaves_paths_with_a_subject_alone(monkeypatch):
         # and without the subject the rule reads one hold
         alone = inspect_trajectory(cam).v2["segments"]
         assert [s["names"] for s in alone] == [("static",)]
+
+
+def _blended(v_first, v_then, first_s, then_s, blend_s, turn_deg=(0.0, 0.0, 0.0), fps=30.0):
+    """A camera path without a subject, as tracked footage moves: one eased move (speed
+    6 tau (1 - tau) over the shot) whose camera-frame velocity (right, up, back; m/s at the
+    peak) blends from ``v_first`` to ``v_then`` over ``blend_s`` around ``first_s``, while
+    it turns ``turn_deg`` (about its Y, X, Z) over the first beat alone, fading in the same
+    blend."""
+    total = first_s + then_s
+    t = np.arange(int(round(total * fps)) + 1) / fps
+    u = np.clip((t - first_s + blend_s / 2) / blend_s, 0.0, 1.0)
+    u = u * u * (3.0 - 2.0 * u)
+    speed = 6.0 * (t / total) * (1.0 - t / total) / 1.5
+    v = ((1.0 - u)[:, None] * np.asarray(v_first) + u[:, None] * np.asarray(v_then)) * speed[:, None]
+    w = (1.0 - u) * speed
+    angle = np.cumsum(w) / max(np.sum(w[:-1]), 1e-12)  # 0 -> 1 over the first beat
+    rot = Rotation.from_euler("YXZ", np.radians(np.asarray(turn_deg))[None] * angle[:, None])
+    step = rot[:-1].apply(v[:-1] / fps)
+    pos = np.concatenate([[[0.0, 1.6, 0.0]], [0.0, 1.6, 0.0] + np.cumsum(step, 0)])
+    return Trajectory(position=pos, rotation=rot.as_quat(), focal_length_mm=np.full(len(t), 35.0), fps=fps)
+
+
+def _read_with_and_without_courses(traj, monkeypatch):
+    from lenscraft.inspect import segments
+
+    with_rule = [(s["names"], s["first"]) for s in inspect_trajectory(traj).v2["segments"]]
+    monkeypatch.setattr(segments, "COURSE_RUN", 10 ** 6)
+    without = [(s["names"], s["first"]) for s in inspect_trajectory(traj).v2["segments"]]
+    monkeypatch.undo()
+    return with_rule, without
+
+
+def _two_beats(reading, want, change):
+    """Whether a reading's moves (holds aside) are ``want``, the second from within 12
+    frames of ``change``."""
+    moves = [(n, f) for n, f in reading if n != ("static",)]
+    return [n for n, _ in moves] == want and abs(moves[1][1] - change) <= 12
+
+
+def test_a_change_of_course_inside_one_eased_move_is_a_beat(monkeypatch):
+    """Without a subject, one eased move that pushes in while trucking and then only pushes
+    in (or the other way round), the truck fading over 0.2-0.6 s, reads as the two beats,
+    split within 0.4 s of the change: right in 15 of 16 sampled paths (the segmenter's
+    costs alone read some as one compound move), and never wrong where the costs alone
+    were right."""
+    rng = np.random.default_rng(7)
+    ref = M.NORMAL_PACE["forward"] * M.REFERENCE_LENGTH_M
+    right = 0
+    for _ in range(16):
+        forward = rng.uniform(0.3, 0.6) * ref
+        side = forward * rng.uniform(0.7, 1.4) * rng.choice([-1.0, 1.0])
+        first_s = rng.uniform(1.5, 2.5)
+        beats = [np.array([side, 0.0, -forward]), np.array([0.0, 0.0, -forward])]
+        if rng.random() < 0.5:
+            beats.reverse()
+        traj = _blended(beats[0], beats[1], first_s, first_s * rng.uniform(0.8, 1.25), rng.uniform(0.2, 0.6))
+        truck = ("dollyIn", "truckRight" if side > 0 else "truckLeft")
+        want = [truck, ("dollyIn",)] if beats[0][0] else [("dollyIn",), truck]
+
+        with_rule, without = _read_with_and_without_courses(traj, monkeypatch)
+        ok = [_two_beats(r, want, first_s * 30.0) for r in (with_rule, without)]
+        assert ok[0] or not ok[1], (with_rule, without)
+        right += ok[0]
+    assert right >= 15
+
+
+def test_a_turn_that_fades_on_one_course_is_no_beat_of_its_own(monkeypatch):
+    """The course rule splits on a change of travel only: a dolly or truck whose pan, tilt
+    or roll fades half way while it goes on reads the same with the rule and without it."""
+    rng = np.random.default_rng(8)
+    ref = M.NORMAL_PACE["forward"] * M.REFERENCE_LENGTH_M
+    for k in range(12):
+        v = np.zeros(3)
+        v[[0, 2][k % 2]] = rng.uniform(0.3, 0.7) * ref * rng.choice([-1.0, 1.0])
+        turn = np.zeros(3)
+        turn[k % 3] = rng.uniform(5.0, 25.0) * rng.choice([-1.0, 1.0])
+        first_s = rng.uniform(1.5, 2.5)
+        traj = _blended(v, v, first_s, first_s * rng.uniform(0.8, 1.25), rng.uniform(0.2, 0.6), tuple(turn))
+        with_rule, without = _read_with_and_without_courses(traj, monkeypatch)
+        assert with_rule == without, (turn, with_rule, without)
 
 
 SUBJECTLESS = [(DATADOP / f"text_rgbd_case{c}_transforms_cleaning.json", {}) for c in (1, 2, 3)] + [

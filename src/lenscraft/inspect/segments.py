@@ -1233,10 +1233,23 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
     table = _segment_table(starts, n)
     result = _read_table(table, starts, world, carried, moving_subject, subject, position,
                          pivot, keep, fps, n, aimed)
+    protect = set()
+    if subject is None:  # tracked footage: a change of course is a beat (``_split_courses``)
+        def read_windows(win_starts):
+            return _read_table(_segment_table(win_starts, n), None, world, None, moving_subject, None,
+                               position, pivot, keep, fps, n)
+
+        new, protect = _split_courses(starts, result["names"], table, read_windows, weighted, rho, n, fps)
+        if protect:
+            starts = new
+            table = _segment_table(starts, n)
+            result = _read_table(table, starts, world, carried, moving_subject, subject, position,
+                                 pivot, keep, fps, n, aimed)
     changed = None  # the shots read again by the last pass (None: all, the first time)
     while True:
         merged = _merge_same(starts, table, result["names"], cut)
-        merged = _merge_related(merged, starts, result["names"], cut, weighted, rho, n, changed)
+        merged = _merge_related(merged, starts, result["names"], cut, weighted, rho, n, changed,
+                                protect)
         rows = np.array([i for i in range(b) if merged[i] != starts[i]], int)
         changed = sorted(set(rows.tolist()))
         starts = merged
@@ -1270,6 +1283,103 @@ def _split_still(starts, still, fps):
                     st.append(x)
         out.append(sorted(st))
     return out
+
+
+#: the axes the camera travels along (a change of course between them makes a beat of
+#: tracked footage, ``_split_courses``); the rest turn it (or zoom) where it stands
+TRAVEL = [i for i, a in enumerate(AXES) if a not in TURNS]
+#: ... read over windows of the shortest segment, a course held for this many windows in a
+#: row on each side of the change
+COURSE_RUN = 2
+#: ... and its direction (the runs' mean velocities over every channel, turns included, in
+#: normal paces) turning by this much (deg): three times the share of a mean a reading may
+#: miss by (``FIT_REL``, about 7 deg), so two readings of one course do not pass for two
+COURSE_TURN = float(np.degrees(np.arctan(3.0 * FIT_REL)))
+
+
+def _split_courses(starts, names, table, read_windows, weighted, rho, n, fps):
+    """Starts of paths without a subject with a boundary added where a move's course
+    changes: read over consecutive windows of ``MIN_SEGMENT_S``, its travel (the set of
+    ``TRAVEL`` axes and their senses) holds one value for ``COURSE_RUN`` windows or more and
+    then another for as many, and the runs' mean velocities (``_Frame.read``'s ``mean_v``:
+    translations in the camera basis of each window's start, turns; normal paces) differ
+    in direction by ``COURSE_TURN`` or more. Tracked footage blends one beat into the next: DataDoP's
+    case 1 arcs right (moving right while it yaws left) for a second, and its yaw fades as
+    it goes on right and forward (a truck with a dolly); one move with one easing fits that
+    within the segmenter's tolerance, so its costs alone read one compound move. Turns that
+    fade or grow while the camera keeps its course are left to the costs (E.T.
+    KAeAqaA0Llg's roll settles half way through what its caption calls one truck).
+
+    ``read_windows(window_starts)`` reads a table of windows (``_read_table``'s result);
+    each boundary goes at the frame between the two runs that the segmenter's own cost
+    (``piece_cost_any``) puts it at. Returns the new starts and the set of (shot, frame)
+    boundaries added (``_merge_related`` leaves those: the runs share axes by design)."""
+    min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
+    shot, first, end, _ = table
+    win_starts = [[] for _ in starts]
+    owner = []  # per window: (shot, segment first, segment end)
+    for j in range(len(shot)):
+        k, a, e = int(shot[j]), int(first[j]), int(end[j])
+        if names[j] != ("static",) and e - a >= 2 * COURSE_RUN * min_len:
+            w = list(range(a, e - min_len + 1, min_len))
+        else:
+            w = [a]
+        win_starts[k] += w
+        owner += [(k, a, e, len(w) > 1)] * len(w)
+    if not any(o[3] for o in owner):
+        return starts, set()
+    got = read_windows(win_starts)
+    mask, coef = got["mask"][:, TRAVEL], got["coef"][:, TRAVEL]
+    course = [tuple(np.where(mask[i], np.sign(coef[i]), 0).astype(int)) for i in range(len(owner))]
+    wt = _segment_table(win_starts, n)
+    added = {}  # (shot, segment) -> [(lo, hi) frames a boundary may go between]
+    i = 0
+    while i < len(owner):
+        k, a, e, windowed = owner[i]
+        m = 1
+        while i + m < len(owner) and owner[i + m][:3] == (k, a, e):
+            m += 1
+        if windowed:
+            # runs of one course: (value, first window, count)
+            runs = []
+            for j in range(i, i + m):
+                if runs and runs[-1][0] == course[j]:
+                    runs[-1][2] += 1
+                else:
+                    runs.append([course[j], j, 1])
+            long = [r for r in runs if r[2] >= COURSE_RUN]
+            for r0, r1 in zip(long, long[1:]):
+                if r0[0] != r1[0]:
+                    # the course must turn, not only read differently: a slow beat's
+                    # start reads fewer axes over its first windows (each under AXIS_MIN)
+                    u0 = got["mean_v"][r0[1]:r0[1] + r0[2]].mean(0)
+                    u1 = got["mean_v"][r1[1]:r1[1] + r1[2]].mean(0)
+                    cos = u0 @ u1 / max(np.linalg.norm(u0) * np.linalg.norm(u1), 1e-12)
+                    if np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))) < COURSE_TURN:
+                        continue
+                    lo = int(wt[2][r0[1] + r0[2] - 1]) - min_len // 2  # the end of the first run
+                    hi = int(wt[1][r1[1]]) + min_len // 2  # the start of the second
+                    added.setdefault((k, a, e), []).append((lo, hi))
+        i += m
+    if not added:
+        return starts, set()
+    out = [list(st) for st in starts]
+    protect = set()
+    for (k, a, e), spans in added.items():
+        cuts = [a]
+        for lo, hi in spans:
+            lo, hi = max(lo, cuts[-1] + min_len), min(hi, e - min_len)
+            if hi < lo:
+                continue
+            ks = np.arange(lo, hi + 1)
+            z = np.full(len(ks), k)
+            c1, _ = piece_cost_any(weighted, z, np.full(len(ks), cuts[-1]), ks, rho)
+            c2, _ = piece_cost_any(weighted, z, ks, np.full(len(ks), e), rho)
+            x = int(ks[np.argmin(c1 + c2)])
+            cuts.append(x)
+            protect.add((k, x))
+        out[k] = sorted(set(out[k]) | set(cuts))
+    return out, protect
 
 
 def _read_table(table, starts, world, carried, moving_subject, subject, position, pivot, keep,
@@ -1420,7 +1530,7 @@ def _related(a: tuple, b: tuple) -> bool:
     return bool(axes[0] & axes[1])
 
 
-def _merge_related(merged, starts, names, cut, weighted, rho, n, only=None):
+def _merge_related(merged, starts, names, cut, weighted, rho, n, only=None, protect=frozenset()):
     """Drop the boundaries of ``merged`` (not cuts) between neighbours that share a
     movement and whose split saves less than ``RELATED_KEEP`` of a move's penalty in the
     segmenter's own costs: the same motion going on, with an axis gained or lost, is where
@@ -1429,7 +1539,7 @@ def _merge_related(merged, starts, names, cut, weighted, rho, n, only=None):
     ones). Only boundaries ``starts`` had between two read segments are weighed (``names``
     by ``starts``' segments); those ``_merge_same`` dropped stay dropped. One boundary of
     two adjacent candidates per pass (the caller reads again and repeats); ``only``: the
-    shots to weigh (default all)."""
+    shots to weigh (default all); ``protect``: (shot, frame) boundaries never dropped."""
     name_of = {}
     j = 0
     for k, st in enumerate(starts):
@@ -1441,7 +1551,7 @@ def _merge_related(merged, starts, names, cut, weighted, rho, n, only=None):
         st = merged[k]
         for i in range(1, len(st)):
             x = st[i]
-            if cut[k, x - 1] or (k, st[i - 1]) not in name_of or (k, x) not in name_of:
+            if cut[k, x - 1] or (k, x) in protect or (k, st[i - 1]) not in name_of or (k, x) not in name_of:
                 continue
             if _related(name_of[(k, st[i - 1])], name_of[(k, x)]):
                 cand.append((k, i))
