@@ -522,16 +522,20 @@ def test_the_drift_rule_leaves_paths_with_a_subject_alone(monkeypatch):
 
 
 def _blended(v_first, v_then, first_s, then_s, blend_s, turn_deg=(0.0, 0.0, 0.0), fps=30.0):
-    """A camera path without a subject, as tracked footage moves: one eased move (speed
-    6 tau (1 - tau) over the shot) whose camera-frame velocity (right, up, back; m/s at the
-    peak) blends from ``v_first`` to ``v_then`` over ``blend_s`` around ``first_s``, while
-    it turns ``turn_deg`` (about its Y, X, Z) over the first beat alone, fading in the same
-    blend."""
+    """A camera path without a subject, as tracked footage moves (DataDoP's case 1): one
+    move that eases in and out over 0.4 s and slows to 30% of its first speed as it goes,
+    its camera-frame velocity (right, up, back; m/s) blending from ``v_first`` to
+    ``v_then`` over ``blend_s`` around ``first_s``, while it turns ``turn_deg`` (about its
+    Y, X, Z) over the first beat alone, fading in the same blend."""
     total = first_s + then_s
     t = np.arange(int(round(total * fps)) + 1) / fps
-    u = np.clip((t - first_s + blend_s / 2) / blend_s, 0.0, 1.0)
-    u = u * u * (3.0 - 2.0 * u)
-    speed = 6.0 * (t / total) * (1.0 - t / total) / 1.5
+
+    def ease(x):
+        x = np.clip(x, 0.0, 1.0)
+        return x * x * (3.0 - 2.0 * x)
+
+    u = ease((t - first_s + blend_s / 2) / blend_s)
+    speed = ease(t / 0.4) * ease((total - t) / 0.4) * (1.0 - 0.7 * t / total)
     v = ((1.0 - u)[:, None] * np.asarray(v_first) + u[:, None] * np.asarray(v_then)) * speed[:, None]
     w = (1.0 - u) * speed
     angle = np.cumsum(w) / max(np.sum(w[:-1]), 1e-12)  # 0 -> 1 over the first beat
@@ -545,7 +549,7 @@ def _read_with_and_without_courses(traj, monkeypatch):
     from lenscraft.inspect import segments
 
     with_rule = [(s["names"], s["first"]) for s in inspect_trajectory(traj).v2["segments"]]
-    monkeypatch.setattr(segments, "COURSE_RUN", 10 ** 6)
+    monkeypatch.setattr(segments, "COURSE_TURN", 1e9)  # no two stretches are two courses
     without = [(s["names"], s["first"]) for s in inspect_trajectory(traj).v2["segments"]]
     monkeypatch.undo()
     return with_rule, without
@@ -559,14 +563,15 @@ def _two_beats(reading, want, change):
 
 
 def test_a_change_of_course_inside_one_eased_move_is_a_beat(monkeypatch):
-    """Without a subject, one eased move that pushes in while trucking and then only pushes
-    in (or the other way round), the truck fading over 0.2-0.6 s, reads as the two beats,
-    split within 0.4 s of the change: right in 15 of 16 sampled paths (the segmenter's
-    costs alone read some as one compound move), and never wrong where the costs alone
-    were right."""
+    """Without a subject, a move that pushes in while trucking and then only pushes in (or
+    the other way round), the truck fading over 0.2-0.6 s as the move slows, reads as the
+    two beats, split within 0.4 s of the change: right in 14 of 16 sampled paths, never
+    wrong where the reading without the course rule was right, and right more often than
+    that reading (9 of 16: the related-merge joins the beats, or the costs never part
+    them)."""
     rng = np.random.default_rng(7)
     ref = M.NORMAL_PACE["forward"] * M.REFERENCE_LENGTH_M
-    right = 0
+    right = alone = 0
     for _ in range(16):
         forward = rng.uniform(0.3, 0.6) * ref
         side = forward * rng.uniform(0.7, 1.4) * rng.choice([-1.0, 1.0])
@@ -582,12 +587,14 @@ def test_a_change_of_course_inside_one_eased_move_is_a_beat(monkeypatch):
         ok = [_two_beats(r, want, first_s * 30.0) for r in (with_rule, without)]
         assert ok[0] or not ok[1], (with_rule, without)
         right += ok[0]
-    assert right >= 15
+        alone += ok[1]
+    assert right >= 14 and right > alone
 
 
 def test_a_turn_that_fades_on_one_course_is_no_beat_of_its_own(monkeypatch):
-    """The course rule splits on a change of travel only: a dolly or truck whose pan, tilt
-    or roll fades half way while it goes on reads the same with the rule and without it."""
+    """The course rule parts beats on a change of travel only: a dolly or truck whose pan,
+    tilt or roll fades half way while it goes on reads the same with the rule and without
+    it."""
     rng = np.random.default_rng(8)
     ref = M.NORMAL_PACE["forward"] * M.REFERENCE_LENGTH_M
     for k in range(12):

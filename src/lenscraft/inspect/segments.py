@@ -1239,7 +1239,8 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
             return _read_table(_segment_table(win_starts, n), None, world, None, moving_subject, None,
                                position, pivot, keep, fps, n)
 
-        new, protect = _split_courses(starts, result["names"], table, read_windows, weighted, rho, n, fps)
+        new, protect = _split_courses(starts, result, table, read_windows, weighted, rho, n, fps,
+                                      world.amp, cut)
         if protect:
             starts = new
             table = _segment_table(starts, n)
@@ -1295,27 +1296,57 @@ COURSE_RUN = 2
 #: normal paces) turning by this much (deg): three times the share of a mean a reading may
 #: miss by (``FIT_REL``, about 7 deg), so two readings of one course do not pass for two
 COURSE_TURN = float(np.degrees(np.arctan(3.0 * FIT_REL)))
+#: ... and the change in the mean velocity this many times the shake the two means keep
+COURSE_CLEAR = 10.0
 
 
-def _split_courses(starts, names, table, read_windows, weighted, rho, n, fps):
+def _course_turns(u0, u1, seconds0, seconds1, amp) -> bool:
+    """Whether two stretches' mean velocities (7,) in normal paces, over ``seconds0`` and
+    ``seconds1``, are two courses: their directions ``COURSE_TURN`` apart or more, and
+    their difference ``COURSE_CLEAR`` times the shake (``amp`` (7,), ``_Frame.amp``) that
+    two such means keep (``_Frame.read``'s noise model) or more."""
+    cos = u0 @ u1 / max(np.linalg.norm(u0) * np.linalg.norm(u1), 1e-12)
+    turn = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+    shake = np.sqrt(2.0) * np.linalg.norm(amp) * np.hypot(1.0 / seconds0, 1.0 / seconds1)
+    return bool(turn >= COURSE_TURN and np.linalg.norm(u1 - u0) >= COURSE_CLEAR * shake)
+
+
+def _split_courses(starts, result, table, read_windows, weighted, rho, n, fps, amp, cut):
     """Starts of paths without a subject with a boundary added where a move's course
     changes: read over consecutive windows of ``MIN_SEGMENT_S``, its travel (the set of
-    ``TRAVEL`` axes and their senses) holds one value for ``COURSE_RUN`` windows or more and
-    then another for as many, and the runs' mean velocities (``_Frame.read``'s ``mean_v``:
-    translations in the camera basis of each window's start, turns; normal paces) differ
-    in direction by ``COURSE_TURN`` or more. Tracked footage blends one beat into the next: DataDoP's
-    case 1 arcs right (moving right while it yaws left) for a second, and its yaw fades as
+    ``TRAVEL`` axes and their senses) holds one value for ``COURSE_RUN`` windows or more
+    (not counting the move's first and last) and then another for as many, and the runs'
+    mean velocities (``_Frame.read``'s ``mean_v``: translations in the camera basis of each
+    window's start, turns; normal paces) differ in direction by ``COURSE_TURN`` or more and
+    by ``COURSE_CLEAR`` times the shake left in them. Tracked footage blends one beat into
+    the next: DataDoP's case 1 arcs right (moving right while it yaws left) for a second, and its yaw fades as
     it goes on right and forward (a truck with a dolly); one move with one easing fits that
     within the segmenter's tolerance, so its costs alone read one compound move. Turns that
     fade or grow while the camera keeps its course are left to the costs (E.T.
     KAeAqaA0Llg's roll settles half way through what its caption calls one truck).
 
     ``read_windows(window_starts)`` reads a table of windows (``_read_table``'s result);
+    ``amp`` (B, 7): each shot's shake (``_Frame.amp``);
     each boundary goes at the frame between the two runs that the segmenter's own cost
     (``piece_cost_any``) puts it at. Returns the new starts and the set of (shot, frame)
     boundaries added (``_merge_related`` leaves those: the runs share axes by design)."""
     min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
     shot, first, end, _ = table
+    names = result["names"]
+
+    def course_of(res, j):  # the travel axes' senses (0: not moving along it)
+        return tuple(np.where(res["mask"][j, TRAVEL], np.sign(res["coef"][j, TRAVEL]), 0).astype(int))
+
+    # the boundaries the costs found between two moves of two courses stay
+    protect = set()
+    for j in range(1, len(shot)):
+        k, x = int(shot[j]), int(first[j])
+        if (shot[j - 1] != k or cut[k, x - 1] or ("static",) in (names[j - 1], names[j])
+                or course_of(result, j - 1) == course_of(result, j)):
+            continue
+        if _course_turns(result["mean_v"][j - 1], result["mean_v"][j], (end[j - 1] - first[j - 1]) / fps,
+                         (end[j] - first[j]) / fps, amp[k]):
+            protect.add((k, x))
     win_starts = [[] for _ in starts]
     owner = []  # per window: (shot, segment first, segment end)
     for j in range(len(shot)):
@@ -1327,10 +1358,9 @@ def _split_courses(starts, names, table, read_windows, weighted, rho, n, fps):
         win_starts[k] += w
         owner += [(k, a, e, len(w) > 1)] * len(w)
     if not any(o[3] for o in owner):
-        return starts, set()
+        return starts, protect
     got = read_windows(win_starts)
-    mask, coef = got["mask"][:, TRAVEL], got["coef"][:, TRAVEL]
-    course = [tuple(np.where(mask[i], np.sign(coef[i]), 0).astype(int)) for i in range(len(owner))]
+    course = [course_of(got, i) for i in range(len(owner))]
     wt = _segment_table(win_starts, n)
     added = {}  # (shot, segment) -> [(lo, hi) frames a boundary may go between]
     i = 0
@@ -1347,24 +1377,25 @@ def _split_courses(starts, names, table, read_windows, weighted, rho, n, fps):
                     runs[-1][2] += 1
                 else:
                     runs.append([course[j], j, 1])
-            long = [r for r in runs if r[2] >= COURSE_RUN]
+            # a run counts its windows inside the move: a beat's first and last windows
+            # ease in and out, and at a fraction of its pace read fewer axes (AXIS_MIN)
+            long = [r for r in runs if r[2] - (r[1] == i) - (r[1] + r[2] == i + m) >= COURSE_RUN]
             for r0, r1 in zip(long, long[1:]):
-                if r0[0] != r1[0]:
-                    # the course must turn, not only read differently: a slow beat's
-                    # start reads fewer axes over its first windows (each under AXIS_MIN)
-                    u0 = got["mean_v"][r0[1]:r0[1] + r0[2]].mean(0)
-                    u1 = got["mean_v"][r1[1]:r1[1] + r1[2]].mean(0)
-                    cos = u0 @ u1 / max(np.linalg.norm(u0) * np.linalg.norm(u1), 1e-12)
-                    if np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))) < COURSE_TURN:
-                        continue
-                    lo = int(wt[2][r0[1] + r0[2] - 1]) - min_len // 2  # the end of the first run
-                    hi = int(wt[1][r1[1]]) + min_len // 2  # the start of the second
-                    added.setdefault((k, a, e), []).append((lo, hi))
+                if r0[0] == r1[0]:
+                    continue
+                s0, e0 = int(wt[1][r0[1]]), int(wt[2][r0[1] + r0[2] - 1])
+                s1, e1 = int(wt[1][r1[1]]), int(wt[2][r1[1] + r1[2] - 1])
+                u0 = got["mean_v"][r0[1]:r0[1] + r0[2]].mean(0)
+                u1 = got["mean_v"][r1[1]:r1[1] + r1[2]].mean(0)
+                if not _course_turns(u0, u1, (e0 - s0) / fps, (e1 - s1) / fps, amp[k]):
+                    continue
+                lo = e0 - min_len // 2  # about the end of the first run
+                hi = s1 + min_len // 2  # ... and the start of the second
+                added.setdefault((k, a, e), []).append((lo, hi))
         i += m
     if not added:
-        return starts, set()
+        return starts, protect
     out = [list(st) for st in starts]
-    protect = set()
     for (k, a, e), spans in added.items():
         cuts = [a]
         for lo, hi in spans:
