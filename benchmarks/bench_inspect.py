@@ -3,12 +3,16 @@ per shot) in one batched call and print shots/second.
 
     python benchmarks/bench_inspect.py [--shots 10000] [--frames 30] [--repeat 3]
     python benchmarks/bench_inspect.py --v2 [--shots 2000] [--segments 3] [--seconds 4]
+    python benchmarks/bench_inspect.py --v2 --no-subject [--shots 1000]
 
 The cameras orbit random subjects at random distances (the inspector's cost does not
 depend on what the shot is); no simulator needed. ``--v2`` times the v2 reading
 (``inspect.read_segments``: segments, cuts, sets, pace, amount, profile, style) of v2
 shots the sequence simulator films (``dataset.sequences`` mix, every duration scaled to
 ``--seconds``), alone and after the per-frame readings it takes its ROI from.
+``--no-subject`` times the same cameras read without their subject, as tracked footage is
+read (the still-run, drift and course rules of ``inspect.segments``), with the course
+rule and without it.
 """
 
 from __future__ import annotations
@@ -58,6 +62,9 @@ def bench_v2(args) -> None:
     subj = SubjectArrays.from_any(subjects, args.shots, t)
     sensor = np.array([36.0, 20.25])
     roi = measure_frames(pos, rot, foc, sensor, subj)["roi_offset"]
+    if args.no_subject:
+        bench_no_subject(args, pos, rot, foc, sensor, t)
+        return
     best = best_all = best_cpu = np.inf
     for _ in range(args.repeat):
         start, start_cpu = time.perf_counter(), time.process_time()
@@ -75,6 +82,29 @@ def bench_v2(args) -> None:
           f"(best of {args.repeat}; load average {os.getloadavg()[0]:.1f})")
 
 
+def bench_no_subject(args, pos, rot, foc, sensor, t) -> None:
+    """The v2 reading of cameras without their subject, with the course rule and without
+    it (``segments.COURSE_TURN`` out of reach), alternated round by round."""
+    from lenscraft.inspect import read_segments
+    from lenscraft.inspect import segments as SG
+
+    turn = SG.COURSE_TURN
+    best = {"with": np.inf, "without": np.inf}
+    try:
+        for _ in range(args.repeat):
+            for label, value in (("with", turn), ("without", 1e9)):
+                SG.COURSE_TURN = value
+                start = time.perf_counter()
+                read_segments(pos, rot, foc, sensor, 30.0)
+                best[label] = min(best[label], time.perf_counter() - start)
+    finally:
+        SG.COURSE_TURN = turn
+    print(f"{cpu_name()}; {args.shots} v2 shots x {args.segments} segments, {args.seconds:g} s at 30 fps "
+          f"({t} frames), read without their subject: {args.shots / best['with']:,.0f} shots/s with the "
+          f"course rule ({best['with']:.2f} s), {args.shots / best['without']:,.0f} without it "
+          f"({best['without']:.2f} s) (best of {args.repeat}; load average {os.getloadavg()[0]:.1f})")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--shots", type=int, default=None)
@@ -83,7 +113,11 @@ def main() -> None:
     ap.add_argument("--v2", action="store_true", help="time the v2 reading of filmed v2 shots")
     ap.add_argument("--segments", type=int, default=3)
     ap.add_argument("--seconds", type=float, default=4.0)
+    ap.add_argument("--no-subject", action="store_true",
+                    help="with --v2: read the cameras without their subject (tracked footage)")
     args = ap.parse_args()
+    if args.no_subject and not args.v2:
+        ap.error("--no-subject: only with --v2")
     if args.v2:
         args.shots = args.shots or 2000
         bench_v2(args)
