@@ -353,6 +353,51 @@ def test_datadop_case3_forward_throughout():
     assert [s["names"] for s in segs] == [("dollyIn",)]
 
 
+#: what a name does to the view in the camera's own terms, where that is two motions: an
+#: arc travels across the view and turns back to its centre (arcRight: right, with a pan
+#: left), a crane rises and tilts down to it. A caption's truck with a pan the other way
+#: is then what our arc reads
+_VISIBLE = {"azimuth": (("lateral", 1), ("yaw", 1)), "elevation": (("vertical", 1), ("pitch", -1))}
+
+
+def _visible(names):
+    out = set()
+    for name in names:
+        for axis, sign in V.MOVEMENT_AXIS[name]:
+            out |= {(a, sign * s) for a, s in _VISIBLE.get(axis, ((axis, 1),))}
+    return out
+
+
+_ET_SAMPLES = ("2011_F_EuMeT2wBo_00014_00001", "2011_KAeAqaA0Llg_00005_00001", "2011_MCkKihQrNA4_00014_00000")
+CAPTIONED = [(THIRD / "et" / "caption" / f"{n}.txt", THIRD / "et" / "traj" / f"{n}.txt",
+              {"fmt": "kitti", "intrinsics": THIRD / "et" / "intrinsics" / f"{n}.npy"}) for n in _ET_SAMPLES] + [
+    (DATADOP / f"text_rgbd_case{c}_caption.json", DATADOP / f"text_rgbd_case{c}_transforms_cleaning.json", {})
+    for c in (1, 2, 3)]
+
+
+@pytest.mark.parametrize("caption,path,opts", CAPTIONED, ids=[p.stem[:24] for _, p, _ in CAPTIONED])
+def test_real_paths_read_what_their_captions_say(caption, path, opts):
+    """The six captioned real paths, read by the inspector, and their captions, read by
+    the translator: the same beats, holds where the caption holds, and every motion the
+    caption names in its beat (the reading may name more: a tilt or roll the captioners'
+    thresholds leave out, a dolly under the caption's dominant direction)."""
+    from lenscraft.text.translator import translate
+
+    text = caption.read_text() if caption.suffix == ".txt" else json.loads(caption.read_text())["Movement"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        spec = translate(text, top_k=1)[0].spec
+    said = [seg["movement"].get("type") for seg in spec.get("segments") or [{"movement": spec["movement"]}]]
+    said = [(t,) if isinstance(t, str) else tuple(t) for t in said]
+    read = [s["names"] for s in _real(path, **opts)]
+    assert len(read) == len(said), (text, said, read)
+    for want, got in zip(said, read):
+        if want == ("static",):
+            assert got == ("static",), (text, said, read)
+        else:
+            assert _visible(want) <= _visible(got), (text, said, read)
+
+
 @pytest.fixture(scope="module")
 def roundtrip():
     from lenscraft.inspect import roundtrip_v2 as RT
