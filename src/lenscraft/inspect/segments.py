@@ -1241,7 +1241,7 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
 
         new, protect = _split_courses(starts, result, table, read_windows, weighted, rho, n, fps,
                                       world.amp, cut)
-        if protect:
+        if new != starts:
             starts = new
             table = _segment_table(starts, n)
             result = _read_table(table, starts, world, carried, moving_subject, subject, position,
@@ -1313,23 +1313,27 @@ def _course_turns(u0, u1, seconds0, seconds1, amp) -> bool:
 
 def _split_courses(starts, result, table, read_windows, weighted, rho, n, fps, amp, cut):
     """Starts of paths without a subject with a boundary added where a move's course
-    changes: read over consecutive windows of ``MIN_SEGMENT_S``, its travel (the set of
-    ``TRAVEL`` axes and their senses) holds one value for ``COURSE_RUN`` windows or more
-    (not counting the move's first and last) and then another for as many, and the runs'
-    mean velocities (``_Frame.read``'s ``mean_v``: translations in the camera basis of each
-    window's start, turns; normal paces) differ in direction by ``COURSE_TURN`` or more and
-    by ``COURSE_CLEAR`` times the shake left in them. Tracked footage blends one beat into
-    the next: DataDoP's case 1 arcs right (moving right while it yaws left) for a second, and its yaw fades as
-    it goes on right and forward (a truck with a dolly); one move with one easing fits that
-    within the segmenter's tolerance, so its costs alone read one compound move. Turns that
-    fade or grow while the camera keeps its course are left to the costs (E.T.
-    KAeAqaA0Llg's roll settles half way through what its caption calls one truck).
+    changes, and the boundaries between two courses that ``_merge_related`` must leave.
 
-    ``read_windows(window_starts)`` reads a table of windows (``_read_table``'s result);
-    ``amp`` (B, 7): each shot's shake (``_Frame.amp``);
-    each boundary goes at the frame between the two runs that the segmenter's own cost
-    (``piece_cost_any``) puts it at. Returns the new starts and the set of (shot, frame)
-    boundaries added (``_merge_related`` leaves those: the runs share axes by design)."""
+    Tracked footage blends one beat into the next: DataDoP's case 1 arcs right (moving
+    right while it yaws left) for a second, and its yaw fades as it goes on right and
+    forward (a truck with a dolly); one move with one easing fits that within the
+    segmenter's tolerance, so its costs alone read one compound move. So each move of
+    ``2 COURSE_RUN`` windows of ``MIN_SEGMENT_S`` or more is read over those windows: where
+    its travel (the senses of the ``TRAVEL`` axes) holds one value for ``COURSE_RUN``
+    windows or more (not counting the move's first and last) and then another for as many,
+    and the two runs are two courses (``_course_turns``), a boundary goes between them, at
+    the frame the segmenter's own cost (``piece_cost_any``) prefers. A boundary the costs
+    found between two moves of two courses (by the same test) is kept as well: the two
+    sides often share an axis (the dolly under a truck that fades), which the related-merge
+    would take for one motion going on. Turns that fade or grow while the camera keeps its
+    course are left to the costs (E.T. KAeAqaA0Llg's roll settles half way through what
+    its caption calls one truck).
+
+    ``result``, ``table``: the first reading of ``starts`` (``_read_table``, the
+    ``_segment_table``); ``read_windows(window_starts)`` reads a table of windows the same
+    way; ``amp`` (B, 7): each shot's shake (``_Frame.amp``); ``cut`` (B, N). Returns the
+    new starts and the set of (shot, frame) boundaries to keep."""
     min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
     shot, first, end, _ = table
     names = result["names"]
