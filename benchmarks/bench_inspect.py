@@ -12,7 +12,7 @@ shots the sequence simulator films (``dataset.sequences`` mix, every duration sc
 ``--seconds``), alone and after the per-frame readings it takes its ROI from.
 ``--no-subject`` times the same cameras read without their subject, as tracked footage is
 read (the still-run, drift and course rules of ``inspect.segments``), with the course
-rule and without it.
+rule and without it (``_split_courses`` a no-op).
 """
 
 from __future__ import annotations
@@ -84,21 +84,21 @@ def bench_v2(args) -> None:
 
 def bench_no_subject(args, pos, rot, foc, sensor, t) -> None:
     """The v2 reading of cameras without their subject, with the course rule and without
-    it (``segments.COURSE_TURN`` out of reach), alternated round by round."""
+    it (``segments._split_courses`` a no-op), alternated round by round."""
     from lenscraft.inspect import read_segments
     from lenscraft.inspect import segments as SG
 
-    turn = SG.COURSE_TURN
+    rule = SG._split_courses
     best = {"with": np.inf, "without": np.inf}
     try:
         for _ in range(args.repeat):
-            for label, value in (("with", turn), ("without", 1e9)):
-                SG.COURSE_TURN = value
+            for label, split in (("with", rule), ("without", lambda starts, *rest: (starts, set()))):
+                SG._split_courses = split
                 start = time.perf_counter()
                 read_segments(pos, rot, foc, sensor, 30.0)
                 best[label] = min(best[label], time.perf_counter() - start)
     finally:
-        SG.COURSE_TURN = turn
+        SG._split_courses = rule
     print(f"{cpu_name()}; {args.shots} v2 shots x {args.segments} segments, {args.seconds:g} s at 30 fps "
           f"({t} frames), read without their subject: {args.shots / best['with']:,.0f} shots/s with the "
           f"course rule ({best['with']:.2f} s), {args.shots / best['without']:,.0f} without it "

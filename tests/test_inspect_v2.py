@@ -594,7 +594,7 @@ def _read_with_and_without_courses(traj, monkeypatch):
     from lenscraft.inspect import segments
 
     with_rule = [(s["names"], s["first"]) for s in inspect_trajectory(traj).v2["segments"]]
-    monkeypatch.setattr(segments, "COURSE_TURN", 1e9)  # no two stretches are two courses
+    monkeypatch.setattr(segments, "_split_courses", lambda starts, *args: (starts, set()))
     without = [(s["names"], s["first"]) for s in inspect_trajectory(traj).v2["segments"]]
     monkeypatch.undo()
     return with_rule, without
@@ -637,20 +637,75 @@ def test_a_change_of_course_inside_one_eased_move_is_a_beat(monkeypatch):
 
 
 def test_a_turn_that_fades_on_one_course_is_no_beat_of_its_own(monkeypatch):
-    """The course rule parts beats on a change of travel only: a dolly or truck whose pan,
-    tilt or roll fades half way while it goes on reads the same with the rule and without
-    it."""
+    """The course rule parts beats on a change of travel only: a dolly whose pan, tilt or
+    roll fades half way, or a truck whose roll does, while it goes on, reads the same with
+    the rule and without it. (A pan that fades on a truck turns an arc into a truck: a
+    change of course, as in DataDoP's case 1.)"""
     rng = np.random.default_rng(8)
     ref = M.NORMAL_PACE["forward"] * M.REFERENCE_LENGTH_M
-    for k in range(12):
+    for k in range(24):
+        along, about = [(2, 0), (2, 1), (2, 2), (0, 2)][k % 4]  # (velocity axis, turn axis)
         v = np.zeros(3)
-        v[[0, 2][k % 2]] = rng.uniform(0.3, 0.7) * ref * rng.choice([-1.0, 1.0])
+        v[along] = rng.uniform(0.3, 0.7) * ref * rng.choice([-1.0, 1.0])
         turn = np.zeros(3)
-        turn[k % 3] = rng.uniform(5.0, 25.0) * rng.choice([-1.0, 1.0])
+        turn[about] = rng.uniform(5.0, 25.0) * rng.choice([-1.0, 1.0])
         first_s = rng.uniform(1.5, 2.5)
         traj = _blended(v, v, first_s, first_s * rng.uniform(0.8, 1.25), rng.uniform(0.2, 0.6), tuple(turn))
         with_rule, without = _read_with_and_without_courses(traj, monkeypatch)
         assert with_rule == without, (turn, with_rule, without)
+
+
+def test_datadop_case1_reads_its_beats_however_its_ends_are_trimmed():
+    """The windows the course rule reads over start at the move's first frame; case 1 reads
+    its arc, then its truck, with up to 5 still frames before it or its first 5 frames cut,
+    and with its last 1-12 frames cut (the change near frame 37 of the file)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = import_file(DATADOP / "text_rgbd_case1_transforms_cleaning.json")
+    pos, rot, foc = traj.position, traj.rotation, traj.focal_length_mm
+    still = [np.concatenate([np.repeat(x[:1], k, 0), x]) for k in range(6) for x in (pos, rot, foc)]
+    cases = [(*still[3 * k:3 * k + 3], 37 + k) for k in range(6)]
+    cases += [(pos[k:], rot[k:], foc[k:], 37 - k) for k in range(1, 6)]
+    cases += [(pos[:-k], rot[:-k], foc[:-k], 37) for k in range(1, 13)]
+    for p, r, f, change in cases:
+        segs = read_segments(p[None], r[None], f[None], traj.sensor_mm, traj.fps,
+                             scene_depth=traj.extra["scene_depth_m"])[0]["segments"]
+        moves = [s for s in segs if s["names"] != ("static",)]
+        assert len(moves) == 2, (len(p), change, [s["names"] for s in segs])
+        assert "arcRight" in moves[0]["names"] and "truckRight" in moves[1]["names"], [s["names"] for s in segs]
+        assert abs(moves[1]["first"] - change) <= 12, (change, moves[1]["first"])
+
+
+def test_the_course_rule_leaves_lenscrafts_own_shots_read_without_their_subject_alone(monkeypatch):
+    """LensCraft's planned shots (the v2 round trip's sample, still subjects) read without
+    their subject, as a camera path exported alone: the course rule reads at most 5% of them
+    otherwise than the reading without it, and loses the segment count of at most 2%
+    (docs/scripts/without_subject.py; 400 filmed shots: 8 of 217 read otherwise, 2 lost)."""
+    from lenscraft.inspect import roundtrip_v2 as RT
+    from lenscraft.inspect import segments
+
+    out, seq, subjects, _ = RT.film_sample(400, seed=0)
+    still = np.linalg.norm(subjects.center - subjects.center[:, :1], axis=-1).max(-1) < 1e-6
+
+    def read():
+        got = {}
+        for t in np.unique(out.n_frames):
+            idx = np.flatnonzero((out.n_frames == t) & out.valid & still)
+            if not len(idx):
+                continue
+            for i, r in zip(idx, read_segments(out.position[idx, :t], out.rotation[idx, :t],
+                                               out.focal_length_mm[idx, :t], (36.0, 20.25), 30.0)):
+                got[int(i)] = [s["names"] for s in r["segments"]]
+        return got
+
+    with_rule = read()
+    monkeypatch.setattr(segments, "_split_courses", lambda starts, *args: (starts, set()))
+    without = read()
+    truth = {b: int(np.sum(seq.shot == b)) for b in with_rule}
+    differ = sum(with_rule[b] != without[b] for b in with_rule)
+    lost = sum(len(without[b]) == truth[b] for b in truth) - sum(len(with_rule[b]) == truth[b] for b in truth)
+    assert len(with_rule) > 150
+    assert differ <= 0.05 * len(with_rule) and lost <= 0.02 * len(with_rule), (differ, lost, len(with_rule))
 
 
 SUBJECTLESS = [(DATADOP / f"text_rgbd_case{c}_transforms_cleaning.json", {}) for c in (1, 2, 3)] + [

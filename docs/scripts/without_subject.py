@@ -7,7 +7,7 @@ docs/inspector.md ("Paths without a subject") quotes it.
 
 The shots are the v2 round trip's sample (``roundtrip_v2.film_sample``); those whose
 subject stands still are read (a moving subject's follow is another motion without it).
-Variants: as shipped; without the course rule (``segments.COURSE_TURN`` out of reach);
+Variants: as shipped; without the course rule (``segments._split_courses`` a no-op);
 without the still-run rule (``segments._split_still`` a no-op).
 """
 import argparse
@@ -41,7 +41,7 @@ def main() -> None:
     still = np.linalg.norm(subjects.center - subjects.center[:, :1], axis=-1).max(-1) < 1e-6
     rows = [b for b in range(len(out.n_frames)) if out.valid[b] and still[b]]
     truth = {b: int(np.sum(seq.shot == b)) for b in rows}
-    variants = {"as shipped": {}, "without the course rule": {"COURSE_TURN": 1e9},
+    variants = {"as shipped": {}, "without the course rule": {"_split_courses": lambda starts, *rest: (starts, set())},
                 "without the still-run rule": {"_split_still": lambda starts, still, fps: starts}}
     base = None
     for label, patch in variants.items():

@@ -1235,17 +1235,17 @@ def read_segments(position, rotation, focal_mm, sensor_mm, fps, subject=None,
                          pivot, keep, fps, n, aimed)
     protect = set()
     if subject is None:  # tracked footage: a change of course is a beat (``_split_courses``)
-        def read_windows(win_starts):
-            return _read_table(_segment_table(win_starts, n), None, world, None, moving_subject, None,
-                               position, pivot, keep, fps, n)
+        def read_windows(rows, win_starts):
+            return _read_table(_segment_table(win_starts, n), None, world.take(rows), None,
+                               moving_subject[rows], None, position[rows], pivot[rows], keep[rows], fps, n)
 
         new, protect = _split_courses(starts, result, table, read_windows, weighted, rho, n, fps,
                                       world.amp, cut)
-        if new != starts:
+        rows = np.array([i for i in range(b) if new[i] != list(starts[i])], int)
+        if len(rows):
             starts = new
-            table = _segment_table(starts, n)
-            result = _read_table(table, starts, world, carried, moving_subject, subject, position,
-                                 pivot, keep, fps, n, aimed)
+            sub = _segment_table([new[i] for i in rows], n)
+            table, result = _replace_shots(table, result, rows, sub, read_windows(rows, [new[i] for i in rows]))
     changed = None  # the shots read again by the last pass (None: all, the first time)
     while True:
         merged = _merge_same(starts, table, result["names"], cut)
@@ -1290,7 +1290,7 @@ def _split_still(starts, still, fps):
 #: tracked footage, ``_split_courses``); the rest turn it (or zoom) where it stands
 TRAVEL = [i for i, a in enumerate(AXES) if a not in TURNS]
 #: ... read over windows of the shortest segment, a course held for this many windows in a
-#: row on each side of the change
+#: row on each side of the change (a move's eased first and last not counted)
 COURSE_RUN = 2
 #: ... and its direction (the runs' mean velocities over every channel, turns included, in
 #: normal paces) turning by this much (deg): three times the share of a mean a reading may
@@ -1298,6 +1298,10 @@ COURSE_RUN = 2
 COURSE_TURN = float(np.degrees(np.arctan(3.0 * FIT_REL)))
 #: ... and the change in the mean velocity this many times the shake the two means keep
 COURSE_CLEAR = 10.0
+#: a move's first (last) window eases in (out) where its mean speed is under this share of
+#: the next (previous) window's: a smoothstep beat of 2-8 s averages 0.35-0.45 of the next
+#: over its first 0.4 s; DataDoP case 1's first window 0.48
+COURSE_EASE = 0.7
 
 
 def _course_turns(u0, u1, seconds0, seconds1, amp) -> bool:
@@ -1318,30 +1322,33 @@ def _split_courses(starts, result, table, read_windows, weighted, rho, n, fps, a
     Tracked footage blends one beat into the next: DataDoP's case 1 arcs right (moving
     right while it yaws left) for a second, and its yaw fades as it goes on right and
     forward (a truck with a dolly); one move with one easing fits that within the
-    segmenter's tolerance, so its costs alone read one compound move. So each move of
-    ``2 COURSE_RUN`` windows of ``MIN_SEGMENT_S`` or more is read over those windows: where
-    its travel (the senses of the ``TRAVEL`` axes) holds one value for ``COURSE_RUN``
-    windows or more (not counting the move's first and last) and then another for as many,
-    and the two runs are two courses (``_course_turns``), a boundary goes between them, at
-    the frame the segmenter's own cost (``piece_cost_any``) prefers. A boundary the costs
-    found between two moves of two courses (by the same test) is kept as well: the two
-    sides often share an axis (the dolly under a truck that fades), which the related-merge
-    would take for one motion going on. Turns that fade or grow while the camera keeps its
-    course are left to the costs (E.T. KAeAqaA0Llg's roll settles half way through what
-    its caption calls one truck).
+    segmenter's tolerance, so its costs alone read one compound move. So each move long
+    enough for two runs (below) is read over consecutive windows of ``MIN_SEGMENT_S``:
+    where its travel (the senses of the ``TRAVEL`` axes; an arc
+    or a crane is travel with a turn back to the pivot, so a pan that fades on a truck
+    makes an arc a truck) holds one value for ``COURSE_RUN`` windows or more, not counting
+    the move's first and last where they ease in and out (``COURSE_EASE``), and then
+    another for as many, and the two runs are two
+    courses (``_course_turns``), a boundary goes between them, at the frame the
+    segmenter's own cost (``piece_cost_any``) prefers. A boundary the costs found between
+    two moves of two courses (by the same test) is kept as well: the two sides often share
+    an axis (the dolly under a truck that fades), which the related-merge would take for
+    one motion going on. A roll, or a pan or tilt on a dolly, that fades while the camera
+    keeps its course is left to the costs (E.T. KAeAqaA0Llg's roll settles half way
+    through what its caption calls one truck).
 
     ``result``, ``table``: the first reading of ``starts`` (``_read_table``, the
-    ``_segment_table``); ``read_windows(window_starts)`` reads a table of windows the same
-    way; ``amp`` (B, 7): each shot's shake (``_Frame.amp``); ``cut`` (B, N). Returns the
-    new starts and the set of (shot, frame) boundaries to keep."""
-    min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
+    ``_segment_table``); ``read_windows(rows, window_starts)`` reads shots ``rows`` over
+    per-row starts the same way; ``amp`` (B, 7): each shot's shake
+    (``_Frame.amp``); ``cut`` (B, N). Returns the new starts and the set of (shot, frame)
+    boundaries to keep."""
+    size = max(3, int(round(MIN_SEGMENT_S * fps)))  # a window: the shortest segment
     shot, first, end, _ = table
     names = result["names"]
 
     def course_of(res, j):  # the travel axes' senses (0: not moving along it)
         return tuple(np.where(res["mask"][j, TRAVEL], np.sign(res["coef"][j, TRAVEL]), 0).astype(int))
 
-    # the boundaries the costs found between two moves of two courses stay
     protect = set()
     for j in range(1, len(shot)):
         k, x = int(shot[j]), int(first[j])
@@ -1351,69 +1358,75 @@ def _split_courses(starts, result, table, read_windows, weighted, rho, n, fps, a
         if _course_turns(result["mean_v"][j - 1], result["mean_v"][j], (end[j - 1] - first[j - 1]) / fps,
                          (end[j] - first[j]) / fps, amp[k]):
             protect.add((k, x))
-    win_starts = [[] for _ in starts]
-    owner = []  # per window: (shot, segment first, segment end)
-    for j in range(len(shot)):
-        k, a, e = int(shot[j]), int(first[j]), int(end[j])
-        if names[j] != ("static",) and e - a >= 2 * COURSE_RUN * min_len:
-            w = list(range(a, e - min_len + 1, min_len))
-        else:
-            w = [a]
-        win_starts[k] += w
-        owner += [(k, a, e, len(w) > 1)] * len(w)
-    if not any(o[3] for o in owner):
+    # the moves two runs fit in: COURSE_RUN windows each, and the move's first and last
+    long = [j for j in range(len(shot))
+            if names[j] != ("static",) and end[j] - first[j] >= (2 * COURSE_RUN + 2) * size]
+    if not long:
         return starts, protect
-    got = read_windows(win_starts)
-    course = [course_of(got, i) for i in range(len(owner))]
-    wt = _segment_table(win_starts, n)
-    added = {}  # (shot, segment) -> [(lo, hi) frames a boundary may go between]
+    # one row per shot with such a move: its long moves in windows (the last takes the
+    # remainder), the rest as it is
+    rows, row_starts, owner = [], [], []  # owner: per window, its segment j, or -1
+    for k in sorted({int(shot[j]) for j in long}):
+        ws = []
+        for j in np.flatnonzero(shot == k):
+            a, e = int(first[j]), int(end[j])
+            w = list(range(a, e - size + 1, size)) if j in long else [a]
+            ws += w
+            owner += [int(j) if j in long else -1] * len(w)
+        rows.append(k)
+        row_starts.append(ws)
+    got = read_windows(np.array(rows), row_starts)
+    wt = _segment_table(row_starts, n)
+    seconds = np.maximum(wt[2] - wt[1] - 2 * TRIM, 1) / fps  # TRIM pairs left out either side
+    spans: dict[int, list] = {}  # segment j -> [(lo, hi)] frames a boundary may go between
     i = 0
     while i < len(owner):
-        k, a, e, windowed = owner[i]
-        m = 1
-        while i + m < len(owner) and owner[i + m][:3] == (k, a, e):
+        j, m = owner[i], 1
+        while i + m < len(owner) and owner[i + m] == j and wt[0][i + m] == wt[0][i]:
             m += 1
-        if windowed:
-            # runs of one course: (value, first window, count)
-            runs = []
-            for j in range(i, i + m):
-                if runs and runs[-1][0] == course[j]:
+        if j >= 0:
+            runs = []  # runs of one course: [course, first window, count]
+            for w in range(i, i + m):
+                c = course_of(got, w)
+                if runs and runs[-1][0] == c:
                     runs[-1][2] += 1
                 else:
-                    runs.append([course[j], j, 1])
-            # a run counts its windows inside the move: a beat's first and last windows
-            # ease in and out, and at a fraction of its pace read fewer axes (AXIS_MIN)
-            long = [r for r in runs if r[2] - (r[1] == i) - (r[1] + r[2] == i + m) >= COURSE_RUN]
-            for r0, r1 in zip(long, long[1:]):
+                    runs.append([c, w, 1])
+            # a run does not count the move's first or last window where that eases in
+            # or out (under COURSE_EASE x the speed of the window beside it): at a
+            # fraction of its pace a beat reads fewer axes (each under AXIS_MIN)
+            speed = np.linalg.norm(got["mean_v"][i:i + m], axis=-1)
+            ease_in = int(speed[0] < COURSE_EASE * speed[1])
+            ease_out = int(speed[-1] < COURSE_EASE * speed[-2])
+            held = [r for r in runs
+                    if r[2] - ease_in * (r[1] == i) - ease_out * (r[1] + r[2] == i + m) >= COURSE_RUN]
+            for r0, r1 in zip(held, held[1:]):
                 if r0[0] == r1[0]:
                     continue
-                s0, e0 = int(wt[1][r0[1]]), int(wt[2][r0[1] + r0[2] - 1])
-                s1, e1 = int(wt[1][r1[1]]), int(wt[2][r1[1] + r1[2] - 1])
-                u0 = got["mean_v"][r0[1]:r0[1] + r0[2]].mean(0)
-                u1 = got["mean_v"][r1[1]:r1[1] + r1[2]].mean(0)
-                if not _course_turns(u0, u1, (e0 - s0) / fps, (e1 - s1) / fps, amp[k]):
-                    continue
-                lo = e0 - min_len // 2  # about the end of the first run
-                hi = s1 + min_len // 2  # ... and the start of the second
-                added.setdefault((k, a, e), []).append((lo, hi))
+                w0, w1 = slice(r0[1], r0[1] + r0[2]), slice(r1[1], r1[1] + r1[2])
+                u0 = np.average(got["mean_v"][w0], axis=0, weights=seconds[w0])
+                u1 = np.average(got["mean_v"][w1], axis=0, weights=seconds[w1])
+                if _course_turns(u0, u1, seconds[w0].sum(), seconds[w1].sum(), amp[int(shot[j])]):
+                    # about the end of the first run to the start of the second
+                    spans.setdefault(j, []).append((int(wt[2][w0.stop - 1]) - size // 2,
+                                                    int(wt[1][w1.start]) + size // 2))
         i += m
-    if not added:
-        return starts, protect
     out = [list(st) for st in starts]
-    for (k, a, e), spans in added.items():
-        cuts = [a]
-        for lo, hi in spans:
-            lo, hi = max(lo, cuts[-1] + min_len), min(hi, e - min_len)
+    for j, found in spans.items():
+        k, a, e = int(shot[j]), int(first[j]), int(end[j])
+        last = a
+        for lo, hi in found:
+            lo, hi = max(lo, last + size), min(hi, e - size)
             if hi < lo:
                 continue
             ks = np.arange(lo, hi + 1)
             z = np.full(len(ks), k)
-            c1, _ = piece_cost_any(weighted, z, np.full(len(ks), cuts[-1]), ks, rho)
+            c1, _ = piece_cost_any(weighted, z, np.full(len(ks), last), ks, rho)
             c2, _ = piece_cost_any(weighted, z, ks, np.full(len(ks), e), rho)
-            x = int(ks[np.argmin(c1 + c2)])
-            cuts.append(x)
-            protect.add((k, x))
-        out[k] = sorted(set(out[k]) | set(cuts))
+            last = int(ks[np.argmin(c1 + c2)])
+            out[k].append(last)
+            protect.add((k, last))
+        out[k] = sorted(set(out[k]))
     return out, protect
 
 
