@@ -610,7 +610,7 @@ def _two_beats(reading, want, change):
 def test_a_change_of_course_inside_one_eased_move_is_a_beat(monkeypatch):
     """Without a subject, a move that pushes in while trucking and then only pushes in (or
     the other way round), the truck fading over 0.2-0.6 s as the move slows, reads as the
-    two beats, split within 0.4 s of the change: right in 14 of 16 sampled paths, never
+    two beats, split within 0.4 s of the change: right in 15 of 16 sampled paths, never
     wrong where the reading without the course rule was right, and right more often than
     that reading (9 of 16: the related-merge joins the beats, or the costs never part
     them)."""
@@ -633,7 +633,7 @@ def test_a_change_of_course_inside_one_eased_move_is_a_beat(monkeypatch):
         assert ok[0] or not ok[1], (with_rule, without)
         right += ok[0]
         alone += ok[1]
-    assert right >= 14 and right > alone
+    assert right >= 15 and right > alone
 
 
 def test_a_turn_that_fades_on_one_course_is_no_beat_of_its_own(monkeypatch):
