@@ -105,6 +105,13 @@ MIN_SEGMENT_S = 0.4
 #: MIN_HOLD_S (s) at least
 STILL_SPEED = 0.08
 MIN_HOLD_S = MIN_SEGMENT_S  # a still run as long as the shortest segment
+
+
+def min_segment_pairs(fps) -> int:
+    """The shortest segment in frame pairs at ``fps``: ``MIN_SEGMENT_S``, 3 pairs at least."""
+    return max(3, int(round(MIN_SEGMENT_S * fps)))
+
+
 #: a set explains a segment when, in each of GROUPS, its residual is below FIT_ABS +
 #: FIT_REL x that group's motion (plus the shake's share)
 FIT_ABS = 0.06
@@ -570,7 +577,7 @@ def change_points(signals, cut, fps, rho=None, weighted=None) -> list[list[int]]
     points = [set(base) for _ in range(bsz)]
     for k, s in cut_at:
         points[k].add(s)
-    min_len = max(3, int(round(MIN_SEGMENT_S * fps)))
+    min_len = min_segment_pairs(fps)
     if n < 2 * min_len:  # too short for two segments: one (or the pieces between its cuts)
         min_len = n
     if weighted is None:
@@ -1271,7 +1278,7 @@ def _split_still(starts, still, fps):
     least ``MIN_HOLD_S`` (ends nearer than ``MIN_SEGMENT_S`` to a boundary are left out)."""
     b, n = still.shape
     min_hold = max(2, int(round(MIN_HOLD_S * fps)))
-    gap = max(3, int(round(MIN_SEGMENT_S * fps)))
+    gap = min_segment_pairs(fps)
     out = []
     for k in range(b):
         st = list(starts[k])
@@ -1324,13 +1331,12 @@ def _split_courses(starts, result, table, read_windows, weighted, rho, n, fps, a
     forward (a truck with a dolly); one move with one easing fits that within the
     segmenter's tolerance, so its costs alone read one compound move. So each move long
     enough for two runs (below) is read over consecutive windows of ``MIN_SEGMENT_S``:
-    where its travel (the senses of the ``TRAVEL`` axes; an arc
-    or a crane is travel with a turn back to the pivot, so a pan that fades on a truck
-    makes an arc a truck) holds one value for ``COURSE_RUN`` windows or more, not counting
-    the move's first and last where they ease in and out (``COURSE_EASE``), and then
-    another for as many, and the two runs are two
-    courses (``_course_turns``), a boundary goes between them, at the frame the
-    segmenter's own cost (``piece_cost_any``) prefers. A boundary the costs found between
+    where its travel (the senses of the ``TRAVEL`` axes; an arc or a crane is travel with
+    a turn back to the pivot, so a pan that fades on a truck makes an arc a truck) holds
+    one value for ``COURSE_RUN`` windows or more, not counting the move's first and last
+    where they ease in and out (``COURSE_EASE``), and then another for as many, and the
+    two runs are two courses (``_course_turns``), a boundary goes between them, at the
+    frame the segmenter's own cost (``piece_cost_any``) prefers. A boundary the costs found between
     two moves of two courses (by the same test) is kept as well: the two sides often share
     an axis (the dolly under a truck that fades), which the related-merge would take for
     one motion going on. A roll, or a pan or tilt on a dolly, that fades while the camera
@@ -1339,10 +1345,10 @@ def _split_courses(starts, result, table, read_windows, weighted, rho, n, fps, a
 
     ``result``, ``table``: the first reading of ``starts`` (``_read_table``, the
     ``_segment_table``); ``read_windows(rows, window_starts)`` reads shots ``rows`` over
-    per-row starts the same way; ``amp`` (B, 7): each shot's shake
-    (``_Frame.amp``); ``cut`` (B, N). Returns the new starts and the set of (shot, frame)
+    per-row starts the same way; ``amp`` (B, 7): each shot's shake (``_Frame.amp``);
+    ``cut`` (B, N). Returns the new starts and the set of (shot, frame)
     boundaries to keep."""
-    size = max(3, int(round(MIN_SEGMENT_S * fps)))  # a window: the shortest segment
+    size = min_segment_pairs(fps)  # a window: the shortest segment
     shot, first, end, _ = table
     names = result["names"]
 
